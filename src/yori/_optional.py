@@ -1,0 +1,35 @@
+"""Lazy, guarded imports of optional dependencies (one place that names the extras)."""
+
+from __future__ import annotations
+
+import importlib
+from types import ModuleType
+
+from yori.exceptions import MissingExtraError
+
+__all__ = ["require"]
+
+# import name -> (distribution name, extra)
+_EXTRAS: dict[str, tuple[str, str]] = {
+    "mujoco": ("mujoco", "sim"),
+    "placo": ("placo", "placo"),
+    "mink": ("mink", "mink"),
+    "daqp": ("daqp", "mink"),
+    "toppra": ("toppra", "planning"),
+    "osqp": ("osqp", "planning"),
+    "can": ("python-can", "can"),
+    "serial": ("pyserial", "can"),
+    "mcap": ("mcap", "mcap"),
+    "torch": ("torch", "learning"),
+    "matplotlib": ("matplotlib", "plot"),
+}
+
+
+def require(module: str) -> ModuleType:
+    """Import ``module`` or raise :class:`MissingExtraError` naming the extra that provides it."""
+    top = module.split(".")[0]
+    try:
+        return importlib.import_module(module)
+    except ImportError as exc:
+        dist, extra = _EXTRAS.get(top, (top, "all"))
+        raise MissingExtraError(dist, extra) from exc

@@ -1,0 +1,77 @@
+"""yori-cli: the command line. Thin: it parses, delegates, and maps errors to exit codes.
+
+Usage::
+
+    yori-cli robot info
+    yori-cli robot fk --arm left --q 0,0,0,0,0,0 --json
+    yori-cli validate recipes/steak_frites.yaml
+    yori-cli execute recipes/steak_frites.yaml
+
+Every subcommand lives in its own module ``yori.commands.<name>`` exposing
+``register(subparsers)``; the parser is assembled from whatever modules are present, so a new
+command is a new file, not an edit here. Decision: argparse instead of pydantic-settings'
+CliApp -- no extra dependency, sub-millisecond start-up, and the options are few per command.
+
+Only this module turns exceptions into exit codes (see :mod:`yori.exceptions`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import pkgutil
+import signal
+import sys
+from collections.abc import Sequence
+
+from yori import commands
+from yori.exceptions import EXIT_INTERRUPTED, EXIT_INVALID, EXIT_TERMINATED, YoriError
+
+__all__ = ["build_parser", "main"]
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports usage errors with YORI's exit code for invalid input."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_INVALID, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The full parser, with one subcommand per module in :mod:`yori.commands`."""
+    parser = _Parser(prog="yori-cli", description="YORI recipe engine for the dual-arm cooking robot")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+    for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"{commands.__name__}.{info.name}")
+        module.register(sub)
+    return parser
+
+
+def _raise_terminated(signum: int, frame: object) -> None:
+    raise SystemExit(EXIT_TERMINATED)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``yori-cli``; returns the process exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    signal.signal(signal.SIGTERM, _raise_terminated)
+    try:
+        code = args.func(args)
+    except YoriError as exc:
+        print(f"yori-cli: error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("yori-cli: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        return 0
+    return int(code or 0)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
