@@ -144,7 +144,6 @@ class RobotModel:
         )
 
     def rnea(self, q: ArrayLike, dq: ArrayLike, ddq: ArrayLike) -> FloatArray:
-        """Inverse dynamics ``M ddq + C dq + g`` (plus armature ddq when loaded with it)."""
+        """Inverse dynamics ``M ddq + C dq + g`` (pinocchio adds armature ddq when it is set)."""
         qv, vv, av = (np.asarray(x, dtype=float) for x in (q, dq, ddq))
-        tau = np.array(pin.rnea(self.model, self.data, qv, vv, av))
-        return tau + np.asarray(self.model.armature) * av
+        return np.array(pin.rnea(self.model, self.data, qv, vv, av))
