@@ -1,0 +1,217 @@
+"""Building blocks of a kitchen layout: modules, frames, tools, objects, placements.
+
+See :mod:`yori.kitchen.layout` for the conventions (frames, units) and the top-level model.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from yori.kitchen.frames import FrameKind
+
+__all__ = [
+    "MODULE_TYPES",
+    "OBJECT_TYPES",
+    "RESTING_KINDS",
+    "TOOL_TYPES",
+    "FrameSpec",
+    "GraspSpec",
+    "LayoutReferenceError",
+    "Material",
+    "Model",
+    "ModuleSpec",
+    "Name",
+    "ObjectSpec",
+    "Placement",
+    "RingSpec",
+    "RobotPlacement",
+    "ToolSpec",
+]
+
+MODULE_TYPES: tuple[str, ...] = (
+    "storage_shelf",
+    "rotating_pot",
+    "dish_trolley",
+    "convection_oven",
+    "salamander_broiler",
+    "deep_fryer",
+    "pasta_cooker",
+    "spice_dispenser",
+    "induction_cooktop",
+    "food_processor",
+    "tool_rack",
+)
+"""Module types: the seed's Fig. 3.2 A-I, then food processor and tool rack (catalog order)."""
+
+TOOL_TYPES: tuple[str, ...] = ("fry_basket", "induction_pan", "squeegee", "tongs", "pot", "spatula")
+OBJECT_TYPES: tuple[str, ...] = ("food", "plate", "tray", "box")
+
+ModuleType = Literal[
+    "storage_shelf",
+    "rotating_pot",
+    "dish_trolley",
+    "convection_oven",
+    "salamander_broiler",
+    "deep_fryer",
+    "pasta_cooker",
+    "spice_dispenser",
+    "induction_cooktop",
+    "food_processor",
+    "tool_rack",
+]
+ToolType = Literal["fry_basket", "induction_pan", "squeegee", "tongs", "pot", "spatula"]
+ObjectType = Literal["food", "plate", "tray", "box"]
+
+Name = Annotated[
+    str,
+    Field(
+        pattern=r"^[a-z][a-z0-9]*(_[a-z0-9]+)*$",
+        max_length=48,
+        description="snake_case name (no dots, no double underscores)",
+    ),
+]
+Vec3 = tuple[float, float, float]
+PositiveVec3 = tuple[
+    Annotated[float, Field(gt=0)], Annotated[float, Field(gt=0)], Annotated[float, Field(gt=0)]
+]
+RESTING_KINDS = (FrameKind.SLOT, FrameKind.MOUNT, FrameKind.TOOL, FrameKind.WORK)
+
+
+class LayoutReferenceError(ValueError):
+    """A cross-reference error inside a layout; ``loc`` is the offending key path."""
+
+    def __init__(self, message: str, loc: tuple[str | int, ...]) -> None:
+        super().__init__(message)
+        self.loc = loc
+
+
+class Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+
+class FrameSpec(Model):
+    """A frame a module offers, in the module frame."""
+
+    name: Name = Field(description="Local name; the full name is '<module>.<name>'.")
+    kind: FrameKind = Field(description="What the frame is for: slot, mount, drop, outlet, ...")
+    position: Vec3 = Field(description="Origin in the module frame, m (slots: on the surface).")
+    approach: Vec3 = Field(
+        default=(0.0, 0.0, -1.0),
+        description="Direction the tool point moves along to arrive, in the module frame "
+        "(becomes the frame's z axis); default from above.",
+    )
+    description: str = Field(default="", description="What happens at this frame.")
+
+    @model_validator(mode="after")
+    def _unit_approach(self) -> FrameSpec:
+        if math.hypot(*self.approach) < 1e-6:
+            raise ValueError("approach must be a non-zero vector")
+        return self
+
+
+class GraspSpec(Model):
+    """A grasp (tool-changer latch) point on a tool or object, in its body frame."""
+
+    position: Vec3 = Field(description="Grasp point in the body frame, m.")
+    approach: Vec3 = Field(
+        default=(0.0, 0.0, -1.0), description="Tool-point approach direction, body frame."
+    )
+
+
+class Placement(Model):
+    """Where a module stands: a ring index around the robot, or explicit x, y (and yaw)."""
+
+    ring: int | None = Field(default=None, ge=0, description="Ring position index.")
+    x: float | None = Field(default=None, description="World x of the front-edge centre, m.")
+    y: float | None = Field(default=None, description="World y of the front-edge centre, m.")
+    z: float = Field(default=0.0, ge=0.0, description="Base height (stacked modules), m.")
+    yaw: float | None = Field(
+        default=None, description="Heading of the module x axis, rad (default: facing the robot)."
+    )
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> Placement:
+        explicit = self.x is not None or self.y is not None
+        if self.ring is None and not (self.x is not None and self.y is not None):
+            raise ValueError("give either 'ring' or both 'x' and 'y'")
+        if self.ring is not None and explicit:
+            raise ValueError("give either 'ring' or 'x'/'y', not both")
+        return self
+
+
+class RingSpec(Model):
+    """The ring of module positions around the robot (seed Fig. 3.2)."""
+
+    radius: float = Field(gt=0, description="Waist axis to module front edges, m.")
+    count: int = Field(ge=1, le=36, description="Number of equally spaced ring positions.")
+    start: float = Field(default=0.0, description="Angle of position 0 from robot x, rad.")
+
+
+class RobotPlacement(Model):
+    """The robot's body (torso) frame in the world."""
+
+    position: Vec3 = Field(default=(0.0, 0.0, 1.25), description="Body frame origin, m.")
+    yaw: float = Field(default=0.0, description="Body frame heading, rad.")
+
+
+class Material(Model):
+    """Surface material of a movable body (the grasp force law uses its friction)."""
+
+    name: str = Field(description="Material name, e.g. stainless_steel, raw_beef.")
+    friction: float = Field(
+        gt=0, le=2.0, description="Coulomb friction coefficient against the tool."
+    )
+
+
+class ModuleSpec(Model):
+    """One modular unit (its own microcontroller on the appliance bus, seed Fig. 3.4)."""
+
+    name: Name = Field(description="Unique module name; prefixes its frames.")
+    type: ModuleType = Field(description="Module type (appliance catalog name).")
+    bus_id: int = Field(ge=1, le=254, description="Appliance microcontroller ID on the bus.")
+    pose: Placement = Field(description="Where the module stands.")
+    size: PositiveVec3 = Field(description="(depth, width, worktop height) of the cabinet, m.")
+    frames: tuple[FrameSpec, ...] = Field(default=(), description="Frames the module offers.")
+    description: str = Field(default="", description="Free text.")
+
+    @model_validator(mode="after")
+    def _unique_frames(self) -> ModuleSpec:
+        names = [f.name for f in self.frames]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"duplicate frame names {dup}")
+        return self
+
+
+class _Movable(Model):
+    name: Name = Field(description="Unique name; its grasp frame is '<name>.grasp'.")
+    mass: float = Field(gt=0, le=20.0, description="Mass, kg.")
+    size: PositiveVec3 = Field(description="Extents of the main body (x, y, z), m.")
+    material: Material = Field(description="Surface material.")
+    at: str = Field(description="Initial resting frame (a module slot/mount/tool holder).")
+    yaw: float = Field(default=0.0, description="Extra heading relative to the holder, rad.")
+    grasp: GraspSpec | None = Field(default=None, description="Grasp point; default: top centre.")
+
+    def grasp_spec(self) -> GraspSpec:
+        """The grasp point (default: top centre, approached from above)."""
+        return self.grasp or GraspSpec(position=(0.0, 0.0, self.size[2]))
+
+
+class ToolSpec(_Movable):
+    """A tool the arms pick up with the tool changer (seed 3.1: no human-like hand)."""
+
+    type: ToolType = Field(description="Tool type (selects the geometry).")
+    interface: str = Field(default="yori_tc1", description="Tool-changer interface the tool fits.")
+    tip: Vec3 | None = Field(default=None, description="Working point in the tool frame, m.")
+
+
+class ObjectSpec(_Movable):
+    """A movable body: food portion, plate, tray, the box for receiving."""
+
+    type: ObjectType = Field(description="Object type.")
+    shape: Literal["box", "cylinder"] = Field(
+        default="box", description="Collision shape; cylinder uses size x as diameter."
+    )
