@@ -1,0 +1,339 @@
+"""The MuJoCo simulation behind the :class:`~yori.hardware.backend.Backend` seam.
+
+Example::
+
+    from yori.hardware.sim import MujocoBackend, SimOptions
+    from yori.hardware.backend import JointCommand
+
+    with MujocoBackend(SimOptions(payloads={"left": 2.0}, friction=True)) as sim:
+        state = sim.read_state()
+        sim.write_command(JointCommand.torque(np.zeros(sim.n)))   # one 1 ms tick
+
+``write_command`` turns the command into joint torques at the current *true* state with
+:meth:`JointCommand.effort` (the BEAR mode-3 law), clips them to each actuator's peak torque
+(the motor ``ctrlrange``), and steps the physics by one control period. The run is deterministic:
+the same options, initial state and commands give the same states bit for bit.
+
+Safe stop latches like a BEAR in damping mode (``torque_enable = 3``): once
+:meth:`safe_stop` ran, every later command is replaced by the damping command until
+:meth:`connect` (or :meth:`release`) is called.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from yori._optional import require
+from yori.exceptions import HardwareError, InvalidInputError, UnknownNameError
+from yori.hardware.backend import Backend, BackendFault, JointCommand, JointState
+from yori.hardware.sim.options import SimOptions
+from yori.hardware.sim.scene import CompiledScene, compile_scene
+from yori.robot.description import ARMS, RobotDescription, load_description
+
+__all__ = ["MujocoBackend", "SimError"]
+
+FloatArray = NDArray[np.float64]
+
+
+class SimError(HardwareError):
+    """The simulation cannot do what was asked (not connected, unknown object, ...)."""
+
+
+@dataclass
+class _Wrench:
+    body: int
+    site: int | None
+    force: FloatArray
+    torque: FloatArray
+    ticks_left: int | None
+
+
+class MujocoBackend(Backend):
+    """The robot (and whatever the scene holds) in MuJoCo, one control period per command."""
+
+    simulated = True
+
+    def __init__(
+        self,
+        options: SimOptions | None = None,
+        *,
+        q0: ArrayLike | None = None,
+        description: RobotDescription | None = None,
+    ) -> None:
+        self.options = options or SimOptions()
+        self.description = description or load_description()
+        self.joint_names = self.description.joint_names
+        self.dt = float(self.options.dt)
+        self._q0 = np.zeros(self.n) if q0 is None else np.asarray(q0, dtype=float).copy()
+        if self._q0.shape != (self.n,):
+            raise InvalidInputError(f"q0 must have {self.n} entries, got {self._q0.shape}")
+        self._scene: CompiledScene | None = None
+        self._data: Any = None
+        self._rng = np.random.default_rng(self.options.seed)
+        self._state: JointState | None = None
+        self._applied = np.zeros(self.n)
+        self._stopped: str | None = None
+        self._stale_ticks = 0
+        self._wrenches: list[_Wrench] = []
+        self._held: dict[str, str] = {}
+        self._faults: list[BackendFault] = []
+
+    # lifecycle ---------------------------------------------------------------------------
+    def connect(self) -> None:
+        """Compile the scene (first call only) and reset to ``q0`` at rest, t = 0."""
+        mujoco = require("mujoco")
+        if self._scene is None:
+            self._scene = compile_scene(self.options, self.description)
+            self._data = mujoco.MjData(self._scene.model)
+        scene, data = self._scene, self._data
+        mujoco.mj_resetData(scene.model, data)
+        data.qpos[list(scene.qpos_adr)] = self._q0
+        data.eq_active[:] = scene.model.eq_active0
+        mujoco.mj_forward(scene.model, data)
+        self._rng = np.random.default_rng(self.options.seed)
+        self._applied = np.zeros(self.n)
+        self._stopped = None
+        self._stale_ticks = 0
+        self._wrenches.clear()
+        self._held.clear()
+        self._faults.clear()
+        self._state = self._measure()
+
+    def close(self) -> None:
+        self._scene = None
+        self._data = None
+        self._state = None
+
+    @property
+    def connected(self) -> bool:
+        return self._scene is not None
+
+    @property
+    def model(self) -> Any:
+        """The compiled ``mujoco.MjModel`` (after :meth:`connect`)."""
+        return self._require()[0].model
+
+    @property
+    def data(self) -> Any:
+        """The live ``mujoco.MjData`` (after :meth:`connect`)."""
+        return self._require()[1]
+
+    def _require(self) -> tuple[CompiledScene, Any]:
+        if self._scene is None:
+            raise SimError("MujocoBackend is not connected: call connect() or use `with`")
+        return self._scene, self._data
+
+    # the tick ----------------------------------------------------------------------------
+    def read_state(self) -> JointState:
+        self._require()
+        if self._state is None:  # pragma: no cover - set by connect
+            self._state = self._measure()
+        return self._state
+
+    def true_state(self) -> tuple[FloatArray, FloatArray]:
+        """Noise-free joint positions and velocities (the simulation's ground truth)."""
+        scene, data = self._require()
+        return (
+            np.array(data.qpos[list(scene.qpos_adr)], dtype=float),
+            np.array(data.qvel[list(scene.dof_adr)], dtype=float),
+        )
+
+    def write_command(self, command: JointCommand) -> None:
+        mujoco = require("mujoco")
+        scene, data = self._require()
+        if self._stopped is not None:
+            command = JointCommand.damping(self.n, self.options.damping_gain)
+        q, dq = self.true_state()
+        tau = np.clip(command.effort(q, dq), scene.ctrl_low, scene.ctrl_high)
+        if not np.all(np.isfinite(tau)):
+            self._faults.append(BackendFault(None, "non-finite torque command", "bad_command"))
+            tau = np.zeros(self.n)
+        data.ctrl[list(scene.actuator_ids)] = tau
+        self._applied = tau
+        warnings_before = int(data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number)
+        for _ in range(scene.substeps):
+            self._apply_wrenches()
+            mujoco.mj_step(scene.model, data)
+        if int(data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number) > warnings_before:
+            self._faults.append(BackendFault(None, "simulation became unstable", "sim_unstable"))
+        self._tick_wrenches()
+        if self._stale_ticks > 0 and self._state is not None:
+            self._stale_ticks -= 1
+            s = self._state
+            self._state = JointState(t=s.t, q=s.q, dq=s.dq, tau=s.tau, fresh=False)
+        else:
+            self._state = self._measure()
+
+    def _measure(self) -> JointState:
+        q, dq = self.true_state()
+        if self.options.encoder_noise > 0.0:
+            q = q + self._rng.normal(0.0, self.options.encoder_noise, self.n)
+        if self.options.velocity_noise > 0.0:
+            dq = dq + self._rng.normal(0.0, self.options.velocity_noise, self.n)
+        return JointState(t=float(self._data.time), q=q, dq=dq, tau=self._applied.copy())
+
+    def safe_stop(self, reason: str) -> None:
+        """Latch the damping command (see the module docstring); does not step."""
+        if self._scene is not None:
+            self._stopped = reason
+
+    @property
+    def stopped(self) -> str | None:
+        """The reason of the latched safe stop, or None while commands pass through."""
+        return self._stopped
+
+    def release(self) -> None:
+        """Leave the latched damping state (like re-enabling torque on a BEAR)."""
+        self._stopped = None
+
+    def faults(self) -> list[BackendFault]:
+        out, self._faults = self._faults, []
+        return out
+
+    # state setting and fault injection ---------------------------------------------------
+    def set_state(self, q: ArrayLike, dq: ArrayLike | None = None) -> None:
+        """Teleport the joints to ``q`` (and ``dq``, default rest); time keeps running."""
+        mujoco = require("mujoco")
+        scene, data = self._require()
+        data.qpos[list(scene.qpos_adr)] = np.asarray(q, dtype=float)
+        data.qvel[list(scene.dof_adr)] = 0.0 if dq is None else np.asarray(dq, dtype=float)
+        mujoco.mj_forward(scene.model, data)
+        self._state = self._measure()
+
+    def inject_stale(self, ticks: int) -> None:
+        """The next ``ticks`` reads repeat the last state with ``fresh=False`` (a lost reply)."""
+        self._stale_ticks = int(ticks)
+
+    # objects -----------------------------------------------------------------------------
+    @property
+    def objects(self) -> tuple[str, ...]:
+        """Names of the free bodies of the scene (what the arms can hold)."""
+        return self._require()[0].free_bodies
+
+    def body_id(self, name: str) -> int:
+        mujoco = require("mujoco")
+        scene, _ = self._require()
+        i = int(mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_BODY, name))
+        if i < 0:
+            names = [scene.model.body(k).name for k in range(scene.model.nbody)]
+            raise UnknownNameError("body", name, names)
+        return i
+
+    def _site_id(self, name: str) -> int:
+        mujoco = require("mujoco")
+        scene, _ = self._require()
+        return int(mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_SITE, name))
+
+    def object_pose(self, name: str) -> FloatArray:
+        """World pose (4x4) of body ``name``."""
+        _, data = self._require()
+        b = self.body_id(name)
+        pose = np.eye(4)
+        pose[:3, :3] = np.asarray(data.xmat[b]).reshape(3, 3)
+        pose[:3, 3] = data.xpos[b]
+        return pose
+
+    def site_pose(self, name: str) -> FloatArray:
+        """World pose (4x4) of site ``name`` (``left_tcp``, an object's ``grasp`` site, ...)."""
+        scene, data = self._require()
+        s = self._site_id(name)
+        if s < 0:
+            names = [scene.model.site(k).name for k in range(scene.model.nsite)]
+            raise UnknownNameError("site", name, names)
+        pose = np.eye(4)
+        pose[:3, :3] = np.asarray(data.site_xmat[s]).reshape(3, 3)
+        pose[:3, 3] = data.site_xpos[s]
+        return pose
+
+    def held(self, arm: str) -> str | None:
+        """The object ``arm`` holds, if any."""
+        return self._held.get(arm)
+
+    def attach(self, arm: str, body_name: str) -> None:
+        """Hold free body ``body_name`` rigidly at ``arm``'s flange, in its current pose."""
+        mujoco = require("mujoco")
+        scene, data = self._require()
+        if arm not in ARMS:
+            raise UnknownNameError("arm", arm, ARMS)
+        if body_name not in scene.free_bodies:
+            raise UnknownNameError("free-body object", body_name, scene.free_bodies)
+        self.detach(arm)
+        for other, obj in self._held.items():
+            if obj == body_name:
+                raise SimError(f"{body_name!r} is already held by the {other} arm")
+        eq = scene.hold_eq[(arm, body_name)]
+        flange, obj_id = scene.flange_body[arm], self.body_id(body_name)
+        # relpose = pose of the object in the flange frame, so the weld holds it where it is
+        r1 = np.asarray(data.xmat[flange]).reshape(3, 3)
+        rel_pos = r1.T @ (data.xpos[obj_id] - data.xpos[flange])
+        q1_inv = np.zeros(4)
+        mujoco.mju_negQuat(q1_inv, data.xquat[flange])
+        rel_quat = np.zeros(4)
+        mujoco.mju_mulQuat(rel_quat, q1_inv, data.xquat[obj_id])
+        scene.model.eq_data[eq, 0:3] = 0.0
+        scene.model.eq_data[eq, 3:6] = rel_pos
+        scene.model.eq_data[eq, 6:10] = rel_quat
+        scene.model.eq_data[eq, 10] = 1.0
+        data.eq_active[eq] = 1
+        self._held[arm] = body_name
+
+    def detach(self, arm: str) -> None:
+        """Let go of what ``arm`` holds (it falls under gravity). No-op if nothing is held."""
+        scene, data = self._require()
+        obj = self._held.pop(arm, None)
+        if obj is not None:
+            data.eq_active[scene.hold_eq[(arm, obj)]] = 0
+
+    # external forces ---------------------------------------------------------------------
+    def apply_wrench(
+        self,
+        target: str,
+        force: ArrayLike,
+        torque: ArrayLike = (0.0, 0.0, 0.0),
+        duration: float | None = None,
+    ) -> None:
+        """Push body or site ``target`` with a world-frame force (N) and torque (N m).
+
+        A site gets the force at its origin; a body at its centre of mass. ``duration`` in
+        seconds (rounded to whole ticks); None keeps it on until :meth:`clear_wrenches`.
+        """
+        scene, _ = self._require()
+        site = self._site_id(target)
+        body = int(scene.model.site_bodyid[site]) if site >= 0 else self.body_id(target)
+        ticks = None if duration is None else max(1, round(duration / self.dt))
+        self._wrenches.append(
+            _Wrench(
+                body=body,
+                site=site if site >= 0 else None,
+                force=np.asarray(force, dtype=float).copy(),
+                torque=np.asarray(torque, dtype=float).copy(),
+                ticks_left=ticks,
+            )
+        )
+
+    def clear_wrenches(self) -> None:
+        self._wrenches.clear()
+        if self._data is not None:
+            self._data.xfrc_applied[:] = 0.0
+
+    def _apply_wrenches(self) -> None:
+        data = self._data
+        data.xfrc_applied[:] = 0.0
+        for w in self._wrenches:
+            torque = w.torque
+            if w.site is not None:  # xfrc_applied acts at the body's centre of mass
+                torque = torque + np.cross(data.site_xpos[w.site] - data.xipos[w.body], w.force)
+            data.xfrc_applied[w.body, :3] += w.force
+            data.xfrc_applied[w.body, 3:] += torque
+
+    def _tick_wrenches(self) -> None:
+        for w in self._wrenches:
+            if w.ticks_left is not None:
+                w.ticks_left -= 1
+        self._wrenches = [w for w in self._wrenches if w.ticks_left is None or w.ticks_left > 0]
+        if not self._wrenches:
+            self._data.xfrc_applied[:] = 0.0
