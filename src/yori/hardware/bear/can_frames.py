@@ -381,17 +381,30 @@ def parse_frame(arb_id: int, data: bytes) -> Decoded:
         _version(flags >> 4, "realtime command")
         gains = bool(flags & FLAG_GAINS)
         return RealtimeCommand(
-            node, seq, p * POSITION_SCALE, v * VELOCITY_SCALE, i * CURRENT_SCALE,
-            kp * KP_SCALE if gains else None, kd * KD_SCALE if gains else None,
-        )  # fmt: skip
+            node,
+            seq,
+            p * POSITION_SCALE,
+            v * VELOCITY_SCALE,
+            i * CURRENT_SCALE,
+            kp * KP_SCALE if gains else None,
+            kd * KD_SCALE if gains else None,
+        )
     if function is Function.RT_REPLY:
         _need(data, _RT_REPLY.size, "realtime reply")
         seq, err, state, temp, p, v, i, volt = _RT_REPLY.unpack(data)
         _version(state >> 4, "realtime reply")
         return RealtimeReply(
-            node, seq, err, state & 0x3, (state >> 2) & 0x3, float(temp),
-            p * POSITION_SCALE, v * VELOCITY_SCALE, i * CURRENT_SCALE, volt * VOLTAGE_SCALE,
-        )  # fmt: skip
+            node,
+            seq,
+            err,
+            state & 0x3,
+            (state >> 2) & 0x3,
+            float(temp),
+            p * POSITION_SCALE,
+            v * VELOCITY_SCALE,
+            i * CURRENT_SCALE,
+            volt * VOLTAGE_SCALE,
+        )
     if function in (Function.REG_REQUEST, Function.REG_REPLY):
         _need(data, 8, "register")
         try:
