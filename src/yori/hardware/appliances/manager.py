@@ -319,7 +319,7 @@ class ApplianceManager:
 
     def _raise_fault(self, device: ApplianceDevice, kind: FaultKind, message: str) -> None:
         current = self._faults.get(device.name)
-        if current is not None and current.kind is kind and current.message == message:
+        if current is not None and current.kind is kind:  # already latched
             return
         fault = ApplianceFault(device.name, device.module_id, kind, message, self.transport.now())
         self._faults[device.name] = fault

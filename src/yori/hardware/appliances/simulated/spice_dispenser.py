@@ -61,7 +61,7 @@ class SimulatedSpiceDispenser(SimulatedModule):
         if self.dispensing:
             raise CommandRefused(f"still dispensing {self.spice}", NackReason.BUSY)
         spice, amount = str(params["spice"]), float(params["amount"])
-        if amount > self.stock[spice]:
+        if amount > self.stock[spice] * (1.0 + 1e-6):  # f32 rounding of the request
             raise CommandRefused(
                 f"not enough {spice}: {display(self.stock[spice], 'mass')} left, "
                 f"{display(amount, 'mass')} requested"
@@ -78,7 +78,7 @@ class SimulatedSpiceDispenser(SimulatedModule):
         flow = min(flow, self.stock[self.spice])
         self.dispensed += flow
         self.stock[self.spice] -= flow
-        if self.dispensed >= self.requested - 1e-9:
+        if self.dispensed >= self.requested - 1e-9 or self.stock[self.spice] <= 0.0:
             self.dispensing, self.done = False, True
 
     def values(self) -> dict[str, StatusValue]:
