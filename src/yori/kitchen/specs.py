@@ -175,6 +175,18 @@ class ModuleSpec(Model):
     pose: Placement = Field(description="Where the module stands.")
     size: PositiveVec3 = Field(description="(depth, width, worktop height) of the cabinet, m.")
     frames: tuple[FrameSpec, ...] = Field(default=(), description="Frames the module offers.")
+    step_depth: float | None = Field(
+        default=None,
+        gt=0,
+        description="Stepped modules (storage_shelf, tool_rack, dish_trolley): depth of the "
+        "front step, m (default: half the depth).",
+    )
+    step_height: float | None = Field(
+        default=None,
+        gt=0,
+        description="Stepped modules: height of the back step, m (default: the highest "
+        "slot/tool frame behind the step).",
+    )
     description: str = Field(default="", description="Free text.")
 
     @model_validator(mode="after")

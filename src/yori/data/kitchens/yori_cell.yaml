@@ -82,13 +82,14 @@ modules:
     type: tool_rack
     bus_id: 11
     pose: {ring: 4}
-    size: [0.45, 0.40, 0.86]
+    size: [0.50, 0.40, 0.86]
+    step_depth: 0.30
     frames:
-      - {name: tongs, kind: tool, position: [0.12, 0.13, 0.86]}
-      - {name: spatula, kind: tool, position: [0.12, 0.0, 0.86]}
-      - {name: squeegee, kind: tool, position: [0.12, -0.13, 0.86]}
-      - {name: fry_basket, kind: tool, position: [0.345, 0.10, 1.0]}
-      - {name: pasta_basket, kind: tool, position: [0.345, -0.10, 1.0]}
+      - {name: tongs, kind: tool, position: [0.14, 0.13, 0.86]}
+      - {name: spatula, kind: tool, position: [0.14, 0.0, 0.86]}
+      - {name: squeegee, kind: tool, position: [0.14, -0.13, 0.86]}
+      - {name: fry_basket, kind: tool, position: [0.40, 0.10, 1.0]}
+      - {name: pasta_basket, kind: tool, position: [0.40, -0.10, 1.0]}
   - name: processor
     type: food_processor
     bus_id: 10
