@@ -1,0 +1,50 @@
+"""``yori-cli validate``: a graded dry run that never touches hardware.
+
+Usage::
+
+    yori-cli validate recipes/steak_frites.yaml
+    yori-cli validate recipes/*.yaml recipes/motions/*.yaml --level static
+    yori-cli validate recipes/brownie.yaml --format junit > report.xml
+
+Levels (``--level``, default ``all``): static (schema, references, resources, tool state),
+kinematic, dynamic, physics; every registered level up to the requested one runs, a level only
+when the ones below passed. Exit codes: 0 valid, 2 invalid input, 3 infeasible plan.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+__all__ = ["register"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "validate",
+        help="validate recipes, motions, kitchens and robot files (no hardware)",
+        description="Validate YORI files; prints path:line:col: error[CODE]: message lines.",
+    )
+    p.add_argument("files", nargs="+", metavar="FILE", help="files to validate")
+    p.add_argument(
+        "--level",
+        choices=("static", "kinematic", "dynamic", "physics", "all"),
+        default="all",
+        help="highest check level to run (default: all registered levels)",
+    )
+    p.add_argument(
+        "--format", choices=("text", "json", "junit"), default="text", help="report format"
+    )
+    p.set_defaults(func=_run)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from yori.engine.checks import validate_files
+    from yori.engine.report_format import render
+
+    report = validate_files([Path(f) for f in args.files], level=args.level)
+    text = render(report, args.format)
+    print(text, file=sys.stdout)
+    return report.exit_code

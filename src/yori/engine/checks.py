@@ -1,0 +1,177 @@
+"""The validation ladder: ``static -> kinematic -> dynamic -> physics``, as a registry.
+
+Each level is a function ``CheckContext -> Iterable[Diagnostic]`` registered under its name.
+``static`` (compile + references + resources + tool state) is built in; the executor work
+registers the higher levels::
+
+    from yori.engine.checks import register_level
+
+    def kinematic(ctx: CheckContext) -> list[Diagnostic]: ...
+    register_level("kinematic", kinematic)
+
+:func:`validate_files` compiles each file, then runs every registered level up to the requested
+one, in ladder order; a level runs only when every level below it passed. Levels in the ladder
+that nobody registered yet are reported as *unavailable* (not silently passed).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from yori.engine.compile import CompileResult, compile_file
+from yori.engine.plan import Plan
+from yori.engine.static_checks import static_checks
+from yori.exceptions import EXIT_OK, InvalidInputError, UnknownNameError
+from yori.schemas.diagnostics import Diagnostic, Severity
+from yori.schemas.world import WorldIndex
+
+__all__ = [
+    "LADDER",
+    "CheckContext",
+    "CheckFn",
+    "FileReport",
+    "Report",
+    "levels_up_to",
+    "register_level",
+    "registered_levels",
+    "validate_files",
+]
+
+LADDER: tuple[str, ...] = ("static", "kinematic", "dynamic", "physics")
+
+
+@dataclass(frozen=True)
+class CheckContext:
+    """What a check level sees: the compiled plan of one file."""
+
+    path: str
+    plan: Plan
+    compiled: CompileResult
+
+
+CheckFn = Callable[[CheckContext], Iterable[Diagnostic]]
+_LEVELS: dict[str, CheckFn] = {}
+
+
+def register_level(name: str, check: CheckFn, *, replace: bool = False) -> None:
+    """Register the check function of ladder level ``name``."""
+    if name not in LADDER:
+        raise UnknownNameError("validation level", name, LADDER)
+    if name in _LEVELS and not replace:
+        raise InvalidInputError(f"validation level {name!r} is already registered")
+    _LEVELS[name] = check
+
+
+def registered_levels() -> tuple[str, ...]:
+    return tuple(level for level in LADDER if level in _LEVELS)
+
+
+def levels_up_to(level: str) -> tuple[str, ...]:
+    """Ladder levels up to and including ``level`` (``all`` = the whole ladder)."""
+    if level == "all":
+        return LADDER
+    if level not in LADDER:
+        raise UnknownNameError("validation level", level, (*LADDER, "all"))
+    return LADDER[: LADDER.index(level) + 1]
+
+
+def _static(ctx: CheckContext) -> list[Diagnostic]:
+    return static_checks(ctx.plan)
+
+
+register_level("static", _static)
+
+
+@dataclass(frozen=True)
+class FileReport:
+    """The outcome of validating one file."""
+
+    path: str
+    kind: str | None
+    levels_run: tuple[str, ...]
+    levels_unavailable: tuple[str, ...]
+    diagnostics: tuple[Diagnostic, ...]
+    seconds: float
+
+    @property
+    def errors(self) -> tuple[Diagnostic, ...]:
+        return tuple(d for d in self.diagnostics if d.severity is Severity.ERROR)
+
+    @property
+    def ok(self) -> bool:
+        return not self.errors
+
+    @property
+    def exit_code(self) -> int:
+        return max((d.exit_code for d in self.errors), default=EXIT_OK)
+
+
+@dataclass(frozen=True)
+class Report:
+    """Every file's report; ``exit_code`` is the worst of them (0 when all passed)."""
+
+    level: str
+    files: tuple[FileReport, ...]
+
+    @property
+    def exit_code(self) -> int:
+        return max((f.exit_code for f in self.files), default=EXIT_OK)
+
+    @property
+    def ok(self) -> bool:
+        return all(f.ok for f in self.files)
+
+    def summary(self) -> str:
+        errors = sum(len(f.errors) for f in self.files)
+        warnings = sum(len(f.diagnostics) - len(f.errors) for f in self.files)
+        bad = sum(1 for f in self.files if not f.ok)
+        text = (
+            f"{len(self.files)} file{'s' * (len(self.files) != 1)} checked: "
+            f"{len(self.files) - bad} ok, {bad} invalid ({errors} error{'s' * (errors != 1)}, "
+            f"{warnings} warning{'s' * (warnings != 1)})"
+        )
+        missing = sorted(
+            {lvl for f in self.files for lvl in f.levels_unavailable}, key=LADDER.index
+        )
+        if missing:
+            text += f"; level(s) not available yet: {', '.join(missing)}"
+        return text
+
+
+def validate_file(path: Path, level: str = "all", *, world: WorldIndex | None = None) -> FileReport:
+    """Compile ``path`` and run the ladder up to ``level``."""
+    start = time.perf_counter()
+    wanted = levels_up_to(level)
+    compiled = compile_file(path, world=world)
+    found = list(compiled.diagnostics)
+    ran: list[str] = []
+    unavailable: list[str] = []
+    plan = compiled.plan
+    for name in wanted:
+        check = _LEVELS.get(name)
+        if check is None:
+            unavailable.append(name)
+            continue
+        if plan is None or any(d.severity is Severity.ERROR for d in found):
+            break
+        found += list(check(CheckContext(compiled.path, plan, compiled)))
+        ran.append(name)
+    return FileReport(
+        compiled.path,
+        compiled.kind,
+        tuple(ran),
+        tuple(unavailable),
+        tuple(found),
+        time.perf_counter() - start,
+    )
+
+
+def validate_files(
+    paths: Sequence[Path], level: str = "all", *, world: WorldIndex | None = None
+) -> Report:
+    """Validate every file in ``paths`` (none raises for bad input)."""
+    levels_up_to(level)
+    return Report(level, tuple(validate_file(p, level, world=world) for p in paths))
