@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,6 +16,7 @@ from yori.hardware.bear.plant import RigidJointPlant
 from yori.hardware.bear.transport import CanTransport
 
 KT = 0.5  # N m / A in these tests
+_OPEN: list[Rig] = []
 
 
 @dataclass
@@ -63,14 +64,18 @@ def make_rig(
         node_specs or nodes(ids),
         limits=limits or FaultLimits(max_period=None),
     )
+    rig = Rig(robot, bus, transport, driver, inj)
+    _OPEN.append(rig)
     if startup:
         driver.startup()
-    return Rig(robot, bus, transport, driver, inj)
+    return rig
 
 
-@pytest.fixture
-def rig() -> Rig:
-    r = make_rig()
-    yield r  # type: ignore[misc]
-    r.transport.close()
-    r.bus.shutdown()
+@pytest.fixture(autouse=True)
+def _close_rigs() -> Iterator[None]:
+    yield
+    while _OPEN:
+        r = _OPEN.pop()
+        r.driver.transport.close()
+        r.transport.close()
+        r.bus.shutdown()

@@ -221,6 +221,8 @@ class BearBusDriver(RegisterClient):
                 continue
             joint = self.nodes[self._index[msg.bear_id]].joint
             if msg.seq != self._seq:
+                if self.status is not BusStatus.RUNNING:
+                    continue  # answers to the stop's own frames
                 self._fault(
                     fault(
                         FaultCode.STALE_REPLY,
@@ -356,6 +358,7 @@ class BearBusDriver(RegisterClient):
         )
 
     def _damping_tick(self) -> None:
+        self.transport.send(cf.make_nmt(TorqueEnable.DAMPING))  # reaches late-comers too
         self._damping_left -= 1
         if self._damping_left <= 0:
             self.transport.send(cf.make_nmt(TorqueEnable.OFF))

@@ -210,7 +210,8 @@ class FaultInjector:
     duplicate: set[int] = field(default_factory=set)
     corrupt: set[int] = field(default_factory=set)
     """The next reply of these ids is truncated."""
-    bus_off: tuple[float, float] | None = None
+    bus_off_frames: int = 0
+    """The controller is bus-off for the next this many transmit attempts."""
     error_frames: int = 0
     """Error frames to deliver with the next received frames."""
 
@@ -218,8 +219,8 @@ class FaultInjector:
         self.rng = np.random.default_rng(self.seed)
         self._last: dict[int, cf.CanFrame] = {}
 
-    def is_bus_off(self, t: float) -> bool:
-        return self.bus_off is not None and self.bus_off[0] <= t < self.bus_off[1]
+    def is_bus_off(self) -> bool:
+        return self.bus_off_frames > 0
 
     def is_silent(self, bear_id: int, t: float) -> bool:
         span = self.silent.get(bear_id)
@@ -255,6 +256,7 @@ class SyncEmulatorBus(can.BusABC):  # type: ignore[misc,name-defined]
         node_ids: Iterable[int],
         injector: FaultInjector | None = None,
         channel: str = "emulated",
+        blocking: bool = False,
         **kwargs: Any,
     ) -> None:
         self.robot = robot
@@ -262,20 +264,22 @@ class SyncEmulatorBus(can.BusABC):  # type: ignore[misc,name-defined]
         self.injector = injector or FaultInjector()
         self.channel_info = f"YORI BEAR emulator {channel} ids {list(self.node_ids)}"
         self._rx: deque[Any] = deque()
-        self._lock = threading.Lock()
+        self._lock = threading.Condition()
+        self.blocking = blocking
         self._can_protocol = can.CanProtocol.CAN_FD
         super().__init__(channel=channel, **kwargs)
 
     @property
     def state(self) -> Any:
-        if self.injector.is_bus_off(self.robot.t):
+        if self.injector.is_bus_off():
             return can.BusState.ERROR
         return can.BusState.ACTIVE
 
     def send(self, msg: Any, timeout: float | None = None) -> None:
         t = self.robot.t
         inj = self.injector
-        if inj.is_bus_off(t):
+        if inj.is_bus_off():
+            inj.bus_off_frames -= 1
             raise can.CanOperationError("bus-off: transmit error counter exceeded 255")
         if inj.lost():
             return
@@ -294,9 +298,13 @@ class SyncEmulatorBus(can.BusABC):  # type: ignore[misc,name-defined]
                             timestamp=self.robot.t,
                         )
                     )
+            self._lock.notify_all()
 
     def _recv_internal(self, timeout: float | None) -> tuple[Any, bool]:
+        """Queued replies; empty means nothing will come (unless ``blocking``, for a Notifier)."""
         with self._lock:
+            if self.blocking and not self._rx and not self.injector.error_frames:
+                self._lock.wait(0.01 if timeout is None else timeout)
             if self.injector.error_frames > 0:
                 self.injector.error_frames -= 1
                 return can.Message(is_error_frame=True, timestamp=self.robot.t), True
