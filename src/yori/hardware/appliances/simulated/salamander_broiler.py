@@ -1,4 +1,4 @@
-"""Simulated salamander broiler: a light radiant element, 3 kW, heats in about 5 min."""
+"""Simulated salamander broiler: a light radiant element, 3 kW, heats in about 6 min."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ __all__ = ["SimulatedSalamanderBroiler"]
 
 @register_module
 class SimulatedSalamanderBroiler(ThermostatModule):
-    """Element and reflector lumped: C = 4 kJ/K, k = 5 W/K; 20 -> 250 degC in about 5.5 min."""
+    """Element and reflector lumped: C = 4 kJ/K, k = 5 W/K; 20 -> 245 degC in about 6 min."""
 
     type_name = "salamander_broiler"
     capacity = 4000.0
