@@ -14,7 +14,7 @@ tightest sample of each kind, with joint, time and margin.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -174,6 +174,22 @@ class Trajectory:
         q, dq, ddq, jerk = self._evaluate(t)
         return Trajectory(t, q, dq, ddq, jerk, self.joint_names, self.held_q, self.label)
 
+    def retimed(self, factor: float) -> Trajectory:
+        """The same motion ``factor`` times slower (uniform time scaling; > 1 slows down)."""
+        if factor <= 0.0:
+            raise InvalidInputError(f"time scaling factor must be positive, got {factor}")
+        k = float(factor)
+        return Trajectory(
+            self.times * k,
+            self.q,
+            self.dq / k,
+            self.ddq / k**2,
+            self.jerk / k**3,
+            self.joint_names,
+            self.held_q,
+            self.label,
+        )
+
     # dynamics ----------------------------------------------------------------------------
     def full_q(self, model: RobotModel) -> tuple[FloatArray, list[int]]:
         """(N, nq) configurations with the held joints filled in, and this trajectory's indices."""
@@ -195,9 +211,19 @@ class Trajectory:
 
     # limits ------------------------------------------------------------------------------
     def check_limits(
-        self, limits: JointLimits, model: RobotModel | None = None, *, tol: float = 1e-6
+        self,
+        limits: JointLimits,
+        model: RobotModel | None = None,
+        *,
+        kinds: Iterable[LimitKind] | None = None,
+        tol: float = 1e-6,
     ) -> LimitReport:
-        """The tightest knot of each limit kind; torque only when ``model`` is given."""
+        """The tightest knot of each limit kind; torque only when ``model`` is given.
+
+        ``kinds`` restricts the check (default: all; a planner given no jerk limit is checked
+        without JERK). ``tol`` is relative to each limit.
+        """
+        want = set(LimitKind) if kinds is None else set(kinds)
         lim = limits.subset(self.joint_names)
         margins: dict[LimitKind, LimitMargin] = {}
         # position: distance to the nearer bound, ratio relative to the half range
@@ -205,7 +231,7 @@ class Trajectory:
         dist = np.minimum(lo, hi)
         half = np.maximum((lim.upper - lim.lower) / 2.0, 1e-12)
         i, j = np.unravel_index(int(np.argmin(dist / half)), dist.shape)
-        margins[LimitKind.POSITION] = LimitMargin(
+        position = LimitMargin(
             LimitKind.POSITION,
             self.joint_names[j],
             float(self.times[i]),
@@ -214,14 +240,18 @@ class Trajectory:
             float(dist[i, j]),
             float(1.0 - dist[i, j] / half[j]),
         )
+        if LimitKind.POSITION in want:
+            margins[LimitKind.POSITION] = position
         values = {
             LimitKind.VELOCITY: self.dq,
             LimitKind.ACCELERATION: self.ddq,
             LimitKind.JERK: self.jerk,
         }
-        if model is not None:
+        if model is not None and LimitKind.TORQUE in want:
             values[LimitKind.TORQUE] = self.torques(model)
         for kind, val in values.items():
+            if kind not in want:
+                continue
             bound = lim.bound(kind)
             ratio = np.abs(val) / bound
             i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
