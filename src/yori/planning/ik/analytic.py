@@ -125,15 +125,19 @@ class AnalyticSolution:
 
 def to_convention(q: ArrayLike, src: str, dst: str) -> NDArray[np.float64]:
     """Convert 6 chain joint values between the 'model' and 'dh' conventions."""
-    for c in (src, dst):
-        if c not in _CONVENTIONS:
-            from yori.exceptions import UnknownNameError
-
-            raise UnknownNameError("convention", c, _CONVENTIONS)
+    check_convention(src)
+    check_convention(dst)
     qq = np.asarray(q, dtype=float)
     if src == dst:
         return qq.copy()
     return qq + MODEL_TO_DH if src == "model" else qq - MODEL_TO_DH
+
+
+def check_convention(convention: str) -> None:
+    if convention not in _CONVENTIONS:
+        from yori.exceptions import UnknownNameError
+
+        raise UnknownNameError("convention", convention, _CONVENTIONS)
 
 
 def _wrap(x: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -151,6 +155,7 @@ def _clip_unit(x: float, tol: float) -> float | None:
     return max(-1.0, min(1.0, x))
 
 
+#: (left-arm DH theta, wrist sign, shoulder sign, elbow sign, singular)
 _Raw = tuple[NDArray[np.float64], int, int, int, bool]
 
 
@@ -261,21 +266,36 @@ def solve_analytic(
     with no branches and ``reason`` set (call ``raise_if_empty()`` to raise).
     """
     check_arm(arm)
-    if convention not in _CONVENTIONS:
-        from yori.exceptions import UnknownNameError
-
-        raise UnknownNameError("convention", convention, _CONVENTIONS)
+    check_convention(convention)
     TT = np.asarray(T, dtype=float)
     if TT.shape != (4, 4) or not np.all(np.isfinite(TT)):
         raise InvalidInputError(f"IK target must be a finite 4x4 pose, got shape {TT.shape}")
-    if lower is None or upper is None:
-        dlo, dhi = default_limits().chain(arm)
-        lo = dlo if lower is None else np.asarray(lower, dtype=float)
-        hi = dhi if upper is None else np.asarray(upper, dtype=float)
-    else:
-        lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+    lo, hi = chain_limits(arm, lower, upper)
     left_T = mirror_pose(TT) if arm == "right" else TT
     raw, reason = _left_dh_branches(left_T, reach_tol, singular_tol, singular_t6)
+    return build_solution(arm, raw, reason, convention, lo, hi, dedupe_tol)
+
+
+def chain_limits(
+    arm: str, lower: ArrayLike | None, upper: ArrayLike | None
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The 6 chain limits (model convention), defaulting to the robot's."""
+    dlo, dhi = default_limits().chain(arm)
+    lo = dlo if lower is None else np.asarray(lower, dtype=float)
+    hi = dhi if upper is None else np.asarray(upper, dtype=float)
+    return lo, hi
+
+
+def build_solution(
+    arm: str,
+    raw: list[_Raw],
+    reason: str,
+    convention: str,
+    lo: NDArray[np.float64],
+    hi: NDArray[np.float64],
+    dedupe_tol: float = 1e-9,
+) -> AnalyticSolution:
+    """Left-arm DH solutions -> ``arm``'s branches in ``convention``, flagged against limits."""
     names = tuple(JOINT_NAMES[i] for i in chain_indices(arm))
     branches: list[IKBranch] = []
     seen: list[NDArray[np.float64]] = []
@@ -293,7 +313,7 @@ def solve_analytic(
         branches.append(
             IKBranch(
                 q=q_out,
-                convention=convention,
+                convention="model" if convention == "model" else "dh",
                 within_limits=not bool(np.any(bad)),
                 violations=tuple(names[i] for i in np.flatnonzero(bad)),
                 wrist=sigma,
