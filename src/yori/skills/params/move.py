@@ -7,7 +7,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from yori.schemas.units import Duration
-from yori.skills.params.base import Arm, FrameRef, SkillParams
+from yori.skills.params.base import Arm, SkillParams, TargetRef
 
 __all__ = ["POSES", "MoveParams"]
 
@@ -20,7 +20,9 @@ class MoveParams(SkillParams):
     skill_name = "move"
 
     arm: Arm = Field(description="Arm to move.")
-    to: FrameRef | None = Field(default=None, description="Target frame of the tool point.")
+    to: TargetRef | None = Field(
+        default=None, description="Target frame (or above an object/tool)."
+    )
     pose: Literal["home", "ready", "stow"] | None = Field(
         default=None, description="Named joint-space pose."
     )

@@ -6,7 +6,7 @@ from pydantic import Field, model_validator
 
 from yori.schemas.units import Force, Length
 from yori.schemas.world import WorldIndex
-from yori.skills.params.base import Arm, FrameRef, HoldableRef, SkillParams
+from yori.skills.params.base import Arm, HoldableRef, SkillParams, TargetRef
 from yori.skills.params.hands import Hands
 from yori.skills.params.rules import require_holding
 
@@ -22,7 +22,9 @@ class SweepParams(SkillParams):
     squeegee_arm: Arm = Field(description="Arm holding the squeegee (compliant, pressing).")
     pan: HoldableRef = Field(description="The pan.")
     squeegee: HoldableRef = Field(description="The squeegee tool.")
-    into: FrameRef | None = Field(default=None, description="Where the contents go.")
+    into: TargetRef | None = Field(
+        default=None, description="Where the contents go (frame, plate)."
+    )
     strokes: int = Field(default=3, ge=1, le=20, description="Number of strokes.")
     stroke_length: Length = Field(default=0.2, gt=0.0, le=0.4, description="Stroke length.")
     press_force: Force = Field(default=5.0, gt=0.0, le=30.0, description="Downward force.")

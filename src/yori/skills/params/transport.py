@@ -8,7 +8,7 @@ from pydantic import Field
 
 from yori.schemas.units import Duration, Mass
 from yori.schemas.world import WorldIndex
-from yori.skills.params.base import Arm, FrameRef, HoldableRef, Problem, SkillParams
+from yori.skills.params.base import Arm, FrameRef, HoldableRef, Problem, SkillParams, TargetRef
 from yori.skills.params.hands import Hands
 from yori.skills.params.rules import require_holding
 
@@ -22,7 +22,9 @@ class TransportParams(SkillParams):
 
     arm: Arm = Field(description="Arm that carries the object.")
     object: HoldableRef = Field(description="What is carried (the arm must hold it).")
-    to: FrameRef = Field(description="Target frame of the object (e.g. deep_fryer.basket_mount).")
+    to: TargetRef = Field(
+        description="Target frame (deep_fryer.basket_mount), or above an object/tool."
+    )
     via: list[FrameRef] = Field(default_factory=list, description="Via frames, in order.")
     payload: Mass | None = Field(
         default=None, ge=0.0, le=3.0, description="Carried mass; default: the kitchen's mass."
