@@ -137,9 +137,9 @@ def test_spice_dispenser_delivers_within_tolerance(kitchen) -> None:
         got = status.number("amount_dispensed") * 1e3
         assert got == pytest.approx(grams, abs=0.01)  # 10 mg
         assert got >= grams - 1e-6
-        # 1 g/s coarse, 0.1 g/s for the last 0.5 g: the dose takes about that long
-        coarse = max(grams - 0.5, 0.0)
-        assert took == pytest.approx(coarse / 1.0 + (grams - coarse) / 0.1, rel=0.15, abs=1.0)
+        # 2 g/s coarse, 0.2 g/s for the last 0.2 g: the dose takes about that long
+        coarse = max(grams - 0.2, 0.0)
+        assert took == pytest.approx(coarse / 2.0 + (grams - coarse) / 0.2, rel=0.15, abs=0.5)
     status = manager.status("spice_dispenser")
     assert status is not None
     assert status.number("stock_salt") * 1e3 == pytest.approx(200.0 - 59.6, abs=0.05)

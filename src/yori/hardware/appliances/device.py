@@ -4,11 +4,12 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from typing import Protocol
 
 from yori.exceptions import InvalidInputError
 from yori.hardware.appliances.catalog import CATALOG, DEFAULT_MODULE_IDS, appliance_type
 
-__all__ = ["ApplianceDevice", "default_devices", "devices_by_name"]
+__all__ = ["ApplianceDevice", "ModuleLike", "default_devices", "devices_by_name", "devices_from"]
 
 
 @dataclass(frozen=True)
@@ -53,3 +54,19 @@ def devices_by_name(devices: Iterable[ApplianceDevice]) -> Mapping[str, Applianc
         by_name[device.name] = device
         by_id[device.module_id] = device.name
     return by_name
+
+
+class ModuleLike(Protocol):
+    """Anything with a name, a catalog type and a bus ID (the kitchen layout's ``ModuleSpec``)."""
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def type(self) -> str: ...
+    @property
+    def bus_id(self) -> int: ...
+
+
+def devices_from(modules: Iterable[ModuleLike]) -> tuple[ApplianceDevice, ...]:
+    """Devices of a kitchen layout: ``devices_from(layout.appliances().values())``."""
+    return tuple(ApplianceDevice(m.name, m.type, m.bus_id) for m in modules)

@@ -16,6 +16,7 @@ from yori.hardware.appliances.simulated.fixtures import (
 )
 from yori.hardware.appliances.simulated.food_processor import SimulatedFoodProcessor
 from yori.hardware.appliances.simulated.induction_cooktop import SimulatedInductionCooktop
+from yori.hardware.appliances.simulated.kitchen import SimulatedKitchen
 from yori.hardware.appliances.simulated.module import (
     SIMULATED_MODULES,
     CommandRefused,
@@ -41,6 +42,7 @@ __all__ = [
     "SimulatedDishTrolley",
     "SimulatedFoodProcessor",
     "SimulatedInductionCooktop",
+    "SimulatedKitchen",
     "SimulatedModule",
     "SimulatedPastaCooker",
     "SimulatedRotatingPot",

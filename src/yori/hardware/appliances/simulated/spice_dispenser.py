@@ -28,11 +28,11 @@ class SimulatedSpiceDispenser(SimulatedModule):
     """
 
     type_name = "spice_dispenser"
-    coarse_rate: ClassVar[float] = 1.0e-3
-    """kg/s (1 g/s)."""
-    fine_rate: ClassVar[float] = 0.1e-3
-    """kg/s (0.1 g/s)."""
-    fine_window: ClassVar[float] = 0.5e-3
+    coarse_rate: ClassVar[float] = 2.0e-3
+    """kg/s (2 g/s)."""
+    fine_rate: ClassVar[float] = 0.2e-3
+    """kg/s (0.2 g/s)."""
+    fine_window: ClassVar[float] = 0.2e-3
     """kg: switch to fine dosing when this much is left to go."""
     max_step = 0.02
 
