@@ -181,12 +181,13 @@ class BearBusDriver(RegisterClient):
             p_gain = 0.0 if kp is None else float(kp[i]) / kt
             d_gain = 0.0 if kd is None else float(kd[i]) / kt
             has_q = q is not None and p_gain > 0.0
-            q_t = float(np.clip(q[i], node.lower, node.upper)) if has_q else self._q[i]  # type: ignore[index]
-            dq_t = 0.0 if dq is None else float(dq[i])
-            dq_t = float(np.clip(dq_t, -node.velocity_limit, node.velocity_limit))
-            total = iq_ff + p_gain * (q_t - self._q[i]) + d_gain * (dq_t - self._dq[i])
+            q_now = float(self._q[i])
+            q_t = min(node.upper, max(node.lower, float(q[i]))) if has_q else q_now  # type: ignore[index]
+            vlim = node.velocity_limit
+            dq_t = 0.0 if dq is None else min(vlim, max(-vlim, float(dq[i])))
+            total = iq_ff + p_gain * (q_t - q_now) + d_gain * (dq_t - float(self._dq[i]))
             lim = node.current_limit
-            iq_cmd = float(np.clip(iq_ff, -lim, lim))
+            iq_cmd = min(lim, max(-lim, iq_ff))
             for f in self._monitors[i].saturation(abs(total) > lim, self.limits, total):
                 self._fault(f)
             self._targets[i] = q_t if has_q else None

@@ -109,14 +109,14 @@ class EmulatedRobot:
         """The frames the nodes on this bus (``on_bus`` ids; None = all) send in answer."""
         with self.lock:
             self.connect()
-            _, target = cf.split_id(frame.arbitration_id)
+            target = frame.arbitration_id & 0xFF
             allowed = None if on_bus is None else set(on_bus)
-            nodes = [
-                fw
-                for fw, _ in self.nodes
-                if (target == cf.BROADCAST or fw.bear_id == target)
-                and (allowed is None or fw.bear_id in allowed)
-            ]
+            if target == cf.BROADCAST:
+                nodes = [fw for fw, _ in self.nodes if allowed is None or fw.bear_id in allowed]
+            elif allowed is None or target in allowed:
+                nodes = [fw for fw, _ in self.nodes if fw.bear_id == target]
+            else:
+                nodes = []
             if not nodes:
                 return []
             try:
@@ -135,18 +135,19 @@ class EmulatedRobot:
     def _answer(self, fw: BearFirmware, msg: object) -> list[cf.CanFrame]:
         if isinstance(msg, cf.RealtimeCommand):
             fw.realtime(msg.position, msg.velocity, msg.iq, msg.kp, msg.kd)
+            st = fw.stat
             return [
                 cf.make_realtime_reply(
                     fw.bear_id,
                     msg.seq,
                     fw.error,
-                    fw.torque_enable,
-                    fw.mode,
+                    int(st[0x00]),
+                    int(fw.cfg[0x01]) & 3,
                     fw.thermal.temperature,
-                    fw.s("present_position"),
-                    fw.s("present_velocity"),
-                    fw.s("present_iq"),
-                    fw.s("input_voltage"),
+                    st[0x09],
+                    st[0x08],
+                    st[0x07],
+                    st[0x0A],
                 )
             ]
         if isinstance(msg, cf.NmtCommand):

@@ -164,7 +164,7 @@ class NodeMonitor:
             out.append(
                 fault(FaultCode.CORRUPT_FRAME, f"{j}: error byte {r.error:#04x} lacks bit 7", j)
             )
-        bits = error_bits(r.error)
+        bits = error_bits(r.error) if r.error & 0x7F else []
         if bits:
             names = ", ".join(ERROR_NAMES[b] for b in bits)
             out.append(

@@ -33,6 +33,13 @@ from yori.hardware.bear.registers import (
 
 __all__ = ["FIRMWARE_VERSION", "BearFirmware", "ThermalModel", "WriteResult"]
 
+# Register addresses used on the hot path (see registers.py).
+_MODE, _HOMING, _PV, _PP, _DP = 0x01, 0x03, 0x0A, 0x0D, 0x0F
+_PF, _DF, _IMAX, _VMAX, _PMIN, _PMAX = 0x10, 0x12, 0x14, 0x15, 0x16, 0x17
+_WATCHDOG, _TLOW, _THIGH = 0x1A, 0x1B, 0x1C
+_TE, _GIQ, _GV, _GP, _IQ, _V, _P, _VIN = 0x00, 0x03, 0x04, 0x05, 0x07, 0x08, 0x09, 0x0A
+_ALWAYS, _OVERHEAT, _ESTOP, _LIMIT = 0x80, 0x02, 0x08, 0x10
+
 FIRMWARE_VERSION: tuple[int, int, int] = (1, 2, 0)
 #: Damping gain of torque_enable = 3 when d_gain_force is zero, A s/rad (assumption).
 DEFAULT_DAMPING = 2.0
@@ -120,10 +127,10 @@ class BearFirmware:
     @property
     def error(self) -> int:
         """The error byte (bit 7 always set)."""
-        flags = self.flags
-        if self.thermal.temperature >= self.c("temp_limit_low"):
-            flags |= ErrorBit.OVERHEAT
-        return int(flags | ErrorBit.ALWAYS) & 0xFF
+        flags = int(self.flags) | _ALWAYS
+        if self.thermal.temperature >= self.cfg[_TLOW]:
+            flags |= _OVERHEAT
+        return flags & 0xFF
 
     def read(self, bank: Bank, address: int) -> tuple[Register, float] | None:
         """(register, value) or None for an unknown address."""
@@ -157,16 +164,21 @@ class BearFirmware:
 
     def _write_goal(self, name: str, value: float) -> None:
         """Goals over a limit are ignored, not clamped."""
-        if name == "goal_iq" and abs(value) > self.c("limit_i_max"):
-            return
-        force = self.mode is Mode.FORCE
-        if name == "goal_velocity" and not force and abs(value) > self.c("limit_velocity_max"):
-            return
-        lo, hi = self.c("limit_position_min"), self.c("limit_position_max")
-        if name == "goal_position" and self.mode is Mode.POSITION and not lo <= value <= hi:
-            self.flags |= ErrorBit.JOINT_LIMIT
-            return
-        self.stat[lookup(name).address] = float(value)
+        cfg = self.cfg
+        mode = int(cfg[_MODE]) & 0x3
+        if name == "goal_iq":
+            if abs(value) <= cfg[_IMAX]:
+                self.stat[_GIQ] = float(value)
+        elif name == "goal_velocity":
+            if mode == Mode.FORCE or abs(value) <= cfg[_VMAX]:
+                self.stat[_GV] = float(value)
+        elif name == "goal_position":
+            if mode == Mode.POSITION and not cfg[_PMIN] <= value <= cfg[_PMAX]:
+                self.flags |= _LIMIT
+            else:
+                self.stat[_GP] = float(value)
+        else:
+            self.stat[lookup(name).address] = float(value)
 
     def set_torque_enable(self, value: int) -> None:
         """0 off (clears E-stop/watchdog), 1 on, 3 damping (E-stop); 2 is firmware-only."""
@@ -193,10 +205,10 @@ class BearFirmware:
         self, position: float, velocity: float, iq: float, kp: float | None, kd: float | None
     ) -> None:
         """A realtime command frame: force gains (if sent) then the three goals."""
-        if kp is not None:
-            self.write(Bank.CONFIG, 0x10, kp)
-        if kd is not None:
-            self.write(Bank.CONFIG, 0x12, kd)
+        if kp is not None and kp >= 0.0:
+            self.cfg[_PF] = float(kp)
+        if kd is not None and kd >= 0.0:
+            self.cfg[_DF] = float(kd)
         self._write_goal("goal_position", position)
         self._write_goal("goal_velocity", velocity)
         self._write_goal("goal_iq", iq)
@@ -209,46 +221,43 @@ class BearFirmware:
     # ---- control ---------------------------------------------------------------------------
     def output_current(self) -> float:
         """The q-axis current the firmware drives now (A), from mode, goals and state."""
-        te = self.torque_enable
-        q, dq = self.stat[0x09], self.stat[0x08]
-        i_max = self.c("limit_i_max")
+        te = int(self.stat[_TE])
+        cfg, st = self.cfg, self.stat
+        q, dq = st[_P], st[_V]
+        i_max = cfg[_IMAX]
+        mode = int(cfg[_MODE]) & 0x3
         if te in (TorqueEnable.OFF, TorqueEnable.ERROR):
             iq = 0.0
-        elif te is TorqueEnable.DAMPING:
-            kd = self.c("d_gain_force") or DEFAULT_DAMPING
-            iq = -kd * dq
-        elif self.mode is Mode.TORQUE:
-            iq = self.s("goal_iq")
-        elif self.mode is Mode.VELOCITY:
-            iq = self.c("p_gain_velocity") * (self.s("goal_velocity") - dq)
-        elif self.mode is Mode.POSITION:
-            e = self.s("goal_position") - q
-            iq = self.c("p_gain_position") * e - self.c("d_gain_position") * dq
+        elif te == TorqueEnable.DAMPING:
+            iq = -(cfg[_DF] or DEFAULT_DAMPING) * dq
+        elif mode == Mode.TORQUE:
+            iq = st[_GIQ]
+        elif mode == Mode.VELOCITY:
+            iq = cfg[_PV] * (st[_GV] - dq)
+        elif mode == Mode.POSITION:
+            iq = cfg[_PP] * (st[_GP] - q) - cfg[_DP] * dq
         else:
-            iq = (
-                self.s("goal_iq")
-                + self.c("p_gain_force") * (self.s("goal_position") - q)
-                + self.c("d_gain_force") * (self.s("goal_velocity") - dq)
-            )
+            iq = st[_GIQ] + cfg[_PF] * (st[_GP] - q) + cfg[_DF] * (st[_GV] - dq)
         return max(-i_max, min(i_max, iq))
 
     def sense(self, q: float, dq: float, iq: float, dt: float) -> None:
         """After a physics step: present state, thermal model, watchdog, overheat."""
-        self.stat[0x09] = q + self.cfg[0x03]
-        self.stat[0x08] = dq
-        self.stat[0x07] = iq
-        self.thermal.step(iq, dt)
-        t = self.thermal.temperature
-        self.stat[0x0B] = t
-        self.stat[0x0C] = self.thermal.ambient + 0.5 * (t - self.thermal.ambient)
-        self.stat[0x0D] = self.thermal.ambient + 0.2 * (t - self.thermal.ambient)
-        self.stat[0x0A] = self.supply_voltage
-        if t >= self.c("temp_limit_high"):
-            self.stat[0x00] = float(TorqueEnable.ERROR)
+        st, cfg = self.stat, self.cfg
+        st[_P] = q + cfg[_HOMING]
+        st[_V] = dq
+        st[_IQ] = iq
+        th = self.thermal
+        th.step(iq, dt)
+        t, amb = th.temperature, th.ambient
+        st[0x0B] = t
+        st[0x0C] = amb + 0.5 * (t - amb)
+        st[0x0D] = amb + 0.2 * (t - amb)
+        st[_VIN] = self.supply_voltage
+        if t >= cfg[_THIGH]:
+            st[_TE] = float(TorqueEnable.ERROR)
         self.since_command += dt
-        timeout = self.cfg[0x1A] * 1e-6
-        watched = self.mode is Mode.TORQUE or self.watchdog_all_modes
-        on = self.torque_enable is TorqueEnable.ON
-        if timeout > 0 and watched and on and self.since_command > timeout:
-            self.stat[0x00] = float(TorqueEnable.DAMPING)
-            self.flags |= ErrorBit.WATCHDOG_ESTOP
+        timeout = cfg[_WATCHDOG] * 1e-6
+        watched = self.watchdog_all_modes or (int(cfg[_MODE]) & 0x3) == Mode.TORQUE
+        if timeout > 0 and watched and st[_TE] == TorqueEnable.ON and self.since_command > timeout:
+            st[_TE] = float(TorqueEnable.DAMPING)
+            self.flags |= _ESTOP
