@@ -32,7 +32,7 @@ def wait(bus: SimulatedBus, manager: ApplianceManager, condition: str, limit: fl
         if bus.now() - t0 > limit:
             raise AssertionError(f"{condition} not reached within {limit} s")
         bus.advance(0.5)
-        manager.poll_all()
+        manager.refresh(condition.split(".")[0])
     return bus.now() - t0
 
 
