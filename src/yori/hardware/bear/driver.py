@@ -234,6 +234,8 @@ class BearBusDriver(RegisterClient):
                 )
                 continue
             if msg.bear_id in got:
+                if self.status is not BusStatus.RUNNING:
+                    continue
                 self._fault(
                     fault(
                         FaultCode.DUPLICATE_REPLY,
