@@ -59,9 +59,17 @@ def validation_diagnostics(
     for err in exc.errors(include_url=False):
         key = tuple(p for p in err["loc"] if not (isinstance(p, str) and ("[" in p or p == "args")))
         grouped.setdefault(key, []).append(dict(err))
+    # a typo'd key is one problem, not "unknown key" plus "missing key": keep the first only
+    typos = {
+        (key[:-1], closest(str(key[-1]), _field_names(model)))
+        for key, errors in grouped.items()
+        if key and any(e["type"] == "extra_forbidden" for e in errors) and len(key) == 1
+    }
     out: list[Diagnostic] = []
     for key, errors in grouped.items():
         err = _pick(errors)
+        if err["type"] == "missing" and key and (key[:-1], key[-1]) in typos:
+            continue
         out.append(_one(err, key, node, model, via, prefix))
     return out
 

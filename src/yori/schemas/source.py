@@ -175,6 +175,7 @@ def parse_text(text: str, name: str) -> Node:
         raise SourceError(
             "L004", "file is empty (expected a mapping with 'yori: 1')", Position(name, 1, 1)
         )
+    _check_expansion(root, name)
     node = _Converter(name).convert(root, 0)
     if not isinstance(node.value, dict):
         raise SourceError(
@@ -183,6 +184,47 @@ def parse_text(text: str, name: str) -> Node:
             node.pos,
         )
     return node
+
+
+def _check_expansion(root: Any, file: str) -> None:
+    """Reject documents whose alias expansion exceeds :data:`MAX_NODES` (billion laughs).
+
+    The error points at the smallest collection whose expansion alone is over the limit.
+    """
+    sizes: dict[int, int] = {}
+
+    def size(node: Any, depth: int) -> int:
+        key = id(node)
+        if key in sizes:
+            return sizes[key]
+        if depth > MAX_DEPTH:
+            raise SourceError(
+                "L007", f"nesting deeper than {MAX_DEPTH} levels", _pos(file, node.start_mark)
+            )
+        total = 1
+        if isinstance(node, MappingNode):
+            total += sum(size(k, depth + 1) + size(v, depth + 1) for k, v in node.value)
+        elif isinstance(node, SequenceNode):
+            total += sum(size(v, depth + 1) for v in node.value)
+        sizes[key] = min(total, 10 * MAX_NODES)
+        return sizes[key]
+
+    if size(root, 0) <= MAX_NODES:
+        return
+    node = root
+    while True:
+        children = node.value if isinstance(node, SequenceNode) else []
+        if isinstance(node, MappingNode):
+            children = [v for _k, v in node.value]
+        big = next((c for c in children if sizes.get(id(c), 0) > MAX_NODES), None)
+        if big is None:
+            break
+        node = big
+    raise SourceError(
+        "L008",
+        f"this value expands to more than {MAX_NODES} nodes through aliases (alias bomb?)",
+        _pos(file, node.start_mark),
+    )
 
 
 def _kind(value: object) -> str:

@@ -1,0 +1,3 @@
+# expect: L010 2:1
+- transport
+- toss
