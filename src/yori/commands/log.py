@@ -1,0 +1,65 @@
+"""``yori-cli log``: summarise and plot a run's MCAP log.
+
+Usage::
+
+    yori-cli log info runs/steak_frites.mcap [--json]
+    yori-cli log plot runs/steak_frites.mcap [--out plots/]
+
+``info`` prints the duration, every channel with its message count and rate, each step with
+its outcome, duration and recipe position, the faults, whether every joint stayed within its
+limits (robot description) and the final status. It also reads a log whose writer was killed
+(up to its last flushed chunk) and says so. ``plot`` writes ``run.png`` and one PNG per step
+(joint positions and torques) into ``--out`` (default: ``<LOG>_plots/`` beside the log).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+__all__ = ["register"]
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser("log", help="summarise or plot a run log (MCAP)")
+    lsub = p.add_subparsers(dest="log_command", metavar="LOG_COMMAND")
+    lsub.required = True
+
+    info = lsub.add_parser("info", help="duration, channels, steps, faults, limits, status")
+    info.add_argument("log", type=Path, metavar="LOG", help="the .mcap file of a run")
+    info.add_argument("--json", action="store_true", help="print JSON")
+    info.set_defaults(func=_info)
+
+    plot = lsub.add_parser("plot", help="PNG plots of joint positions and torques per step")
+    plot.add_argument("log", type=Path, metavar="LOG", help="the .mcap file of a run")
+    plot.add_argument("--out", type=Path, help="output folder (default: <LOG>_plots/)")
+    plot.add_argument("--dpi", type=int, default=100, help="resolution (default 100)")
+    plot.set_defaults(func=_plot)
+
+
+def _info(args: argparse.Namespace) -> int:
+    from yori.robot.description import load_description
+    from yori.telemetry.reader import read_log
+    from yori.telemetry.summary import format_summary, summarize
+
+    summary = summarize(read_log(args.log), load_description())
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print(format_summary(summary))
+    return 0
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from yori.robot.description import load_description
+    from yori.telemetry.plot import plot_log
+    from yori.telemetry.reader import read_log
+
+    log = read_log(args.log)
+    out = args.out if args.out is not None else args.log.with_name(args.log.stem + "_plots")
+    paths = plot_log(log, out, description=load_description(), dpi=args.dpi)
+    for path in paths:
+        print(path)
+    return 0

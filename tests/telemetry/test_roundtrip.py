@@ -1,0 +1,159 @@
+"""A synthetic run written with RunLog reads back channel by channel, exactly."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from yori.robot.description import RobotDescription
+from yori.robot.model import RobotModel
+from yori.telemetry import EventKind, StepOutcome, read_log
+
+from .synthetic import DT, START_NS, TICKS, SyntheticRun, write_run
+
+
+def test_counts_per_channel(synthetic_run: SyntheticRun) -> None:
+    log = read_log(synthetic_run.path)
+    assert log.complete and log.error is None
+    poses = TICKS // 10  # 100 Hz of a 1 kHz loop
+    assert log.counts == {
+        "/run": 1,
+        "/plan": 1,
+        "/joint_states": TICKS,
+        "/joint_commands": TICKS,
+        "/left/tool_pose": poses,
+        "/right/tool_pose": poses,
+        "/objects/fry_basket/pose": poses,
+        "/appliances": TICKS // 100,
+        "/faults": 1,
+        # run_started, 4 step_started, fault, step_failed, retry, 3 terminal, safe_stop, finished
+        "/events": 13,
+        "/report": 1,
+    }
+    assert log.t_range == (0.0, (TICKS - 1) * DT)
+
+
+def test_joint_states_and_commands_are_exact(synthetic_run: SyntheticRun) -> None:
+    log = read_log(synthetic_run.path)
+    states = synthetic_run.states
+    assert log.joints.names == tuple(log.run["joint_names"])
+    np.testing.assert_array_equal(log.joints.t, [s.t for s in states])
+    np.testing.assert_array_equal(log.joints.q, np.array([s.q for s in states]))
+    np.testing.assert_array_equal(log.joints.dq, np.array([s.dq for s in states]))
+    np.testing.assert_array_equal(log.joints.tau, np.array([s.tau for s in states]))
+    applied = np.array(
+        [c.effort(s.q, s.dq) for c, s in zip(synthetic_run.commands, states, strict=True)]
+    )
+    np.testing.assert_array_equal(log.commands["tau_applied"], applied)
+    np.testing.assert_array_equal(
+        log.commands["tau_ff"], np.array([c.tau_ff for c in synthetic_run.commands])
+    )
+
+
+def test_tool_poses_match_forward_kinematics(
+    synthetic_run: SyntheticRun, robot: RobotModel
+) -> None:
+    log = read_log(synthetic_run.path)
+    for arm in ("left", "right"):
+        poses = log.poses[f"/{arm}/tool_pose"]
+        assert poses.frame_id == "body"
+        for i in (0, 37, len(poses.t) - 1):
+            k = round(poses.t[i] / DT)
+            T = robot.fk(synthetic_run.states[k].q, f"{arm}_tcp")
+            np.testing.assert_allclose(poses.position[i], T[:3, 3], atol=1e-15)
+            quat = Rotation.from_matrix(T[:3, :3]).as_quat()  # x, y, z, w: independent of ours
+            quat *= np.sign(quat[3])
+            np.testing.assert_allclose(poses.orientation[i], quat, atol=1e-12)
+    basket = log.poses["/objects/fry_basket/pose"]
+    assert basket.frame_id == "world"
+    np.testing.assert_allclose(basket.position[:, 1], 0.1 * np.sin(basket.t), atol=1e-15)
+    np.testing.assert_allclose(basket.orientation, np.tile([0, 0, 0, 1.0], (len(basket.t), 1)))
+
+
+def test_events_faults_appliances_plan_report_metadata(synthetic_run: SyntheticRun) -> None:
+    log = read_log(synthetic_run.path)
+    kinds = [e.kind for e in log.events]
+    assert kinds[0] is EventKind.RUN_STARTED and kinds[-1] is EventKind.RUN_FINISHED
+    assert kinds.count(EventKind.STEP_STARTED) == 4
+    fault_event = next(e for e in log.events if e.kind is EventKind.FAULT)
+    assert fault_event.t == pytest.approx(0.7)
+    assert fault_event.details == {"joint": "right_elbow", "code": "overheat", "temperature": 81.5}
+    (fault,) = log.faults
+    assert (fault.joint, fault.code, fault.reason) == (
+        "right_elbow",
+        "overheat",
+        "winding over temperature",
+    )
+    assert fault.details == {"temperature": 81.5}
+    assert [a.t for a in log.appliances] == pytest.approx([k * 0.1 for k in range(TICKS // 100)])
+    assert log.appliances[3].status == {"temperature": 300.0 + 0.3, "heating": True}
+    assert log.plan == synthetic_run.plan
+    assert log.report == synthetic_run.report
+    assert log.status == "cancelled"
+    assert log.start_ns == START_NS
+    assert log.run["recipe"] == "recipes/synthetic.yaml"
+    assert log.run["git_sha"] == "0" * 40
+    assert log.run["backend"] == "sim"
+
+
+def test_steps_are_segmented_from_events(synthetic_run: SyntheticRun) -> None:
+    s1, s2, s3 = read_log(synthetic_run.path).steps
+    assert (s1.step_id, s1.outcome, s1.attempts, s1.arms) == (
+        "s1",
+        StepOutcome.SUCCEEDED,
+        1,
+        ("left",),
+    )
+    assert s1.duration == pytest.approx(0.5)
+    assert s1.source == "recipes/synthetic.yaml:3:5"
+    assert (s2.outcome, s2.attempts, s2.retries) == (StepOutcome.SUCCEEDED, 2, 1)
+    assert (s2.start, s2.end) == pytest.approx((0.5, 1.0))
+    assert s3.outcome is StepOutcome.CANCELLED and s3.arms == ("left", "right")
+    assert s3.message == "cancelled by the user"
+
+
+def test_mcap_summary_is_what_foxglove_reads(synthetic_run: SyntheticRun) -> None:
+    from mcap.reader import make_reader
+
+    with open(synthetic_run.path, "rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None
+    assert {c.message_encoding for c in summary.channels.values()} == {"json"}
+    assert {s.encoding for s in summary.schemas.values()} == {"jsonschema"}
+    names = {summary.schemas[c.schema_id].name for c in summary.channels.values()}
+    assert "foxglove.PoseInFrame" in names and "yori.JointState" in names
+    assert summary.statistics.message_count == sum(read_log(synthetic_run.path).counts.values())
+    assert summary.statistics.message_start_time == START_NS
+
+
+def test_downsampling_by_rate(tmp_path, description: RobotDescription, robot: RobotModel) -> None:
+    run = write_run(tmp_path / "slow.mcap", description, robot, joint_rate=250.0, pose_rate=20.0)
+    log = read_log(run.path)
+    assert len(log.joints) == TICKS // 4
+    np.testing.assert_allclose(np.diff(log.joints.t), 0.004, atol=1e-12)
+    assert log.counts["/joint_commands"] == TICKS  # command_rate stays at 1 kHz
+    assert log.counts["/left/tool_pose"] == TICKS // 50
+
+
+def test_nine_digits_is_float32_exact_and_smaller(
+    tmp_path, description: RobotDescription, robot: RobotModel, synthetic_run: SyntheticRun
+) -> None:
+    run = write_run(tmp_path / "short.mcap", description, robot, digits=9)
+    log = read_log(run.path)
+    q = np.array([s.q for s in run.states])
+    np.testing.assert_allclose(log.joints.q, q, rtol=5e-9, atol=0)
+    assert not np.array_equal(log.joints.q, q)
+    assert run.path.stat().st_size < 0.8 * synthetic_run.path.stat().st_size
+
+
+def test_scanner_messages_are_json_objects(synthetic_run: SyntheticRun) -> None:
+    from yori.telemetry import LogScanner
+
+    scan = LogScanner(synthetic_run.path, topics={"/report"})
+    (m,) = list(scan)
+    assert m.log_time == START_NS + round((TICKS - 1) * DT * 1e9)
+    assert json.loads(json.dumps(m.data))["report"] == synthetic_run.report
+    assert scan.complete
