@@ -55,7 +55,10 @@ def tcp_to_ee(T_tcp: ArrayLike, tcp_offset: float = 0.15) -> FloatArray:
 
 @dataclass(frozen=True)
 class JointPath:
-    """A quintic spline q(s) through ``q`` (M, n) at increasing ``ss`` (M,) in [0, 1]."""
+    """A quintic spline q(s) through ``q`` (M, n) at increasing ``ss`` (M,) in [0, 1].
+
+    With fewer than 6 points the spline is a natural cubic (a quintic needs six).
+    """
 
     ss: FloatArray
     q: FloatArray
@@ -99,9 +102,9 @@ class JointPath:
     def _spline(self) -> Any:
         from scipy.interpolate import make_interp_spline
 
-        k = min(5, self.ss.size - 1)  # odd degree, at most quintic
-        k = k if k % 2 == 1 else k - 1
-        return make_interp_spline(self.ss, self.q, k=k)
+        if self.ss.size >= 6:
+            return make_interp_spline(self.ss, self.q, k=5)
+        return make_interp_spline(self.ss, self.q, k=3, bc_type="natural")  # few waypoints
 
     def __call__(self, s: ArrayLike, order: int = 0) -> FloatArray:
         """q(s) or its ``order``-th derivative with respect to s."""
