@@ -75,19 +75,30 @@ def test_frame_world_pose_is_module_pose_times_local(layout: KitchenLayout) -> N
     r = layout.ring.radius + 0.22
     f = layout.frame("deep_fryer.basket_mount")
     assert f.position == pytest.approx((r * math.cos(a), r * math.sin(a), 0.78), abs=1e-12)
-    assert f.approach == pytest.approx([0.0, 0.0, -1.0], abs=1e-12)
+    # default approach: radial (away from the waist axis), 60 deg from straight down
+    t = math.radians(60.0)
+    expected = [math.cos(a) * math.sin(t), math.sin(a) * math.sin(t), -math.cos(t)]
+    assert f.approach == pytest.approx(expected, abs=1e-12)
     T = f.matrix()
     assert T[:3, :3] @ T[:3, :3].T == pytest.approx(np.eye(3), abs=1e-12)
     assert np.linalg.det(T[:3, :3]) == pytest.approx(1.0)
-    # x axis = module x (radially outward) for a vertical approach
-    assert T[:3, 0] == pytest.approx([math.cos(a), math.sin(a), 0.0], abs=1e-12)
+    # x axis in the vertical plane through the waist axis, pointing outward
+    assert T[:3, 0] @ np.array([-math.sin(a), math.cos(a), 0.0]) == pytest.approx(0.0, abs=1e-12)
+    assert T[:3, 0] @ np.array([math.cos(a), math.sin(a), 0.0]) > 0.0
 
 
 def test_horizontal_approach_points_into_the_module(layout: KitchenLayout) -> None:
     f = layout.frame("oven.tray_slot")
     a = 7 * 2 * math.pi / 10
-    assert f.approach == pytest.approx([math.cos(a), math.sin(a), 0.0], abs=1e-12)
+    assert f.approach == pytest.approx([math.cos(a), math.sin(a), 0.0], abs=1e-5)
     assert f.kind is FrameKind.SLOT
+
+
+def test_explicit_approach_vector_is_in_the_module_frame() -> None:
+    data = _raw()
+    data["modules"][0]["frames"][0]["approach"] = [0.0, 0.0, -1.0]
+    layout = parse_layout(yaml.safe_dump(data))
+    assert layout.frame("cooktop.pan_mount").approach == pytest.approx([0, 0, -1], abs=1e-12)
 
 
 def test_body_rests_at_its_frame(layout: KitchenLayout) -> None:

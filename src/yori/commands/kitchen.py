@@ -98,7 +98,7 @@ def _frames(args: argparse.Namespace) -> int:
     from yori.kitchen.reach import reach
 
     layout = _layout(args)
-    rows = []
+    rows: list[dict[str, Any]] = []
     for f in layout.frames().values():
         r = reach(layout, f)
         rows.append(
@@ -120,12 +120,12 @@ def _frames(args: argparse.Namespace) -> int:
         f"{'frame':28s} {'kind':7s} {'x':>7s} {'y':>7s} {'z':>6s}  {'approach':18s} "
         f"{'arm':5s} {'margin':>6s}"
     )
-    for r in rows:
-        x, y, z = r["position"]
-        a = ",".join(f"{v:+.2f}" for v in r["approach"])
+    for row in rows:
+        x, y, z = row["position"]
+        a = ",".join(f"{v:+.2f}" for v in row["approach"])
         print(
-            f"{r['name']:28s} {r['kind']:7s} {x:7.3f} {y:7.3f} {z:6.3f}  {a:18s} "
-            f"{r['arm']:5s} {r['reach_margin']:6.3f}"
+            f"{row['name']:28s} {row['kind']:7s} {x:7.3f} {y:7.3f} {z:6.3f}  {a:18s} "
+            f"{row['arm']:5s} {row['reach_margin']:6.3f}"
         )
     return 0
 

@@ -70,16 +70,20 @@ def rot_z(yaw: float) -> NDArray[np.float64]:
 
 
 def frame_rotation(
-    approach: NDArray[np.float64], x_hint: NDArray[np.float64]
+    approach: NDArray[np.float64],
+    x_hint: NDArray[np.float64],
+    fallback: NDArray[np.float64] | None = None,
 ) -> NDArray[np.float64]:
-    """Rotation whose z is ``approach`` and whose x is ``x_hint`` made orthogonal to it."""
+    """Rotation whose z is ``approach`` and whose x is ``x_hint`` made orthogonal to it.
+
+    When the approach is along the hint, ``fallback`` (the owner's z axis, default world z) is
+    used instead: a frame approached along the owner's x gets its x axis pointing up.
+    """
     z = approach / np.linalg.norm(approach)
     x = x_hint - np.dot(x_hint, z) * z
-    if np.linalg.norm(x) < 1e-6:  # approach along the hint: fall back to world x, then y
-        for alt in (np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])):
-            x = alt - np.dot(alt, z) * z
-            if np.linalg.norm(x) > 1e-6:
-                break
+    if np.linalg.norm(x) < 1e-6:
+        alt = np.array([0.0, 0.0, 1.0]) if fallback is None else fallback
+        x = alt - np.dot(alt, z) * z
     x = x / np.linalg.norm(x)
     y = np.cross(z, x)
     return np.column_stack([x, y, z])

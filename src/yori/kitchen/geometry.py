@@ -7,7 +7,10 @@ edge, x away from the robot; body frame: bottom centre). Dimensions come from th
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
+
+import numpy as np
 
 from yori.kitchen.specs import RESTING_KINDS, ModuleSpec, ObjectSpec, ToolSpec
 
@@ -34,9 +37,14 @@ class Prim(NamedTuple):
     size: tuple[float, ...]
     material: str
     collide: bool = True
+    fromto: tuple[float, ...] | None = None  # capsules: end points instead of pos
 
     @property
     def volume(self) -> float:
+        if self.fromto is not None:
+            a, b = np.asarray(self.fromto[:3]), np.asarray(self.fromto[3:])
+            r = self.size[0]
+            return math.pi * r * r * float(np.linalg.norm(b - a)) + 4.0 / 3.0 * math.pi * r**3
         if self.type == "box":
             return 8.0 * self.size[0] * self.size[1] * self.size[2]
         return 3.141592653589793 * self.size[0] ** 2 * 2.0 * self.size[1]
@@ -172,24 +180,17 @@ def module_prims(m: ModuleSpec) -> list[Prim]:
     return [cabinet]
 
 
-def _interface(
-    grasp: tuple[float, float, float], approach: tuple[float, float, float], mat: str
-) -> Prim:
-    """The tool-changer post: from the grasp point back toward the flange (against approach)."""
-    n = sum(a * a for a in approach) ** 0.5
-    u = tuple(a / n for a in approach)
-    end = tuple(g - INTERFACE_LENGTH * a for g, a in zip(grasp, u, strict=True))
-    lo = tuple(
-        min(a, b) - (0.0 if abs(ua) > 0.5 else POST) for a, b, ua in zip(grasp, end, u, strict=True)
-    )
-    hi = tuple(
-        max(a, b) + (0.0 if abs(ua) > 0.5 else POST) for a, b, ua in zip(grasp, end, u, strict=True)
-    )
-    return _box("interface", (lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2]), mat)
+def _interface(grasp: tuple[float, float, float], approach: np.ndarray, mat: str) -> Prim:
+    """The tool-changer post: a capsule from the grasp point back toward the flange."""
+    u = approach / np.linalg.norm(approach)
+    end = np.asarray(grasp) - INTERFACE_LENGTH * u
+    fromto = (*grasp, *(float(v) for v in end))
+    return Prim("interface", "capsule", (0.0, 0.0, 0.0), (POST,), mat, True, fromto)
 
 
-def body_prims(body: ToolSpec | ObjectSpec) -> list[Prim]:
-    """Primitives of a tool or object in its body frame (origin at the bottom centre)."""
+def body_prims(body: ToolSpec | ObjectSpec, approach: np.ndarray) -> list[Prim]:
+    """Primitives of a tool or object in its body frame (origin at the bottom centre);
+    ``approach`` is the grasp approach direction in the body frame (orients the post)."""
     sx, sy, sz = body.size
     g = body.grasp_spec()
     gx, gy, gz = g.position
@@ -219,5 +220,5 @@ def body_prims(body: ToolSpec | ObjectSpec) -> list[Prim]:
         out.append(
             _box("handle", (gx, gy - 0.012, gz - 0.008), (edge, gy + 0.012, gz + 0.008), mat)
         )
-    out.append(_interface(g.position, g.approach, mat))
+    out.append(_interface(g.position, approach, mat))
     return out

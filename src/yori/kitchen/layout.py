@@ -42,6 +42,7 @@ from yori.kitchen.specs import (
     OBJECT_TYPES,
     RESTING_KINDS,
     TOOL_TYPES,
+    Approach,
     FrameSpec,
     GraspSpec,
     LayoutReferenceError,
@@ -202,12 +203,22 @@ class KitchenLayout(Model):
     def frames(self) -> Mapping[str, Frame]:
         """Every named frame with its world pose: module frames, then tool/object grasp frames."""
         out: dict[str, Frame] = {}
+        xy = (self.robot.position[0], self.robot.position[1])
         for m in self.module_specs:
             M = self.module_pose(m.name)
             for f in m.frames:
                 name = frame_name(m.name, f.name)
                 out[name] = _make_frame(
-                    name, m.name, f.kind, M, f.position, f.approach, False, f.description
+                    name,
+                    m.name,
+                    f.kind,
+                    M,
+                    f.position,
+                    f.approach,
+                    f.tilt,
+                    False,
+                    f.description,
+                    xy,
                 )
         for body in (*self.tool_specs, *self.object_specs):
             B = self.body_pose(body.name)
@@ -215,7 +226,16 @@ class KitchenLayout(Model):
             name = frame_name(body.name, "grasp")
             text = f"grasp point of {body.name} (initial pose)"
             out[name] = _make_frame(
-                name, body.name, FrameKind.HANDLE, B, g.position, g.approach, True, text
+                name,
+                body.name,
+                FrameKind.HANDLE,
+                B,
+                g.position,
+                g.approach,
+                g.tilt,
+                True,
+                text,
+                xy,
             )
         return MappingProxyType(out)
 
@@ -233,12 +253,22 @@ def _make_frame(
     kind: FrameKind,
     parent: NDArray[np.float64],
     position: Vec3,
-    approach: Vec3,
+    approach: Approach,
+    tilt: float,
     movable: bool,
     description: str,
+    robot_xy: tuple[float, float],
 ) -> Frame:
     R = parent[:3, :3]
     p = R @ np.asarray(position, dtype=float) + parent[:3, 3]
-    rot = frame_rotation(R @ np.asarray(approach, dtype=float), R[:, 0])
+    if approach == "radial":
+        phi = math.atan2(p[1] - robot_xy[1], p[0] - robot_xy[0])
+        st, ct = math.sin(tilt), math.cos(tilt)
+        a = np.array([math.cos(phi) * st, math.sin(phi) * st, -ct])
+        hint = np.array([math.cos(phi), math.sin(phi), 0.0])
+    else:
+        a = R @ np.asarray(approach, dtype=float)
+        hint = R[:, 0]
+    rot = frame_rotation(a, hint, R[:, 2])
     pos = (float(p[0]), float(p[1]), float(p[2]))
     return Frame(name, owner, kind, pos, quat_from_matrix(rot), movable, description)

@@ -97,16 +97,16 @@ def inspect_robot(path: Path) -> RobotMJCF:
     )
 
 
-def _f(*values: float) -> str:
+def _f(*values: float, digits: int = 6) -> str:
     out = []
     for v in values:
-        s = f"{v:.6f}".rstrip("0").rstrip(".")
+        s = f"{v:.{digits}f}".rstrip("0").rstrip(".")
         out.append("0" if s in ("-0", "") else s)
     return " ".join(out)
 
 
 def _quat(R: np.ndarray) -> str:
-    return _f(*quat_from_matrix(R))
+    return _f(*quat_from_matrix(R), digits=10)
 
 
 def _geom(parent: ET.Element, owner: str, p: Prim, cls: str, mass: float | None = None) -> None:
@@ -118,8 +118,11 @@ def _geom(parent: ET.Element, owner: str, p: Prim, cls: str, mass: float | None 
         "size": _f(*p.size),
         "material": p.material,
     }
+    if p.fromto is not None:
+        del attrs["pos"]
+        attrs["fromto"] = _f(*p.fromto)
     if mass is not None and p.collide:
-        attrs["mass"] = _f(mass)
+        attrs["mass"] = f"{mass:.9g}"
     ET.SubElement(parent, "geom", attrs)
 
 
@@ -172,7 +175,8 @@ def _assets(root: ET.Element, layout: KitchenLayout) -> None:
     )
     for name, rgba in _RGBA.items():
         ET.SubElement(asset, "material", {"name": name, "rgba": rgba})
-    for body in (*layout.tool_specs, *layout.object_specs):
+    bodies: list[ToolSpec | ObjectSpec] = [*layout.tool_specs, *layout.object_specs]
+    for body in bodies:
         rgba = _BODY_RGBA.get(body.type, "0.7 0.72 0.75 1")
         ET.SubElement(asset, "material", {"name": f"{body.name}_mat", "rgba": rgba})
 
@@ -191,26 +195,20 @@ def _movable(world: ET.Element, layout: KitchenLayout, body: ToolSpec | ObjectSp
         },
     )
     ET.SubElement(el, "freejoint", {"name": joint_name(body.name)})
-    prims = body_prims(body)
+    prims = body_prims(body, T[:3, :3].T @ layout.frame(f"{body.name}.grasp").approach)
     total = sum(p.volume for p in prims if p.collide)
     for p in prims:
         _geom(el, body.name, p, "kitchen_movable", body.mass * p.volume / total)
         el[-1].set("friction", _f(body.material.friction, 0.005, 0.0001))
     g = body.grasp_spec()
-    R = _local_rotation(g.approach)
+    frame = layout.frame(f"{body.name}.grasp")
     ET.SubElement(
         el,
         "site",
-        {"name": site_name(f"{body.name}.grasp"), "pos": _f(*g.position), "quat": _quat(R)},
+        {"name": frame.site, "pos": _f(*g.position), "quat": _quat(T[:3, :3].T @ frame.rotation)},
     )
     if isinstance(body, ToolSpec) and body.tip is not None:
         ET.SubElement(el, "site", {"name": site_name(f"{body.name}.tip"), "pos": _f(*body.tip)})
-
-
-def _local_rotation(approach: tuple[float, float, float]) -> np.ndarray:
-    from yori.kitchen.frames import frame_rotation
-
-    return frame_rotation(np.asarray(approach, dtype=float), np.array([1.0, 0.0, 0.0]))
 
 
 def cell_xml(layout: KitchenLayout) -> str:
@@ -256,7 +254,8 @@ def cell_xml(layout: KitchenLayout) -> str:
             f = frames[f"{m.name}.{spec.name}"]
             R = M[:3, :3].T @ f.rotation
             ET.SubElement(el, "site", {"name": f.site, "pos": _f(*spec.position), "quat": _quat(R)})
-    for body in (*layout.tool_specs, *layout.object_specs):
+    bodies: list[ToolSpec | ObjectSpec] = [*layout.tool_specs, *layout.object_specs]
+    for body in bodies:
         _movable(world, layout, body)
     return _text(root)
 

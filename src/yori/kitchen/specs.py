@@ -13,10 +13,12 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from yori.kitchen.frames import FrameKind
 
 __all__ = [
+    "DEFAULT_TILT",
     "MODULE_TYPES",
     "OBJECT_TYPES",
     "RESTING_KINDS",
     "TOOL_TYPES",
+    "Approach",
     "FrameSpec",
     "GraspSpec",
     "LayoutReferenceError",
@@ -92,33 +94,61 @@ class Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 
 
+Approach = Vec3 | Literal["radial"]
+_APPROACH_TEXT = (
+    "Direction the tool point moves along to arrive (becomes the frame's z axis): a vector in "
+    "the owner's frame, or 'radial' = away from the robot's waist axis through the frame, "
+    "tilted down by 'tilt' from the vertical (reachable by this 5-DoF arm almost everywhere)."
+)
+DEFAULT_TILT = math.radians(60.0)
+
+
+def _check_approach(approach: Approach) -> None:
+    if approach != "radial" and math.hypot(*approach) < 1e-6:
+        raise ValueError("approach must be a non-zero vector or 'radial'")
+
+
 class FrameSpec(Model):
     """A frame a module offers, in the module frame."""
 
     name: Name = Field(description="Local name; the full name is '<module>.<name>'.")
     kind: FrameKind = Field(description="What the frame is for: slot, mount, drop, outlet, ...")
     position: Vec3 = Field(description="Origin in the module frame, m (slots: on the surface).")
-    approach: Vec3 = Field(
-        default=(0.0, 0.0, -1.0),
-        description="Direction the tool point moves along to arrive, in the module frame "
-        "(becomes the frame's z axis); default from above.",
+    approach: Approach = Field(default="radial", description=_APPROACH_TEXT)
+    tilt: float = Field(
+        default=DEFAULT_TILT,
+        ge=0.0,
+        le=math.pi,
+        description="Radial approach: angle from "
+        "straight down, rad (0 = from above, pi/2 = horizontal).",
     )
     description: str = Field(default="", description="What happens at this frame.")
 
     @model_validator(mode="after")
     def _unit_approach(self) -> FrameSpec:
-        if math.hypot(*self.approach) < 1e-6:
-            raise ValueError("approach must be a non-zero vector")
+        _check_approach(self.approach)
         return self
 
 
 class GraspSpec(Model):
-    """A grasp (tool-changer latch) point on a tool or object, in its body frame."""
+    """A grasp (tool-changer latch) point on a tool or object, in its body frame.
+
+    A 'radial' approach is evaluated at the body's initial pose and then fixed in the body.
+    """
 
     position: Vec3 = Field(description="Grasp point in the body frame, m.")
-    approach: Vec3 = Field(
-        default=(0.0, 0.0, -1.0), description="Tool-point approach direction, body frame."
+    approach: Approach = Field(default="radial", description=_APPROACH_TEXT)
+    tilt: float = Field(
+        default=DEFAULT_TILT,
+        ge=0.0,
+        le=math.pi,
+        description="Radial approach: angle from straight down, rad.",
     )
+
+    @model_validator(mode="after")
+    def _unit_approach(self) -> GraspSpec:
+        _check_approach(self.approach)
+        return self
 
 
 class Placement(Model):

@@ -70,14 +70,14 @@ modules:
     pose: {ring: 7}
     size: [0.45, 0.40, 0.78]
     frames:
-      - {name: tray_slot, kind: slot, position: [0.22, 0.0, 0.80], approach: [1.0, 0.0, 0.0], description: "cavity floor, tray pushed in from the front"}
+      - {name: tray_slot, kind: slot, position: [0.22, 0.0, 0.80], tilt: 1.5708, description: "cavity floor, tray pushed in from the front"}
   - name: salamander
     type: salamander_broiler
     bus_id: 5
     pose: {ring: 7, z: 1.10}
     size: [0.45, 0.40, 0.30]
     frames:
-      - {name: grill, kind: work, position: [0.20, 0.0, 0.02], approach: [1.0, 0.0, 0.0], description: "grill plate under the top heater"}
+      - {name: grill, kind: work, position: [0.20, 0.0, 0.02], tilt: 1.5708, description: "grill plate under the top heater"}
   - name: tool_rack
     type: tool_rack
     bus_id: 11
@@ -109,13 +109,13 @@ modules:
       - {name: box, kind: slot, position: [0.345, -0.10, 1.0]}
 tools:
   - {name: fry_basket, type: fry_basket, mass: 0.6, size: [0.16, 0.17, 0.10], at: tool_rack.fry_basket,
-     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.20, 0.0, 0.17], approach: [1.0, 0.0, 0.0]}}
+     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.20, 0.0, 0.17]}}
   - {name: pasta_basket, type: fry_basket, mass: 0.6, size: [0.16, 0.17, 0.10], at: tool_rack.pasta_basket,
-     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.20, 0.0, 0.17], approach: [1.0, 0.0, 0.0]}}
+     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.20, 0.0, 0.17]}}
   - {name: induction_pan, type: induction_pan, mass: 1.2, size: [0.26, 0.26, 0.05], at: cooktop.pan_mount,
-     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.30, 0.0, 0.06], approach: [1.0, 0.0, 0.0]}}
+     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.30, 0.0, 0.06], tilt: 0.7854}}
   - {name: pot, type: pot, mass: 1.0, size: [0.22, 0.22, 0.16], at: rotating_pot.mount,
-     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.19, 0.0, 0.14], approach: [1.0, 0.0, 0.0]}}
+     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.19, 0.0, 0.14]}}
   - {name: tongs, type: tongs, mass: 0.25, size: [0.24, 0.04, 0.03], at: tool_rack.tongs, tip: [0.12, 0.0, 0.015],
      material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.09, 0.0, 0.03]}}
   - {name: spatula, type: spatula, mass: 0.2, size: [0.28, 0.08, 0.02], at: tool_rack.spatula, tip: [0.14, 0.0, 0.01],

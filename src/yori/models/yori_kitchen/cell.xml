@@ -45,10 +45,10 @@
     <body name="cooktop" pos="0.68 0 0" quat="1 0 0 0" childclass="kitchen">
       <geom name="cooktop/cabinet" class="kitchen" type="box" pos="0.225 0 0.41" size="0.225 0.2 0.41" material="cabinet" />
       <geom name="cooktop/zone" class="kitchen_visual" type="cylinder" pos="0.2 0 0.8205" size="0.12 0.0005" material="glass" />
-      <site name="cooktop__pan_mount" pos="0.2 0 0.82" quat="0 1 0 0" />
-      <site name="cooktop__sweep_start" pos="0.2 0.06 0.88" quat="0 1 0 0" />
+      <site name="cooktop__pan_mount" pos="0.2 0 0.82" quat="0 0.8660254038 0 0.5" />
+      <site name="cooktop__sweep_start" pos="0.2 0.06 0.88" quat="0.0170158284 -0.8655237633 -0.0294722793 -0.4997103777" />
     </body>
-    <body name="deep_fryer" pos="0.550132 0.399694 0" quat="0.951057 0 0 0.309017" childclass="kitchen">
+    <body name="deep_fryer" pos="0.550132 0.399694 0" quat="0.9510565163 0 0 0.3090169944" childclass="kitchen">
       <geom name="deep_fryer/cabinet" class="kitchen" type="box" pos="0.225 0 0.38" size="0.225 0.2 0.38" material="cabinet" />
       <geom name="deep_fryer/vat_floor" class="kitchen" type="box" pos="0.225 0 0.7675" size="0.125 0.135 0.0075" material="steel" />
       <geom name="deep_fryer/vat_wall_front" class="kitchen" type="box" pos="0.1075 0 0.84" size="0.0075 0.135 0.08" material="steel" />
@@ -57,10 +57,10 @@
       <geom name="deep_fryer/vat_wall_right" class="kitchen" type="box" pos="0.225 -0.1275 0.84" size="0.11 0.0075 0.08" material="steel" />
       <geom name="deep_fryer/oil" class="kitchen_visual" type="box" pos="0.225 0 0.7875" size="0.11 0.12 0.0125" material="oil" />
       <geom name="deep_fryer/controls" class="kitchen" type="box" pos="0.415 0 0.885" size="0.035 0.2 0.125" material="panel" />
-      <site name="deep_fryer__basket_mount" pos="0.22 0 0.78" quat="0 1 0 0" />
-      <site name="deep_fryer__drop" pos="0.22 0 1.1" quat="0 1 0 0" />
+      <site name="deep_fryer__basket_mount" pos="0.22 0 0.78" quat="0 -0.8660254038 0 -0.5" />
+      <site name="deep_fryer__drop" pos="0.22 0 1.1" quat="0 -0.8660254038 0 -0.5" />
     </body>
-    <body name="pasta_cooker" pos="0.550132 -0.399694 0" quat="0.951057 0 0 -0.309017" childclass="kitchen">
+    <body name="pasta_cooker" pos="0.550132 -0.399694 0" quat="0.9510565163 0 0 -0.3090169944" childclass="kitchen">
       <geom name="pasta_cooker/cabinet" class="kitchen" type="box" pos="0.225 0 0.38" size="0.225 0.2 0.38" material="cabinet" />
       <geom name="pasta_cooker/vat_floor" class="kitchen" type="box" pos="0.225 0 0.7675" size="0.125 0.135 0.0075" material="steel" />
       <geom name="pasta_cooker/vat_wall_front" class="kitchen" type="box" pos="0.1075 0 0.84" size="0.0075 0.135 0.08" material="steel" />
@@ -69,10 +69,10 @@
       <geom name="pasta_cooker/vat_wall_right" class="kitchen" type="box" pos="0.225 -0.1275 0.84" size="0.11 0.0075 0.08" material="steel" />
       <geom name="pasta_cooker/water" class="kitchen_visual" type="box" pos="0.225 0 0.7875" size="0.11 0.12 0.0125" material="water" />
       <geom name="pasta_cooker/controls" class="kitchen" type="box" pos="0.415 0 0.885" size="0.035 0.2 0.125" material="panel" />
-      <site name="pasta_cooker__basket_mount" pos="0.22 0 0.78" quat="0 1 0 0" />
-      <site name="pasta_cooker__drop" pos="0.22 0 1.1" quat="0 1 0 0" />
+      <site name="pasta_cooker__basket_mount" pos="0.22 0 0.78" quat="0 0.8660254038 0 0.5" />
+      <site name="pasta_cooker__drop" pos="0.22 0 1.1" quat="0 0.8660254038 0 0.5" />
     </body>
-    <body name="spice_dispenser" pos="0.210132 0.646718 0" quat="0.809017 0 0 0.587785" childclass="kitchen">
+    <body name="spice_dispenser" pos="0.210132 0.646718 0" quat="0.8090169944 0 0 0.5877852523" childclass="kitchen">
       <geom name="spice_dispenser/cabinet" class="kitchen" type="box" pos="0.225 0 0.4" size="0.225 0.2 0.4" material="cabinet" />
       <geom name="spice_dispenser/column" class="kitchen" type="box" pos="0.41 0 1.11" size="0.04 0.08 0.31" material="panel" />
       <geom name="spice_dispenser/head" class="kitchen" type="box" pos="0.245 0 1.34" size="0.125 0.08 0.06" material="panel" />
@@ -80,49 +80,49 @@
       <geom name="spice_dispenser/nozzle_1" class="kitchen" type="cylinder" pos="0.2 0 1.27" size="0.012 0.01" material="steel" />
       <geom name="spice_dispenser/nozzle_2" class="kitchen" type="cylinder" pos="0.2 0.04 1.27" size="0.012 0.01" material="steel" />
       <geom name="spice_dispenser/drip_tray" class="kitchen_visual" type="box" pos="0.2 0 0.8015" size="0.1 0.1 0.0015" material="steel" />
-      <site name="spice_dispenser__outlet" pos="0.2 0 1.12" quat="0 1 0 0" />
-      <site name="spice_dispenser__tray" pos="0.2 0 0.8" quat="0 1 0 0" />
+      <site name="spice_dispenser__outlet" pos="0.2 0 1.12" quat="0 0.8660254038 0 0.5" />
+      <site name="spice_dispenser__tray" pos="0.2 0 0.8" quat="0 0.8660254038 0 0.5" />
     </body>
-    <body name="rotating_pot" pos="0.210132 -0.646718 0" quat="0.809017 0 0 -0.587785" childclass="kitchen">
+    <body name="rotating_pot" pos="0.210132 -0.646718 0" quat="0.8090169944 0 0 -0.5877852523" childclass="kitchen">
       <geom name="rotating_pot/cabinet" class="kitchen" type="box" pos="0.225 0 0.37" size="0.225 0.2 0.37" material="cabinet" />
       <geom name="rotating_pot/plate" class="kitchen" type="cylinder" pos="0.22 0 0.77" size="0.13 0.03" material="steel" />
       <geom name="rotating_pot/column" class="kitchen" type="box" pos="0.42 0 1.015" size="0.03 0.08 0.275" material="panel" />
-      <site name="rotating_pot__mount" pos="0.22 0 0.8" quat="0 1 0 0" />
-      <site name="rotating_pot__drop" pos="0.22 0 1.12" quat="0 1 0 0" />
+      <site name="rotating_pot__mount" pos="0.22 0 0.8" quat="0 0.8660254038 0 0.5" />
+      <site name="rotating_pot__drop" pos="0.22 0 1.12" quat="0 0.8660254038 0 0.5" />
     </body>
-    <body name="shelf" pos="-0.210132 0.646718 0" quat="0.587785 0 0 0.809017" childclass="kitchen">
+    <body name="shelf" pos="-0.210132 0.646718 0" quat="0.5877852523 0 0 0.8090169944" childclass="kitchen">
       <geom name="shelf/cabinet" class="kitchen" type="box" pos="0.1125 0 0.43" size="0.1125 0.2 0.43" material="cabinet" />
       <geom name="shelf/upper" class="kitchen" type="box" pos="0.3375 0 0.53" size="0.1125 0.2 0.53" material="cabinet" />
-      <site name="shelf__slot_1" pos="0.11 0.1 0.86" quat="0 1 0 0" />
-      <site name="shelf__slot_2" pos="0.11 -0.1 0.86" quat="0 1 0 0" />
-      <site name="shelf__slot_3" pos="0.335 0.1 1.06" quat="0 1 0 0" />
-      <site name="shelf__slot_4" pos="0.335 -0.1 1.06" quat="0 1 0 0" />
+      <site name="shelf__slot_1" pos="0.11 0.1 0.86" quat="0.0314573666 -0.8643097259 -0.0544857572 -0.4990094529" />
+      <site name="shelf__slot_2" pos="0.11 -0.1 0.86" quat="0.0314573666 0.8643097259 -0.0544857572 0.4990094529" />
+      <site name="shelf__slot_3" pos="0.335 0.1 1.06" quat="0.0245414451 -0.8649815908 -0.0425070298 -0.4993973543" />
+      <site name="shelf__slot_4" pos="0.335 -0.1 1.06" quat="0.0245414451 0.8649815908 -0.0425070298 0.4993973543" />
     </body>
-    <body name="oven" pos="-0.210132 -0.646718 0" quat="0.587785 0 0 -0.809017" childclass="kitchen">
+    <body name="oven" pos="-0.210132 -0.646718 0" quat="0.5877852523 0 0 -0.8090169944" childclass="kitchen">
       <geom name="oven/cabinet" class="kitchen" type="box" pos="0.225 0 0.39" size="0.225 0.2 0.39" material="cabinet" />
       <geom name="oven/cavity_floor" class="kitchen" type="box" pos="0.225 0 0.79" size="0.225 0.2 0.01" material="steel" />
       <geom name="oven/cavity_top" class="kitchen" type="box" pos="0.225 0 1.0925" size="0.225 0.2 0.0075" material="steel" />
       <geom name="oven/cavity_side_left" class="kitchen" type="box" pos="0.225 0.1925 0.94" size="0.225 0.0075 0.16" material="steel" />
       <geom name="oven/cavity_side_right" class="kitchen" type="box" pos="0.225 -0.1925 0.94" size="0.225 0.0075 0.16" material="steel" />
       <geom name="oven/cavity_back" class="kitchen" type="box" pos="0.4425 0 0.94" size="0.0075 0.2 0.16" material="steel" />
-      <site name="oven__tray_slot" pos="0.22 0 0.8" quat="0.5 0.5 0.5 0.5" />
+      <site name="oven__tray_slot" pos="0.22 0 0.8" quat="0.7071080799 0 0.7071054825 0" />
     </body>
-    <body name="salamander" pos="-0.210132 -0.646718 1.1" quat="0.587785 0 0 -0.809017" childclass="kitchen">
+    <body name="salamander" pos="-0.210132 -0.646718 1.1" quat="0.5877852523 0 0 -0.8090169944" childclass="kitchen">
       <geom name="salamander/grill" class="kitchen" type="box" pos="0.225 0 0.01" size="0.225 0.2 0.01" material="steel" />
       <geom name="salamander/heater" class="kitchen" type="box" pos="0.225 0 0.25" size="0.225 0.2 0.05" material="panel" />
       <geom name="salamander/back" class="kitchen" type="box" pos="0.4425 0 0.11" size="0.0075 0.2 0.09" material="steel" />
-      <site name="salamander__grill" pos="0.2 0 0.02" quat="0.5 0.5 0.5 0.5" />
+      <site name="salamander__grill" pos="0.2 0 0.02" quat="0.7071080799 0 0.7071054825 0" />
     </body>
-    <body name="tool_rack" pos="-0.550132 0.399694 0" quat="0.309017 0 0 0.951057" childclass="kitchen">
+    <body name="tool_rack" pos="-0.550132 0.399694 0" quat="0.3090169944 0 0 0.9510565163" childclass="kitchen">
       <geom name="tool_rack/cabinet" class="kitchen" type="box" pos="0.15 0 0.43" size="0.15 0.2 0.43" material="cabinet" />
       <geom name="tool_rack/upper" class="kitchen" type="box" pos="0.4 0 0.5" size="0.1 0.2 0.5" material="cabinet" />
-      <site name="tool_rack__tongs" pos="0.14 0.13 0.86" quat="0 1 0 0" />
-      <site name="tool_rack__spatula" pos="0.14 0 0.86" quat="0 1 0 0" />
-      <site name="tool_rack__squeegee" pos="0.14 -0.13 0.86" quat="0 1 0 0" />
-      <site name="tool_rack__fry_basket" pos="0.4 0.1 1" quat="0 1 0 0" />
-      <site name="tool_rack__pasta_basket" pos="0.4 -0.1 1" quat="0 1 0 0" />
+      <site name="tool_rack__tongs" pos="0.14 0.13 0.86" quat="0.0392665379 -0.8633506918 -0.0680116388 -0.4984557543" />
+      <site name="tool_rack__spatula" pos="0.14 0 0.86" quat="0 0.8660254038 0 0.5" />
+      <site name="tool_rack__squeegee" pos="0.14 -0.13 0.86" quat="0.0392665379 0.8633506918 -0.0680116388 0.4984557543" />
+      <site name="tool_rack__fry_basket" pos="0.4 0.1 1" quat="0.0230741358 -0.8651027412 -0.0399655755 -0.4994673005" />
+      <site name="tool_rack__pasta_basket" pos="0.4 -0.1 1" quat="0.0230741358 0.8651027412 -0.0399655755 0.4994673005" />
     </body>
-    <body name="processor" pos="-0.550132 -0.399694 0" quat="0.309017 0 0 -0.951057" childclass="kitchen">
+    <body name="processor" pos="-0.550132 -0.399694 0" quat="0.3090169944 0 0 -0.9510565163" childclass="kitchen">
       <geom name="processor/cabinet" class="kitchen" type="box" pos="0.225 0 0.4" size="0.225 0.2 0.4" material="cabinet" />
       <geom name="processor/motor" class="kitchen" type="box" pos="0.355 0 0.91" size="0.095 0.12 0.11" material="panel" />
       <geom name="processor/chamber_floor" class="kitchen" type="box" pos="0.15 0 0.8075" size="0.085 0.085 0.0075" material="glass" />
@@ -130,119 +130,119 @@
       <geom name="processor/chamber_wall_back" class="kitchen" type="box" pos="0.2275 0 0.87" size="0.0075 0.085 0.07" material="glass" />
       <geom name="processor/chamber_wall_left" class="kitchen" type="box" pos="0.15 0.0775 0.87" size="0.07 0.0075 0.07" material="glass" />
       <geom name="processor/chamber_wall_right" class="kitchen" type="box" pos="0.15 -0.0775 0.87" size="0.07 0.0075 0.07" material="glass" />
-      <site name="processor__chamber" pos="0.15 0 1.05" quat="0 1 0 0" />
+      <site name="processor__chamber" pos="0.15 0 1.05" quat="0 0.8660254038 0 0.5" />
     </body>
     <body name="trolley" pos="-0.68 0 0" quat="0 0 0 1" childclass="kitchen">
       <geom name="trolley/cabinet" class="kitchen" type="box" pos="0.1125 0 0.43" size="0.1125 0.2 0.43" material="cabinet" />
       <geom name="trolley/upper" class="kitchen" type="box" pos="0.3375 0 0.5" size="0.1125 0.2 0.5" material="cabinet" />
-      <site name="trolley__plate_1" pos="0.11 0.1 0.86" quat="0 1 0 0" />
-      <site name="trolley__plate_2" pos="0.11 -0.1 0.86" quat="0 1 0 0" />
-      <site name="trolley__tray" pos="0.345 0.1 1" quat="0 1 0 0" />
-      <site name="trolley__box" pos="0.345 -0.1 1" quat="0 1 0 0" />
+      <site name="trolley__plate_1" pos="0.11 0.1 0.86" quat="0.0314573666 -0.8643097259 -0.0544857572 -0.4990094529" />
+      <site name="trolley__plate_2" pos="0.11 -0.1 0.86" quat="0.0314573666 0.8643097259 -0.0544857572 0.4990094529" />
+      <site name="trolley__tray" pos="0.345 0.1 1" quat="0.024303719 -0.865001727 -0.0420952762 -0.4994089799" />
+      <site name="trolley__box" pos="0.345 -0.1 1" quat="0.024303719 0.865001727 -0.0420952762 0.4994089799" />
     </body>
-    <body name="fry_basket" pos="-0.932517 0.553906 1.002" quat="0.309017 0 0 0.951057" childclass="kitchen_movable">
+    <body name="fry_basket" pos="-0.932517 0.553906 1.002" quat="0.3090169944 0 0 0.9510565163" childclass="kitchen_movable">
       <freejoint name="fry_basket__joint" />
-      <geom name="fry_basket/floor" class="kitchen_movable" type="box" pos="0 0 0.0025" size="0.08 0.085 0.0025" material="fry_basket_mat" mass="0.136744" friction="0.4 0.005 0.0001" />
-      <geom name="fry_basket/wall_front" class="kitchen_movable" type="box" pos="-0.0775 0 0.05" size="0.0025 0.085 0.05" material="fry_basket_mat" mass="0.085465" friction="0.4 0.005 0.0001" />
-      <geom name="fry_basket/wall_back" class="kitchen_movable" type="box" pos="0.0775 0 0.05" size="0.0025 0.085 0.05" material="fry_basket_mat" mass="0.085465" friction="0.4 0.005 0.0001" />
-      <geom name="fry_basket/wall_left" class="kitchen_movable" type="box" pos="0 0.0825 0.05" size="0.075 0.0025 0.05" material="fry_basket_mat" mass="0.07541" friction="0.4 0.005 0.0001" />
-      <geom name="fry_basket/wall_right" class="kitchen_movable" type="box" pos="0 -0.0825 0.05" size="0.075 0.0025 0.05" material="fry_basket_mat" mass="0.07541" friction="0.4 0.005 0.0001" />
-      <geom name="fry_basket/riser" class="kitchen_movable" type="box" pos="-0.086 0 0.134" size="0.006 0.008 0.044" material="fry_basket_mat" mass="0.016988" friction="0.4 0.005 0.0001" />
-      <geom name="fry_basket/handle" class="kitchen_movable" type="box" pos="-0.14 0 0.17" size="0.06 0.012 0.008" material="fry_basket_mat" mass="0.046332" friction="0.4 0.005 0.0001" />
-      <geom name="fry_basket/interface" class="kitchen_movable" type="box" pos="-0.23 0 0.17" size="0.03 0.018 0.018" material="fry_basket_mat" mass="0.078185" friction="0.4 0.005 0.0001" />
-      <site name="fry_basket__grasp" pos="-0.2 0 0.17" quat="0.5 0.5 0.5 0.5" />
+      <geom name="fry_basket/floor" class="kitchen_movable" type="box" pos="0 0 0.0025" size="0.08 0.085 0.0025" material="fry_basket_mat" mass="0.134992598" friction="0.4 0.005 0.0001" />
+      <geom name="fry_basket/wall_front" class="kitchen_movable" type="box" pos="-0.0775 0 0.05" size="0.0025 0.085 0.05" material="fry_basket_mat" mass="0.084370374" friction="0.4 0.005 0.0001" />
+      <geom name="fry_basket/wall_back" class="kitchen_movable" type="box" pos="0.0775 0 0.05" size="0.0025 0.085 0.05" material="fry_basket_mat" mass="0.084370374" friction="0.4 0.005 0.0001" />
+      <geom name="fry_basket/wall_left" class="kitchen_movable" type="box" pos="0 0.0825 0.05" size="0.075 0.0025 0.05" material="fry_basket_mat" mass="0.0744444477" friction="0.4 0.005 0.0001" />
+      <geom name="fry_basket/wall_right" class="kitchen_movable" type="box" pos="0 -0.0825 0.05" size="0.075 0.0025 0.05" material="fry_basket_mat" mass="0.0744444477" friction="0.4 0.005 0.0001" />
+      <geom name="fry_basket/riser" class="kitchen_movable" type="box" pos="-0.086 0 0.134" size="0.006 0.008 0.044" material="fry_basket_mat" mass="0.0167708452" friction="0.4 0.005 0.0001" />
+      <geom name="fry_basket/handle" class="kitchen_movable" type="box" pos="-0.14 0 0.17" size="0.06 0.012 0.008" material="fry_basket_mat" mass="0.0457386687" friction="0.4 0.005 0.0001" />
+      <geom name="fry_basket/interface" class="kitchen_movable" type="capsule" size="0.018" material="fry_basket_mat" fromto="-0.2 0 0.17 -0.251629 -0.005867 0.2" mass="0.0848682443" friction="0.4 0.005 0.0001" />
+      <site name="fry_basket__grasp" pos="-0.2 0 0.17" quat="0.0282726573 -0.8646397924 -0.0489696789 -0.4992000169" />
     </body>
-    <body name="pasta_basket" pos="-0.81496 0.71571 1.002" quat="0.309017 0 0 0.951057" childclass="kitchen_movable">
+    <body name="pasta_basket" pos="-0.81496 0.71571 1.002" quat="0.3090169944 0 0 0.9510565163" childclass="kitchen_movable">
       <freejoint name="pasta_basket__joint" />
-      <geom name="pasta_basket/floor" class="kitchen_movable" type="box" pos="0 0 0.0025" size="0.08 0.085 0.0025" material="pasta_basket_mat" mass="0.136744" friction="0.4 0.005 0.0001" />
-      <geom name="pasta_basket/wall_front" class="kitchen_movable" type="box" pos="-0.0775 0 0.05" size="0.0025 0.085 0.05" material="pasta_basket_mat" mass="0.085465" friction="0.4 0.005 0.0001" />
-      <geom name="pasta_basket/wall_back" class="kitchen_movable" type="box" pos="0.0775 0 0.05" size="0.0025 0.085 0.05" material="pasta_basket_mat" mass="0.085465" friction="0.4 0.005 0.0001" />
-      <geom name="pasta_basket/wall_left" class="kitchen_movable" type="box" pos="0 0.0825 0.05" size="0.075 0.0025 0.05" material="pasta_basket_mat" mass="0.07541" friction="0.4 0.005 0.0001" />
-      <geom name="pasta_basket/wall_right" class="kitchen_movable" type="box" pos="0 -0.0825 0.05" size="0.075 0.0025 0.05" material="pasta_basket_mat" mass="0.07541" friction="0.4 0.005 0.0001" />
-      <geom name="pasta_basket/riser" class="kitchen_movable" type="box" pos="-0.086 0 0.134" size="0.006 0.008 0.044" material="pasta_basket_mat" mass="0.016988" friction="0.4 0.005 0.0001" />
-      <geom name="pasta_basket/handle" class="kitchen_movable" type="box" pos="-0.14 0 0.17" size="0.06 0.012 0.008" material="pasta_basket_mat" mass="0.046332" friction="0.4 0.005 0.0001" />
-      <geom name="pasta_basket/interface" class="kitchen_movable" type="box" pos="-0.23 0 0.17" size="0.03 0.018 0.018" material="pasta_basket_mat" mass="0.078185" friction="0.4 0.005 0.0001" />
-      <site name="pasta_basket__grasp" pos="-0.2 0 0.17" quat="0.5 0.5 0.5 0.5" />
+      <geom name="pasta_basket/floor" class="kitchen_movable" type="box" pos="0 0 0.0025" size="0.08 0.085 0.0025" material="pasta_basket_mat" mass="0.134992598" friction="0.4 0.005 0.0001" />
+      <geom name="pasta_basket/wall_front" class="kitchen_movable" type="box" pos="-0.0775 0 0.05" size="0.0025 0.085 0.05" material="pasta_basket_mat" mass="0.084370374" friction="0.4 0.005 0.0001" />
+      <geom name="pasta_basket/wall_back" class="kitchen_movable" type="box" pos="0.0775 0 0.05" size="0.0025 0.085 0.05" material="pasta_basket_mat" mass="0.084370374" friction="0.4 0.005 0.0001" />
+      <geom name="pasta_basket/wall_left" class="kitchen_movable" type="box" pos="0 0.0825 0.05" size="0.075 0.0025 0.05" material="pasta_basket_mat" mass="0.0744444477" friction="0.4 0.005 0.0001" />
+      <geom name="pasta_basket/wall_right" class="kitchen_movable" type="box" pos="0 -0.0825 0.05" size="0.075 0.0025 0.05" material="pasta_basket_mat" mass="0.0744444477" friction="0.4 0.005 0.0001" />
+      <geom name="pasta_basket/riser" class="kitchen_movable" type="box" pos="-0.086 0 0.134" size="0.006 0.008 0.044" material="pasta_basket_mat" mass="0.0167708452" friction="0.4 0.005 0.0001" />
+      <geom name="pasta_basket/handle" class="kitchen_movable" type="box" pos="-0.14 0 0.17" size="0.06 0.012 0.008" material="pasta_basket_mat" mass="0.0457386687" friction="0.4 0.005 0.0001" />
+      <geom name="pasta_basket/interface" class="kitchen_movable" type="capsule" size="0.018" material="pasta_basket_mat" fromto="-0.2 0 0.17 -0.251629 0.005867 0.2" mass="0.0848682443" friction="0.4 0.005 0.0001" />
+      <site name="pasta_basket__grasp" pos="-0.2 0 0.17" quat="0.0282726573 0.8646397924 -0.0489696789 0.4992000169" />
     </body>
     <body name="induction_pan" pos="0.88 0 0.822" quat="1 0 0 0" childclass="kitchen_movable">
       <freejoint name="induction_pan__joint" />
-      <geom name="induction_pan/body" class="kitchen_movable" type="cylinder" pos="0 0 0.025" size="0.13 0.025" material="induction_pan_mat" mass="1.136463" friction="0.4 0.005 0.0001" />
-      <geom name="induction_pan/riser" class="kitchen_movable" type="box" pos="-0.136 0 0.054" size="0.006 0.008 0.014" material="induction_pan_mat" mass="0.002301" friction="0.4 0.005 0.0001" />
-      <geom name="induction_pan/handle" class="kitchen_movable" type="box" pos="-0.215 0 0.06" size="0.085 0.012 0.008" material="induction_pan_mat" mass="0.027947" friction="0.4 0.005 0.0001" />
-      <geom name="induction_pan/interface" class="kitchen_movable" type="box" pos="-0.33 0 0.06" size="0.03 0.018 0.018" material="induction_pan_mat" mass="0.033289" friction="0.4 0.005 0.0001" />
-      <site name="induction_pan__grasp" pos="-0.3 0 0.06" quat="0.5 0.5 0.5 0.5" />
+      <geom name="induction_pan/body" class="kitchen_movable" type="cylinder" pos="0 0 0.025" size="0.13 0.025" material="induction_pan_mat" mass="1.13333255" friction="0.4 0.005 0.0001" />
+      <geom name="induction_pan/riser" class="kitchen_movable" type="box" pos="-0.136 0 0.054" size="0.006 0.008 0.014" material="induction_pan_mat" mass="0.00229514453" friction="0.4 0.005 0.0001" />
+      <geom name="induction_pan/handle" class="kitchen_movable" type="box" pos="-0.215 0 0.06" size="0.085 0.012 0.008" material="induction_pan_mat" mass="0.0278696122" friction="0.4 0.005 0.0001" />
+      <geom name="induction_pan/interface" class="kitchen_movable" type="capsule" size="0.018" material="induction_pan_mat" fromto="-0.3 0 0.06 -0.342426 0 0.102426" mass="0.0365026966" friction="0.4 0.005 0.0001" />
+      <site name="induction_pan__grasp" pos="-0.3 0 0.06" quat="0 0.9238791811 0 0.3826842808" />
     </body>
-    <body name="pot" pos="0.278115 -0.855951 0.802" quat="0.809017 0 0 -0.587785" childclass="kitchen_movable">
+    <body name="pot" pos="0.278115 -0.855951 0.802" quat="0.8090169944 0 0 -0.5877852523" childclass="kitchen_movable">
       <freejoint name="pot__joint" />
-      <geom name="pot/floor" class="kitchen_movable" type="box" pos="0 0 0.0025" size="0.11 0.11 0.0025" material="pot_mat" mass="0.233033" friction="0.4 0.005 0.0001" />
-      <geom name="pot/wall_front" class="kitchen_movable" type="box" pos="-0.1075 0 0.08" size="0.0025 0.11 0.08" material="pot_mat" mass="0.169478" friction="0.4 0.005 0.0001" />
-      <geom name="pot/wall_back" class="kitchen_movable" type="box" pos="0.1075 0 0.08" size="0.0025 0.11 0.08" material="pot_mat" mass="0.169478" friction="0.4 0.005 0.0001" />
-      <geom name="pot/wall_left" class="kitchen_movable" type="box" pos="0 0.1075 0.08" size="0.105 0.0025 0.08" material="pot_mat" mass="0.161775" friction="0.4 0.005 0.0001" />
-      <geom name="pot/wall_right" class="kitchen_movable" type="box" pos="0 -0.1075 0.08" size="0.105 0.0025 0.08" material="pot_mat" mass="0.161775" friction="0.4 0.005 0.0001" />
-      <geom name="pot/handle" class="kitchen_movable" type="box" pos="-0.15 0 0.14" size="0.04 0.012 0.008" material="pot_mat" mass="0.029582" friction="0.4 0.005 0.0001" />
-      <geom name="pot/interface" class="kitchen_movable" type="box" pos="-0.22 0 0.14" size="0.03 0.018 0.018" material="pot_mat" mass="0.074879" friction="0.4 0.005 0.0001" />
-      <site name="pot__grasp" pos="-0.19 0 0.14" quat="0.5 0.5 0.5 0.5" />
+      <geom name="pot/floor" class="kitchen_movable" type="box" pos="0 0 0.0025" size="0.11 0.11 0.0025" material="pot_mat" mass="0.231308552" friction="0.4 0.005 0.0001" />
+      <geom name="pot/wall_front" class="kitchen_movable" type="box" pos="-0.1075 0 0.08" size="0.0025 0.11 0.08" material="pot_mat" mass="0.168224401" friction="0.4 0.005 0.0001" />
+      <geom name="pot/wall_back" class="kitchen_movable" type="box" pos="0.1075 0 0.08" size="0.0025 0.11 0.08" material="pot_mat" mass="0.168224401" friction="0.4 0.005 0.0001" />
+      <geom name="pot/wall_left" class="kitchen_movable" type="box" pos="0 0.1075 0.08" size="0.105 0.0025 0.08" material="pot_mat" mass="0.160577838" friction="0.4 0.005 0.0001" />
+      <geom name="pot/wall_right" class="kitchen_movable" type="box" pos="0 -0.1075 0.08" size="0.105 0.0025 0.08" material="pot_mat" mass="0.160577838" friction="0.4 0.005 0.0001" />
+      <geom name="pot/handle" class="kitchen_movable" type="box" pos="-0.15 0 0.14" size="0.04 0.012 0.008" material="pot_mat" mass="0.0293628046" friction="0.4 0.005 0.0001" />
+      <geom name="pot/interface" class="kitchen_movable" type="capsule" size="0.018" material="pot_mat" fromto="-0.19 0 0.14 -0.241962 0 0.17" mass="0.0817241652" friction="0.4 0.005 0.0001" />
+      <site name="pot__grasp" pos="-0.19 0 0.14" quat="0 0.8660254038 0 0.5" />
     </body>
-    <body name="tongs" pos="-0.739806 0.376812 0.862" quat="0.309017 0 0 0.951057" childclass="kitchen_movable">
+    <body name="tongs" pos="-0.739806 0.376812 0.862" quat="0.3090169944 0 0 0.9510565163" childclass="kitchen_movable">
       <freejoint name="tongs__joint" />
-      <geom name="tongs/body" class="kitchen_movable" type="box" pos="0 0 0.015" size="0.12 0.02 0.015" material="tongs_mat" mass="0.19685" friction="0.4 0.005 0.0001" />
-      <geom name="tongs/interface" class="kitchen_movable" type="box" pos="-0.09 0 0.06" size="0.018 0.018 0.03" material="tongs_mat" mass="0.05315" friction="0.4 0.005 0.0001" />
-      <site name="tongs__grasp" pos="-0.09 0 0.03" quat="0 1 0 0" />
+      <geom name="tongs/body" class="kitchen_movable" type="box" pos="0 0 0.015" size="0.12 0.02 0.015" material="tongs_mat" mass="0.192770266" friction="0.4 0.005 0.0001" />
+      <geom name="tongs/interface" class="kitchen_movable" type="capsule" size="0.018" material="tongs_mat" fromto="-0.09 0 0.03 -0.141157 -0.00911 0.06" mass="0.0572297341" friction="0.4 0.005 0.0001" />
+      <site name="tongs__grasp" pos="-0.09 0 0.03" quat="0.0440016797 -0.8626653792 -0.0762131449 -0.4980600889" />
       <site name="tongs__tip" pos="0.12 0 0.015" />
     </body>
-    <body name="spatula" pos="-0.663394 0.481984 0.862" quat="0.309017 0 0 0.951057" childclass="kitchen_movable">
+    <body name="spatula" pos="-0.663394 0.481984 0.862" quat="0.3090169944 0 0 0.9510565163" childclass="kitchen_movable">
       <freejoint name="spatula__joint" />
-      <geom name="spatula/body" class="kitchen_movable" type="box" pos="0 0 0.01" size="0.14 0.04 0.01" material="spatula_mat" mass="0.17042" friction="0.3 0.005 0.0001" />
-      <geom name="spatula/interface" class="kitchen_movable" type="box" pos="-0.11 0 0.05" size="0.018 0.018 0.03" material="spatula_mat" mass="0.02958" friction="0.3 0.005 0.0001" />
-      <site name="spatula__grasp" pos="-0.11 0 0.02" quat="0 1 0 0" />
+      <geom name="spatula/body" class="kitchen_movable" type="box" pos="0 0 0.01" size="0.14 0.04 0.01" material="spatula_mat" mass="0.167947017" friction="0.3 0.005 0.0001" />
+      <geom name="spatula/interface" class="kitchen_movable" type="capsule" size="0.018" material="spatula_mat" fromto="-0.11 0 0.02 -0.161962 0 0.05" mass="0.0320529828" friction="0.3 0.005 0.0001" />
+      <site name="spatula__grasp" pos="-0.11 0 0.02" quat="0 0.8660254038 0 0.5" />
       <site name="spatula__tip" pos="0.14 0 0.01" />
     </body>
-    <body name="squeegee" pos="-0.586982 0.587156 0.862" quat="0.309017 0 0 0.951057" childclass="kitchen_movable">
+    <body name="squeegee" pos="-0.586982 0.587156 0.862" quat="0.3090169944 0 0 0.9510565163" childclass="kitchen_movable">
       <freejoint name="squeegee__joint" />
-      <geom name="squeegee/body" class="kitchen_movable" type="box" pos="0 0 0.02" size="0.11 0.06 0.02" material="squeegee_mat" mass="0.232854" friction="0.8 0.005 0.0001" />
-      <geom name="squeegee/interface" class="kitchen_movable" type="box" pos="-0.09 0 0.07" size="0.018 0.018 0.03" material="squeegee_mat" mass="0.017146" friction="0.8 0.005 0.0001" />
-      <site name="squeegee__grasp" pos="-0.09 0 0.04" quat="0 1 0 0" />
+      <geom name="squeegee/body" class="kitchen_movable" type="box" pos="0 0 0.02" size="0.11 0.06 0.02" material="squeegee_mat" mass="0.231274317" friction="0.8 0.005 0.0001" />
+      <geom name="squeegee/interface" class="kitchen_movable" type="capsule" size="0.018" material="squeegee_mat" fromto="-0.09 0 0.04 -0.141157 0.00911 0.07" mass="0.0187256826" friction="0.8 0.005 0.0001" />
+      <site name="squeegee__grasp" pos="-0.09 0 0.04" quat="0.0440016797 0.8626653792 -0.0762131449 0.4980600889" />
       <site name="squeegee__tip" pos="0.1 0 0" />
     </body>
-    <body name="fries" pos="-0.339229 0.720433 0.862" quat="0.587785 0 0 0.809017" childclass="kitchen_movable">
+    <body name="fries" pos="-0.339229 0.720433 0.862" quat="0.5877852523 0 0 0.8090169944" childclass="kitchen_movable">
       <freejoint name="fries__joint" />
       <geom name="fries/body" class="kitchen_movable" type="box" pos="0 0 0.025" size="0.05 0.05 0.025" material="fries_mat" mass="0.15" friction="0.5 0.005 0.0001" />
-      <site name="fries__grasp" pos="0 0 0.05" quat="0 1 0 0" />
+      <site name="fries__grasp" pos="0 0 0.05" quat="0.0314573666 -0.8643097259 -0.0544857572 -0.4990094529" />
     </body>
-    <body name="steak" pos="-0.149018 0.782236 0.862" quat="0.587785 0 0 0.809017" childclass="kitchen_movable">
+    <body name="steak" pos="-0.149018 0.782236 0.862" quat="0.5877852523 0 0 0.8090169944" childclass="kitchen_movable">
       <freejoint name="steak__joint" />
       <geom name="steak/body" class="kitchen_movable" type="box" pos="0 0 0.0125" size="0.06 0.04 0.0125" material="steak_mat" mass="0.25" friction="0.6 0.005 0.0001" />
-      <site name="steak__grasp" pos="0 0 0.025" quat="0 1 0 0" />
+      <site name="steak__grasp" pos="0 0 0.025" quat="0.0314573666 0.8643097259 -0.0544857572 0.4990094529" />
     </body>
-    <body name="chicken" pos="-0.408758 0.934421 1.062" quat="0.587785 0 0 0.809017" childclass="kitchen_movable">
+    <body name="chicken" pos="-0.408758 0.934421 1.062" quat="0.5877852523 0 0 0.8090169944" childclass="kitchen_movable">
       <freejoint name="chicken__joint" />
       <geom name="chicken/body" class="kitchen_movable" type="box" pos="0 0 0.025" size="0.05 0.04 0.025" material="chicken_mat" mass="0.2" friction="0.7 0.005 0.0001" />
-      <site name="chicken__grasp" pos="0 0 0.05" quat="0 1 0 0" />
+      <site name="chicken__grasp" pos="0 0 0.05" quat="0.0245414451 -0.8649815908 -0.0425070298 -0.4993973543" />
     </body>
-    <body name="penne" pos="-0.218547 0.996224 1.062" quat="0.587785 0 0 0.809017" childclass="kitchen_movable">
+    <body name="penne" pos="-0.218547 0.996224 1.062" quat="0.5877852523 0 0 0.8090169944" childclass="kitchen_movable">
       <freejoint name="penne__joint" />
       <geom name="penne/body" class="kitchen_movable" type="box" pos="0 0 0.025" size="0.05 0.05 0.025" material="penne_mat" mass="0.12" friction="0.45 0.005 0.0001" />
-      <site name="penne__grasp" pos="0 0 0.05" quat="0 1 0 0" />
+      <site name="penne__grasp" pos="0 0 0.05" quat="0.0245414451 0.8649815908 -0.0425070298 0.4993973543" />
     </body>
     <body name="plate_1" pos="-0.79 -0.1 0.862" quat="0 0 0 1" childclass="kitchen_movable">
       <freejoint name="plate_1__joint" />
       <geom name="plate_1/body" class="kitchen_movable" type="cylinder" pos="0 0 0.01" size="0.09 0.01" material="plate_1_mat" mass="0.35" friction="0.5 0.005 0.0001" />
-      <site name="plate_1__grasp" pos="0 0 0.02" quat="0 1 0 0" />
+      <site name="plate_1__grasp" pos="0 0 0.02" quat="0.0314573666 -0.8643097259 -0.0544857572 -0.4990094529" />
     </body>
     <body name="plate_2" pos="-0.79 0.1 0.862" quat="0 0 0 1" childclass="kitchen_movable">
       <freejoint name="plate_2__joint" />
       <geom name="plate_2/body" class="kitchen_movable" type="cylinder" pos="0 0 0.01" size="0.09 0.01" material="plate_2_mat" mass="0.35" friction="0.5 0.005 0.0001" />
-      <site name="plate_2__grasp" pos="0 0 0.02" quat="0 1 0 0" />
+      <site name="plate_2__grasp" pos="0 0 0.02" quat="0.0314573666 0.8643097259 -0.0544857572 0.4990094529" />
     </body>
     <body name="brownie_tray" pos="-1.025 -0.1 1.002" quat="0 0 0 1" childclass="kitchen_movable">
       <freejoint name="brownie_tray__joint" />
       <geom name="brownie_tray/body" class="kitchen_movable" type="box" pos="0 0 0.015" size="0.1 0.075 0.015" material="brownie_tray_mat" mass="0.4" friction="0.45 0.005 0.0001" />
-      <site name="brownie_tray__grasp" pos="0 0 0.03" quat="0 1 0 0" />
+      <site name="brownie_tray__grasp" pos="0 0 0.03" quat="0.024303719 -0.865001727 -0.0420952762 -0.4994089799" />
     </body>
     <body name="box" pos="-1.025 0.1 1.002" quat="0 0 0 1" childclass="kitchen_movable">
       <freejoint name="box__joint" />
       <geom name="box/body" class="kitchen_movable" type="box" pos="0 0 0.06" size="0.06 0.06 0.06" material="box_mat" mass="0.2" friction="0.55 0.005 0.0001" />
-      <site name="box__grasp" pos="0 0 0.12" quat="0 1 0 0" />
+      <site name="box__grasp" pos="0 0 0.12" quat="0.024303719 0.865001727 -0.0420952762 0.4994089799" />
     </body>
   </worldbody>
 </mujoco>
