@@ -30,6 +30,7 @@ from yori.schemas.world import WorldIndex
 
 __all__ = [
     "LADDER",
+    "PROVIDERS",
     "CheckContext",
     "CheckFn",
     "FileReport",
@@ -54,6 +55,24 @@ class CheckContext:
 
 CheckFn = Callable[[CheckContext], Iterable[Diagnostic]]
 _LEVELS: dict[str, CheckFn] = {}
+PROVIDERS: dict[str, str] = {
+    "kinematic": "yori.engine.motion_checks",
+    "dynamic": "yori.engine.motion_checks",
+    "physics": "yori.engine.physics_checks",
+}
+"""Level -> module that registers it on import (imported only when that level is asked for,
+so ``--level static`` never imports pinocchio or MuJoCo)."""
+
+
+def _load_providers(levels: Iterable[str]) -> None:
+    import importlib
+    import importlib.util
+
+    for level in levels:
+        module = PROVIDERS.get(level)
+        if level in _LEVELS or module is None or importlib.util.find_spec(module) is None:
+            continue
+        importlib.import_module(module)
 
 
 def register_level(name: str, check: CheckFn, *, replace: bool = False) -> None:
@@ -145,6 +164,7 @@ def validate_file(path: Path, level: str = "all", *, world: WorldIndex | None = 
     """Compile ``path`` and run the ladder up to ``level``."""
     start = time.perf_counter()
     wanted = levels_up_to(level)
+    _load_providers(wanted)
     compiled = compile_file(path, world=world)
     found = list(compiled.diagnostics)
     ran: list[str] = []

@@ -191,11 +191,14 @@ class StepCompiler:
                 scope,
             )
             return None
+        before = len(self.diags)
         body = substitute(body, scope, self.diags)
+        unresolved = {d.position for d in self.diags[before:] if d.code == "R008"}
         try:
             params = spec.params.model_validate(body.to_python())
         except ValidationError as exc:
             found = validation_diagnostics(exc, body, spec.params, scope.via, prefix=verb)
+            found = [d for d in found if d.position not in unresolved]
             if scope.lenient:
                 found = [d for d in found if not self._is_placeholder_at(body, d)]
             self.diags.extend(found)

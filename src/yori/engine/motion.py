@@ -1,0 +1,189 @@
+"""The executor's motion primitive: reach a kitchen frame, then move there smoothly.
+
+``reach`` solves IK for an arm's tool point (``<arm>_tcp``) at a target position with the tool
+axis along a target direction (5 constraints: the roll about the tool axis is left free, which
+is what a 5-DoF arm with a tool changer can always honour). It runs the seed's WDLS
+(:func:`yori.planning.ik.wdls.wdls_solve`, joint-limit weight eq. 2.32) on a stacked
+position + axis task over the joints the step owns (the arm's five, plus the waist when the step
+is not inside a ``parallel`` block), from several seeds, and verifies the answer by FK.
+
+``segment`` makes the minimum-jerk (quintic, zero boundary velocity/acceleration) joint motion
+between two configurations, with the shortest duration that keeps every joint inside its
+velocity and acceleration limits (peak |dq| = 1.875 dq/T, peak |ddq| = 5.7735 dq/T^2).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from yori.exceptions import NoSolutionFound
+from yori.planning.ik.wdls import WDLSParams, wdls_solve
+from yori.planning.limits import JointLimits
+from yori.planning.trajectory import Trajectory
+from yori.robot.model import RobotModel
+
+__all__ = ["MotionPlanner", "Reach", "ToolTarget", "min_jerk"]
+
+FloatArray = NDArray[np.float64]
+
+#: Peak |velocity| and |acceleration| of the unit minimum-jerk profile over unit time.
+_PEAK_V = 1.875
+_PEAK_A = 5.773502691896258
+
+
+@dataclass(frozen=True)
+class ToolTarget:
+    """Where an arm's tool point must be: position (body frame) and tool-axis direction."""
+
+    position: FloatArray
+    axis: FloatArray | None = None
+    label: str = ""
+    rotation: FloatArray | None = None
+    """Full orientation (3x3, body frame); when given the IK matches it exactly (6 constraints)."""
+
+
+@dataclass(frozen=True)
+class Reach:
+    """An IK answer: the full 11-joint configuration and how well it meets the target."""
+
+    q: FloatArray
+    position_error: float
+    axis_error: float
+    limit_margin: float
+    """Smallest distance (rad) of an owned joint to its limit."""
+
+
+def _rotvec(R: FloatArray) -> FloatArray:
+    """Rotation vector (axis * angle) of a rotation matrix."""
+    from scipy.spatial.transform import Rotation
+
+    return np.asarray(Rotation.from_matrix(R).as_rotvec())
+
+
+def min_jerk(
+    q0: ArrayLike, q1: ArrayLike, duration: float, joint_names: Sequence[str], dt: float = 0.01
+) -> Trajectory:
+    """The minimum-jerk quintic from ``q0`` to ``q1`` (rest to rest) with exact derivatives."""
+    a, b = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
+    n = max(int(np.ceil(duration / dt)), 2)
+    t = np.linspace(0.0, duration, n + 1)
+    s = t / duration
+    d = b - a
+    pos = 10 * s**3 - 15 * s**4 + 6 * s**5
+    vel = (30 * s**2 - 60 * s**3 + 30 * s**4) / duration
+    acc = (60 * s - 180 * s**2 + 120 * s**3) / duration**2
+    jer = (60 - 360 * s + 360 * s**2) / duration**3
+    return Trajectory(
+        t,
+        a + np.outer(pos, d),
+        np.outer(vel, d),
+        np.outer(acc, d),
+        np.outer(jer, d),
+        tuple(joint_names),
+        label="min_jerk",
+    )
+
+
+class MotionPlanner:
+    """IK + minimum-jerk segments on the robot model (pure: no backend, no I/O)."""
+
+    def __init__(self, robot: RobotModel, limits: JointLimits, speed: float = 0.5) -> None:
+        self.robot = robot
+        self.limits = limits
+        self.speed = speed
+        """Fraction of the velocity/acceleration limits used by default (cooking is not a race)."""
+
+    def owned(self, arm: str, with_waist: bool) -> list[int]:
+        """Joint indices a step of ``arm`` may move."""
+        idx = list(self.robot.description.chain_indices(arm))
+        return idx if with_waist else idx[1:]
+
+    def reach(
+        self,
+        arm: str,
+        target: ToolTarget,
+        q_start: ArrayLike,
+        with_waist: bool = True,
+        tolerance: float = 1e-3,
+    ) -> Reach:
+        """IK for ``<arm>_tcp`` at ``target``; raises :class:`NoSolutionFound` naming the residual."""
+        q0 = np.asarray(q_start, dtype=float)
+        idx = self.owned(arm, with_waist)
+        frame = f"{arm}_tcp"
+        lo, hi = self.limits.lower[idx], self.limits.upper[idx]
+        goal = np.asarray(target.position, dtype=float)
+        axis = None if target.axis is None else np.asarray(target.axis, dtype=float)
+        rotation = target.rotation
+
+        def residual(x: FloatArray) -> tuple[FloatArray, FloatArray]:
+            q = q0.copy()
+            q[idx] = x
+            T = self.robot.fk(q, frame)
+            J = self.robot.jacobian(q, frame)[:, idx]
+            err_p = goal - T[:3, 3]
+            if rotation is not None:
+                R_err = rotation @ T[:3, :3].T
+                angle_axis = _rotvec(R_err)
+                return np.concatenate([err_p, angle_axis]), J
+            if axis is None:
+                return err_p, J[:3]
+            z = T[:3, 2]
+            err_r = np.cross(z, axis)
+            P = np.eye(3) - np.outer(z, z)
+            return np.concatenate([err_p, err_r]), np.vstack([J[:3], P @ J[3:]])
+
+        params = WDLSParams(max_iterations=200, tolerance=tolerance * 0.01)
+        rng = np.random.default_rng(abs(hash((arm, target.label))) % 2**32)
+        seeds = [q0[idx]] + [rng.uniform(lo, hi) for _ in range(6)]
+        best: Reach | None = None
+        worst: Reach | None = None
+        for seed in seeds:
+            result = wdls_solve(residual, seed, lo, hi, params)
+            q = q0.copy()
+            q[idx] = result.q
+            T = self.robot.fk(q, frame)
+            perr = float(np.linalg.norm(T[:3, 3] - goal))
+            if rotation is not None:
+                aerr = float(np.linalg.norm(_rotvec(rotation @ T[:3, :3].T)))
+            elif axis is not None:
+                aerr = float(np.arccos(np.clip(T[:3, 2] @ axis, -1.0, 1.0)))
+            else:
+                aerr = 0.0
+            margin = float(np.min(np.minimum(result.q - lo, hi - result.q)))
+            cand = Reach(q, perr, aerr, margin)
+            ok = perr < tolerance and aerr < 10 * tolerance
+
+            if ok and (best is None or np.abs(q - q0).sum() < np.abs(best.q - q0).sum()):
+                best = cand
+                if np.abs(result.q - q0[idx]).max() < 2.0:
+                    break
+            elif worst is None or perr < worst.position_error:
+                worst = cand
+        if best is None:
+            detail = (
+                f"best residual {worst.position_error * 1000:.1f} mm, axis {np.degrees(worst.axis_error):.1f} deg"
+                if worst
+                else "no IK iterate"
+            )
+            raise NoSolutionFound(
+                f"{arm} arm cannot reach {target.label or goal.round(3).tolist()}: {detail}"
+            )
+        return best
+
+    def duration_for(self, q0: ArrayLike, q1: ArrayLike, minimum: float = 0.3) -> float:
+        """Shortest min-jerk duration within ``speed`` x the velocity/acceleration limits."""
+        d = np.abs(np.asarray(q1, dtype=float) - np.asarray(q0, dtype=float))
+        v = self.speed * self.limits.velocity
+        a = self.speed * self.limits.acceleration
+        t_v = float(np.max(_PEAK_V * d / v))
+        t_a = float(np.max(np.sqrt(_PEAK_A * d / a)))
+        return max(minimum, t_v, t_a)
+
+    def segment(self, q0: ArrayLike, q1: ArrayLike, duration: float | None = None) -> Trajectory:
+        """Min-jerk motion of all 11 joints from ``q0`` to ``q1``."""
+        T = self.duration_for(q0, q1) if duration is None else float(duration)
+        return min_jerk(q0, q1, T, self.robot.joint_names)

@@ -1,0 +1,302 @@
+"""Behaviour-tree runners over the compiled plan (py_trees lifecycle: initialise/tick/terminate).
+
+* :class:`SkillRunner` plans its skill from the *measured* configuration when it starts, then
+  walks the segments: it writes the reference of the joints it owns, sets its arms' control
+  modes, performs segment actions, and checks segment conditions.
+* :class:`SequenceRunner` runs children in order; :class:`ParallelRunner` ticks one branch per
+  arm on the same control tick (arms really move together) and cancels the siblings on the
+  first failure. Any node's policy adds timeout (per attempt), retry and on_failure.
+"""
+
+from __future__ import annotations
+
+import abc
+from collections.abc import Callable
+
+import numpy as np
+
+from yori.engine.context import Runtime
+from yori.engine.plan import Parallel, PlanNode, Sequence, SkillCall
+from yori.exceptions import YoriError
+from yori.skills.base import Outcome, Segment, Skill, SkillPlan, Status
+
+__all__ = ["Runner", "make_runner"]
+
+SkillFactory = Callable[[SkillCall], Skill]
+
+
+class Runner(abc.ABC):
+    """One node of the running tree."""
+
+    def __init__(self, node: PlanNode, step_id: str) -> None:
+        self.node = node
+        self.step_id = step_id
+        self.status = Status.INVALID
+        self.started = 0.0
+        self.outcome: Outcome | None = None
+
+    def tick(self, rt: Runtime) -> Status:
+        if self.status is Status.INVALID:
+            self.started = rt.t
+            self.status = Status.RUNNING
+            rt.emit("step_started", step=self.step_id, name=self.node.label, where=str(self.node.pos))
+            self.initialise(rt)
+        if self.status is Status.RUNNING:
+            status, reason = self.update(rt)
+            if status is not Status.RUNNING:
+                self.finish(rt, status, reason)
+        return self.status
+
+    def finish(self, rt: Runtime, status: Status, reason: str = "") -> None:
+        self.status = status
+        self.outcome = Outcome(status, reason, self.started, rt.t, self.margins())
+        kind = "step_succeeded" if status is Status.SUCCESS else "step_failed"
+        rt.emit(kind, step=self.step_id, name=self.node.label, where=str(self.node.pos), message=reason)
+        self.terminate(rt, status)
+
+    def cancel(self, rt: Runtime, reason: str) -> None:
+        """Stop a running node; its arms hold where they are."""
+        if self.status is Status.RUNNING:
+            self.status = Status.FAILURE
+            self.outcome = Outcome(Status.FAILURE, reason, self.started, rt.t)
+            rt.emit("step_cancelled", step=self.step_id, name=self.node.label, message=reason)
+            self.terminate(rt, Status.FAILURE)
+
+    def initialise(self, rt: Runtime) -> None:  # noqa: B027 - optional hook
+        """Called on the first tick."""
+
+    @abc.abstractmethod
+    def update(self, rt: Runtime) -> tuple[Status, str]:
+        """Advance one control tick."""
+
+    def terminate(self, rt: Runtime, status: Status) -> None:  # noqa: B027 - optional hook
+        """Called once when the node stops."""
+
+    def margins(self) -> dict[str, float]:
+        return {}
+
+    def outcomes(self) -> list[tuple[str, PlanNode, Outcome]]:
+        """This node's outcome and its children's (depth first)."""
+        return [(self.step_id, self.node, self.outcome)] if self.outcome else []
+
+
+class SkillRunner(Runner):
+    """Runs one skill's segments (see module docstring)."""
+
+    def __init__(self, node: SkillCall, step_id: str, skill: Skill, with_waist: bool) -> None:
+        super().__init__(node, step_id)
+        self.skill = skill
+        self.with_waist = with_waist
+        self.plan: SkillPlan | None = None
+        self.index = 0
+        self.t0 = 0.0
+        self.owned: list[int] = []
+        self.arms = node.arms
+
+    def initialise(self, rt: Runtime) -> None:
+        ctx = rt.ctx
+        ctx.with_waist = self.with_waist
+        try:
+            self.plan = self.skill.plan(ctx, rt.q_ref.copy())
+        except YoriError as exc:
+            self.plan = None
+            self.error = str(exc)
+            return
+        owned: set[int] = set(getattr(self, "owned_override", ()))
+        for arm in self.arms:
+            owned.update(ctx.planner.owned(arm, self.with_waist))
+        self.owned = sorted(owned)
+        self._start_segment(rt)
+
+    def _segment(self) -> Segment | None:
+        if self.plan is None or self.index >= len(self.plan.segments):
+            return None
+        return self.plan.segments[self.index]
+
+    def _start_segment(self, rt: Runtime) -> None:
+        seg = self._segment()
+        if seg is None:
+            return
+        self.t0 = rt.t
+        rt.modes.update(seg.modes)
+        for action in seg.start:
+            rt.extras["act"](action)
+
+    def update(self, rt: Runtime) -> tuple[Status, str]:
+        if self.plan is None:
+            return Status.FAILURE, getattr(self, "error", "planning failed")
+        seg = self._segment()
+        while seg is not None:
+            elapsed = rt.t - self.t0
+            if seg.trajectory is not None:
+                tt = min(elapsed, seg.trajectory.duration)
+                q, dq, ddq = seg.trajectory.sample(tt)
+                rt.q_ref[self.owned] = q[self.owned]
+                rt.dq_ref[self.owned] = dq[self.owned]
+                rt.ddq_ref[self.owned] = ddq[self.owned]
+            early = seg.until is not None and seg.until(rt)
+            if elapsed < seg.duration - 1e-9 and not early:
+                return Status.RUNNING, ""
+            if seg.check is not None:
+                problem = seg.check(rt)
+                if problem:
+                    return Status.FAILURE, f"{seg.label}: {problem}"
+            rt.dq_ref[self.owned] = 0.0
+            rt.ddq_ref[self.owned] = 0.0
+            for action in seg.end:
+                rt.extras["act"](action)
+            self.index += 1
+            seg = self._segment()
+            if seg is not None:
+                self._start_segment(rt)
+                return Status.RUNNING, ""
+        return Status.SUCCESS, ""
+
+    def terminate(self, rt: Runtime, status: Status) -> None:
+        if self.owned:
+            rt.dq_ref[self.owned] = 0.0
+            rt.ddq_ref[self.owned] = 0.0
+            if status is not Status.SUCCESS:  # hold where the arm is now
+                rt.q_ref[self.owned] = rt.state.q[self.owned]
+
+    def margins(self) -> dict[str, float]:
+        return dict(self.plan.margins) if self.plan else {}
+
+
+class SequenceRunner(Runner):
+    def __init__(self, node: Sequence, step_id: str, children: list[Runner]) -> None:
+        super().__init__(node, step_id)
+        self.children = children
+        self.index = 0
+
+    def update(self, rt: Runtime) -> tuple[Status, str]:
+        while self.index < len(self.children):
+            child = self.children[self.index]
+            status = child.tick(rt)
+            if status is Status.RUNNING:
+                return Status.RUNNING, ""
+            if status is Status.FAILURE:
+                return Status.FAILURE, child.outcome.reason if child.outcome else "failed"
+            self.index += 1
+        return Status.SUCCESS, ""
+
+    def cancel(self, rt: Runtime, reason: str) -> None:
+        for child in self.children:
+            child.cancel(rt, reason)
+        super().cancel(rt, reason)
+
+    def outcomes(self) -> list[tuple[str, PlanNode, Outcome]]:
+        out = super().outcomes()
+        for child in self.children:
+            out += child.outcomes()
+        return out
+
+
+class ParallelRunner(SequenceRunner):
+    def update(self, rt: Runtime) -> tuple[Status, str]:
+        running = False
+        for child in self.children:
+            status = child.tick(rt)
+            if status is Status.FAILURE:
+                reason = child.outcome.reason if child.outcome else "failed"
+                for other in self.children:
+                    other.cancel(rt, f"sibling branch failed: {reason}")
+                return Status.FAILURE, reason
+            running |= status is Status.RUNNING
+        return (Status.RUNNING, "") if running else (Status.SUCCESS, "")
+
+
+class PolicyRunner(Runner):
+    """Timeout per attempt, retries, then on_failure recovery (the failure still propagates)."""
+
+    def __init__(self, node: PlanNode, step_id: str, build: Callable[[], Runner], recovery: Runner | None) -> None:
+        super().__init__(node, step_id)
+        self.build = build
+        self.inner = build()
+        self.attempt = 0
+        self.attempt_start = 0.0
+        self.recovery = recovery
+        self.failure = ""
+
+    def initialise(self, rt: Runtime) -> None:
+        self.attempt_start = rt.t
+
+    def update(self, rt: Runtime) -> tuple[Status, str]:
+        policy = self.node.policy
+        if self.failure and self.recovery is not None:
+            status = self.recovery.tick(rt)
+            return (Status.RUNNING, "") if status is Status.RUNNING else (Status.FAILURE, self.failure)
+        status = self.inner.tick(rt)
+        if status is Status.RUNNING and policy.timeout is not None and rt.t - self.attempt_start > policy.timeout:
+            self.inner.cancel(rt, f"timeout after {policy.timeout:g} s")
+            status = Status.FAILURE
+        if status is Status.SUCCESS:
+            return Status.SUCCESS, ""
+        if status is Status.RUNNING:
+            return Status.RUNNING, ""
+        reason = self.inner.outcome.reason if self.inner.outcome else "failed"
+        if self.attempt < policy.retry:
+            self.attempt += 1
+            rt.emit("retry", step=self.step_id, name=self.node.label, message=f"attempt {self.attempt + 1}: {reason}")
+            self.inner = self.build()
+            self.attempt_start = rt.t
+            return Status.RUNNING, ""
+        if self.recovery is not None:
+            self.failure = reason
+            return Status.RUNNING, ""
+        return Status.FAILURE, reason
+
+    def outcomes(self) -> list[tuple[str, PlanNode, Outcome]]:
+        return self.inner.outcomes() + (self.recovery.outcomes() if self.recovery else [])
+
+
+def make_runner(node: PlanNode, factory: SkillFactory, step_id: str = "1", in_parallel: bool = False) -> Runner:
+    """The runner tree of a plan node."""
+    policy = node.policy
+
+    def build() -> Runner:
+        if isinstance(node, SkillCall):
+            return SkillRunner(node, step_id, factory(node), with_waist=not in_parallel)
+        if isinstance(node, Parallel):
+            from yori.skills.builtin.waist_turn import WaistTurn
+
+            branches = [
+                make_runner(seq, factory, f"{step_id}.{arm}", in_parallel=True) for arm, seq in node.branches
+            ]
+            turn = SkillRunner(_turn_call(node), f"{step_id}.waist", WaistTurn(node), with_waist=True)
+            turn.owned_override = [0]
+            block = ParallelRunner(node, step_id, branches)  # type: ignore[arg-type]
+            return SequenceRunner(node, f"{step_id}.seq", [turn, block])  # type: ignore[arg-type]
+        if isinstance(node, Sequence):
+            kids = [make_runner(c, factory, f"{step_id}.{i + 1}", in_parallel) for i, c in enumerate(node.steps)]
+            return SequenceRunner(node, step_id, kids)
+        raise TypeError(f"unknown plan node {type(node).__name__}")
+
+    if policy.retry or policy.timeout is not None or policy.on_failure is not None:
+        recovery = None
+        if policy.on_failure is not None:
+            recovery = make_runner(policy.on_failure, factory, f"{step_id}.on_failure", in_parallel)
+        return PolicyRunner(node, step_id, build, recovery)
+    return build()
+
+
+def hold_all(rt: Runtime) -> None:
+    """Reference = the measured configuration, at rest (cancel / safe hold)."""
+    rt.q_ref[:] = rt.state.q
+    rt.dq_ref[:] = np.zeros_like(rt.dq_ref)
+    rt.ddq_ref[:] = np.zeros_like(rt.ddq_ref)
+
+
+def _turn_call(block: Parallel) -> SkillCall:
+    """A synthetic plan node for the waist turn before ``block`` (for events and reports)."""
+    from yori.skills.params.base import Claims
+
+    return SkillCall(
+        label=f"turn waist for {block.label}",
+        pos=block.pos,
+        via=block.via,
+        skill="waist_turn",
+        params=None,  # type: ignore[arg-type]
+        arms=(),
+        claims=Claims(),
+    )

@@ -1,0 +1,159 @@
+"""Build a runnable cell from a recipe: plan, kitchen, robot, planner, backend, appliances.
+
+``Cell.from_recipe(path)`` compiles the recipe (exit 2 on invalid input), loads its kitchen
+layout, and prepares the motion planner and the initial belief. ``predict()`` plans every skill
+in order against that belief without a backend (what the kinematic and dynamic checks need);
+``execute()`` runs the plan on the MuJoCo kitchen (or any backend).
+"""
+
+from __future__ import annotations
+
+import tempfile
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from yori.engine.context import PlanContext, WorldState
+from yori.engine.motion import MotionPlanner
+from yori.engine.plan import Parallel, Plan, PlanNode, Sequence, SkillCall
+from yori.exceptions import InfeasibleError, UnknownNameError, YoriError
+from yori.planning.limits import JointLimits
+from yori.robot.model import RobotModel
+from yori.skills.base import Skill, SkillPlan
+
+__all__ = ["Cell", "PredictedStep", "make_skill"]
+
+
+def make_skill(call: SkillCall) -> Skill:
+    """The skill object of a plan node (registry lookup by name, no if/elif)."""
+    from yori.skills.builtin import SKILLS
+
+    cls = SKILLS.get(call.skill)
+    if cls is None:
+        raise UnknownNameError("skill implementation", call.skill, SKILLS)
+    return cls(call.params)
+
+
+@dataclass(frozen=True)
+class PredictedStep:
+    """One skill call planned against the predicted belief."""
+
+    call: SkillCall
+    plan: SkillPlan | None
+    error: YoriError | None
+
+
+class Cell:
+    """A recipe bound to its kitchen and the robot (cheap to plan with, no backend)."""
+
+    def __init__(self, plan: Plan, layout: Any, recipe: Path) -> None:
+        self.plan = plan
+        self.layout = layout
+        self.recipe = recipe
+        self.robot = RobotModel.load()
+        self.limits = JointLimits.from_description()
+        self.planner = MotionPlanner(self.robot, self.limits)
+
+    @classmethod
+    def from_recipe(cls, path: str | Path) -> Cell:
+        from yori.engine.compile import compile_or_raise
+        from yori.kitchen import load_layout
+        from yori.schemas.search_path import SearchPath
+
+        recipe = Path(path)
+        plan = compile_or_raise(recipe)
+        kitchen = SearchPath.for_file(recipe).resolve(plan.kitchen or "kitchens/yori_cell.yaml")
+        return cls(plan, load_layout(kitchen), recipe)
+
+    # belief ----------------------------------------------------------------------------------
+    def initial_state(self) -> WorldState:
+        poses = {name: self.layout.body_pose(name) for name in (*self.layout.tools(), *self.layout.objects())}
+        return WorldState(q=np.zeros(self.robot.nq), poses=poses)
+
+    def context(self, state: WorldState | None = None) -> PlanContext:
+        return PlanContext(self.planner, self.layout, state or self.initial_state())
+
+    # prediction ------------------------------------------------------------------------------
+    def predict(self) -> list[PredictedStep]:
+        """Plan every skill in order (parallel branches one after the other: their joints are
+        disjoint, so the result is the same as planning them together)."""
+        ctx = self.context()
+        out: list[PredictedStep] = []
+        for call, in_parallel in _calls(self.plan.root, False):
+            ctx.with_waist = not in_parallel
+            before = ctx.state.copy()
+            try:
+                skill = call.params if isinstance(call.params, Skill) else make_skill(call)
+                plan = skill.plan(ctx, ctx.state.q.copy())
+                ctx.state.q = plan.q_end.copy()
+                out.append(PredictedStep(call, plan, None))
+            except YoriError as exc:
+                ctx.state = before
+                out.append(PredictedStep(call, None, exc))
+            except Exception as exc:  # a bug must not crash validation: report it as infeasible
+                ctx.state = before
+                out.append(PredictedStep(call, None, InfeasibleError(f"{type(exc).__name__}: {exc}")))
+        return out
+
+    # execution -------------------------------------------------------------------------------
+    def scene(self) -> Path:
+        """The MJCF scene of this kitchen (the shipped one for the default layout)."""
+        from yori.kitchen import paths
+        from yori.kitchen.mjcf import write_scene
+        from yori.robot.paths import model_dir
+
+        if self.layout.name == "yori_cell":
+            return paths.scene_path()
+        out = Path(tempfile.mkdtemp(prefix="yori-scene-"))
+        return write_scene(self.layout, out, model_dir() / "robot.xml")[1]
+
+    def execute(
+        self,
+        backend: Any = None,
+        *,
+        log: Any = None,
+        realtime: bool = False,
+        progress: Callable[[str], None] | None = None,
+    ) -> Any:
+        """Run the plan; returns :class:`~yori.engine.executor.ExecutionResult`."""
+        from yori.engine.cell_appliances import CellAppliances
+        from yori.engine.executor import Executor
+
+        if backend is None:
+            from yori.hardware.sim import MujocoBackend, SimOptions
+
+            backend = MujocoBackend(SimOptions(scene=self.scene()))
+        backend.connect()
+        try:
+            executor = Executor(
+                self.plan.root,
+                self.context(),
+                backend,
+                make_skill,
+                appliances=CellAppliances(self.layout),
+                log=log,
+                realtime=realtime,
+                progress=progress,
+            )
+            return executor.run()
+        finally:
+            backend.close()
+
+
+def _calls(node: PlanNode, in_parallel: bool) -> Iterator[tuple[SkillCall, bool]]:
+    if isinstance(node, SkillCall):
+        yield node, in_parallel
+    elif isinstance(node, Parallel):
+        from yori.engine.runners import _turn_call
+        from yori.skills.builtin.waist_turn import WaistTurn
+
+        turn = _turn_call(node)
+        yield SkillCall(label=turn.label, pos=turn.pos, skill="waist_turn", params=WaistTurn(node), arms=(), claims=turn.claims), False  # type: ignore[arg-type]
+        for _arm, seq in node.branches:
+            yield from _calls(seq, True)
+    elif isinstance(node, Sequence):
+        for child in node.steps:
+            yield from _calls(child, in_parallel)

@@ -1,0 +1,58 @@
+"""``grasp``: approach compliant, latch the object or tool, lift (seed 3.2, 4.4).
+
+The grip force follows the seed's friction-aware law (section 4.4.1) for a two-finger grip with
+the object hanging under gravity: ``f = SF * max(|F_z| / (2 mu), F_load)`` with the load on the
+dominant finger, ``mu`` the object's material friction and the safety factor ``SF`` = 3. It is
+reported in the outcome margins (and checked against the gripper's rating) -- the simulation
+holds the latched object rigidly.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from yori.engine.context import PlanContext
+from yori.exceptions import InfeasibleError
+from yori.skills.base import Skill, SkillPlan
+from yori.skills.builtin.motions import pick
+from yori.skills.params.grasp import GraspParams
+
+__all__ = ["GRIPPER_MAX_FORCE", "Grasp", "friction_aware_force"]
+
+GRIPPER_MAX_FORCE = 60.0
+"""Rated grip force of the tool-changer gripper, N (assumption)."""
+GRAVITY = 9.81
+
+
+def friction_aware_force(mass: float, mu: float, safety_factor: float = 3.0) -> float:
+    """Grip force per finger (seed 4.4.1) for an object of ``mass`` kg hanging in the grip."""
+    f_z = mass * GRAVITY
+    f_load = f_z / 2.0  # each finger carries half the weight in friction when level
+    return safety_factor * max(abs(f_z) / (2.0 * mu), f_load)
+
+
+class Grasp(Skill):
+    name = "grasp"
+    params: GraspParams
+
+    def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
+        p = self.params
+        ctx.state.q = q_start.copy()
+        spec = ctx.layout.tools().get(p.object) or ctx.layout.objects().get(p.object)
+        mu = float(spec.material.friction) if spec is not None else 0.5
+        mass = float(spec.mass) if spec is not None else 0.0
+        force = (
+            p.force
+            if isinstance(p.force, float)
+            else friction_aware_force(mass, mu, p.safety_factor)
+        )
+        if force > GRIPPER_MAX_FORCE:
+            raise InfeasibleError(
+                f"grasp {p.object}: needs {force:.1f} N grip force (mu {mu}), gripper rated "
+                f"{GRIPPER_MAX_FORCE:.0f} N"
+            )
+        stiffness = p.stiffness if isinstance(p.stiffness, float) else 400.0
+        segments = pick(ctx, p.arm, p.object, stiffness)
+        return SkillPlan(
+            tuple(segments), ctx.state.q.copy(), {"grip_force_N": force, "friction": mu}
+        )

@@ -1,0 +1,28 @@
+"""``release``: put the held object down at a frame (compliant descent), let go, retreat."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from yori.engine.context import PlanContext
+from yori.skills.base import Skill, SkillPlan
+from yori.skills.builtin.motions import detach, hold, place
+from yori.skills.params.release import ReleaseParams
+
+__all__ = ["Release"]
+
+
+class Release(Skill):
+    name = "release"
+    params: ReleaseParams
+
+    def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
+        p = self.params
+        ctx.state.q = q_start.copy()
+        if p.at is None:  # open in place
+            seg = hold(ctx, (p.arm,), 0.2, f"open {p.object}")
+            from dataclasses import replace
+
+            seg = replace(seg, end=(detach(ctx, p.arm),))
+            return SkillPlan((seg,), ctx.state.q.copy())
+        return SkillPlan(tuple(place(ctx, p.arm, p.at, 400.0)), ctx.state.q.copy())

@@ -1,0 +1,31 @@
+"""``tool_change``: put the mounted tool back in its rack slot, then latch the new one."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from yori.engine.context import PlanContext
+from yori.skills.base import Skill, SkillPlan
+from yori.skills.builtin.motions import pick, place
+from yori.skills.params.tool_change import ToolChangeParams
+
+__all__ = ["ToolChange"]
+
+
+class ToolChange(Skill):
+    name = "tool_change"
+    params: ToolChangeParams
+
+    def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
+        p = self.params
+        ctx.state.q = q_start.copy()
+        segments = []
+        current = ctx.state.tool.get(p.arm)
+        if current is not None and current != p.tool:
+            home = ctx.layout.tools()[current].at
+            segments += place(ctx, p.arm, home, 600.0)
+            ctx.state.tool.pop(p.arm)
+        if p.tool != "none" and current != p.tool:
+            segments += pick(ctx, p.arm, p.tool, 600.0)
+            ctx.state.tool[p.arm] = p.tool
+        return SkillPlan(tuple(segments), ctx.state.q.copy())

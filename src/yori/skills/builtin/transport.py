@@ -1,0 +1,59 @@
+"""``transport``: carry the held object to a frame, stiff, inverse dynamics (seed 3.2).
+
+Path: up to a safe height, through the ``via`` frames, to 0.15 m above the target, then down
+onto it at half speed. The controller model carries the payload, so the torques the dynamic
+check sees (and the feed-forward the controller sends) include it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from yori.engine.context import PlanContext
+from yori.skills.base import ControlMode, Skill, SkillPlan
+from yori.skills.builtin.motions import move_tcp
+from yori.skills.params.transport import TransportParams
+
+__all__ = ["Transport"]
+
+CLEARANCE = 0.15
+
+
+class Transport(Skill):
+    name = "transport"
+    params: TransportParams
+
+    def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
+        p = self.params
+        ctx.state.q = q_start.copy()
+        held = ctx.state.held.get(p.arm)
+        if held is not None and p.payload is not None:
+            held.mass = float(p.payload)
+        mode = ControlMode.compliant(1500.0) if p.controller == "impedance" else ControlMode.stiff()
+        segments = []
+        for via in p.via:
+            segments.append(move_tcp(ctx, p.arm, ctx.place_pose(p.arm, via), f"via {via}", mode))
+        segments.append(
+            move_tcp(ctx, p.arm, ctx.place_pose(p.arm, p.to, lift=CLEARANCE), f"above {p.to}", mode)
+        )
+        segments.append(
+            move_tcp(ctx, p.arm, ctx.place_pose(p.arm, p.to), f"onto {p.to}", mode, slow=1.5)
+        )
+        if p.duration is not None:
+            total = sum(s.duration for s in segments)
+            scale = p.duration / total
+            from dataclasses import replace
+
+            segments = [
+                replace(
+                    s,
+                    duration=s.duration * scale,
+                    trajectory=ctx.planner.segment(
+                        s.trajectory.q[0], s.trajectory.q[-1], s.duration * scale
+                    ),
+                )  # type: ignore[union-attr]
+                for s in segments
+            ]
+        return SkillPlan(
+            tuple(segments), ctx.state.q.copy(), {"payload_kg": held.mass if held else 0.0}
+        )

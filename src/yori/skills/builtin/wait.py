@@ -1,0 +1,37 @@
+"""``wait``: hold still for a duration, or until an appliance condition holds (timeout)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from yori.engine.context import PlanContext, Runtime
+from yori.skills.base import Skill, SkillPlan
+from yori.skills.builtin.motions import hold
+from yori.skills.params.wait import WaitParams
+
+__all__ = ["Wait"]
+
+
+class Wait(Skill):
+    name = "wait"
+    params: WaitParams
+
+    def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
+        p = self.params
+        ctx.state.q = q_start.copy()
+        if p.duration is not None:
+            return SkillPlan(
+                (hold(ctx, (), float(p.duration), f"wait {p.duration:g} s"),), q_start.copy()
+            )
+        device, cond = p.condition or ("", "")
+
+        def done(rt: Runtime) -> bool:
+            return bool(rt.appliances is not None and rt.appliances.condition(device, cond))
+
+        def failed(rt: Runtime) -> str | None:
+            return None if done(rt) else f"{device}.{cond} not reached within {p.timeout:g} s"
+
+        seg = hold(ctx, (), float(p.timeout or 0.0), f"wait until {p.until}")
+        return SkillPlan((replace(seg, until=done, check=failed),), q_start.copy())

@@ -1,0 +1,51 @@
+"""The executor end to end: a recipe really runs in MuJoCo and leaves a complete MCAP log."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from yori.cli import main
+from yori.exceptions import EXIT_INFEASIBLE
+from yori.robot.description import load_description
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.mark.slow
+def test_warmup_executes_and_its_log_reads_back(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from yori.telemetry.reader import read_log
+
+    log = tmp_path / "warmup.mcap"
+    code = main(["execute", str(ROOT / "recipes" / "warmup.yaml"), "--record", str(log), "--quiet"])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert "completed" in out
+    data = read_log(log)
+    kinds = [e.kind for e in data.events]
+    assert kinds[0] == "run_started" and kinds[-1] == "run_finished"
+    started = [e for e in data.events if e.kind == "step_started"]
+    succeeded = [e for e in data.events if e.kind == "step_succeeded"]
+    assert len(started) == len(succeeded) >= 7
+    assert not [e for e in data.events if e.kind in ("step_failed", "fault", "safe_stop")]
+    desc = load_description()
+    q = np.asarray(data.joints.q)
+    assert q.shape[1] == 11 and q.shape[0] > 3000  # 1 kHz for > 3 s
+    assert np.all(q >= desc.lower - 1e-3) and np.all(q <= desc.upper + 1e-3)
+    # the arms really moved: right shoulder pitch reached the "ready" pose and came home
+    i = desc.joint_index("right_shoulder_pitch")
+    assert q[:, i].min() < -0.5 and abs(q[-1, i]) < 0.05
+    assert (tmp_path / "warmup.report.json").is_file()
+
+
+@pytest.mark.slow
+def test_infeasible_dish_is_refused_before_anything_moves(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Steak Frites is not yet feasible in the default cell: execute must refuse, not start."""
+    log = tmp_path / "steak.mcap"
+    code = main(["execute", str(ROOT / "recipes" / "steak_frites.yaml"), "--record", str(log)])
+    err = capsys.readouterr().err
+    assert code == EXIT_INFEASIBLE
+    assert "error[K001]" in err and "cannot reach" in err and "nothing moved" in err
+    assert not log.exists()  # nothing ran
