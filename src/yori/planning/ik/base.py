@@ -114,7 +114,7 @@ class IKTarget:
 class IKOptions:
     """Options every backend shares."""
 
-    restarts: int = 10  # random starts tried after the seed, until one succeeds
+    restarts: int = 30  # random starts tried after the seed, until one succeeds
     seed: int = 0  # of the restart generator (results are deterministic)
     position_tolerance: float = 1e-5  # m, success threshold per target
     rotation_tolerance: float = 1e-4  # rad

@@ -54,6 +54,7 @@ class MinkIK(IKSolver):
     avoid_collisions: bool = True
     environment_geoms: tuple[str, ...] = ()
     min_distance: float = 0.005  # m, kept between avoided geom pairs
+    stall_window: int = 25  # abandon a start whose error fell < 5 % over this many iterations
     _state: dict[str, Any] = field(default_factory=dict, init=False, repr=False)
 
     def _setup(self) -> dict[str, Any]:
@@ -134,8 +135,14 @@ class MinkIK(IKSolver):
         tasks.append(posture)
         note = ""
         it = 0
+        history: list[float] = []
         for it in range(1, self.options.max_iterations + 1):  # noqa: B007 (used after)
-            if self._converged(targets, cfg, st):
+            err = self._error(targets, cfg, st)
+            if err <= 0.5:
+                break
+            history.append(err)
+            if len(history) > self.stall_window and err > 0.95 * history[-1 - self.stall_window]:
+                note = f"mink stalled (no progress in {self.stall_window} iterations)"
                 break
             try:
                 v = mink.solve_ik(
@@ -152,14 +159,15 @@ class MinkIK(IKSolver):
             cfg.integrate_inplace(v, self.dt)
         return IKAttempt(q=np.array(cfg.q[qadr]), iterations=it, note=note)
 
-    def _converged(self, targets: Sequence[IKTarget], cfg: Any, st: dict[str, Any]) -> bool:
+    def _error(self, targets: Sequence[IKTarget], cfg: Any, st: dict[str, Any]) -> float:
+        """Largest target error in units of the tolerances."""
         opt = self.options
+        worst = 0.0
         for t in targets:
             T = st["T_bw"] @ cfg.get_transform_frame_to_world(t.frame_name, "site").as_matrix()
-            if np.linalg.norm(T[:3, 3] - t.goal_position) > 0.5 * opt.position_tolerance:
-                return False
-            if t.pose is not None and (
-                rotation_angle(T[:3, :3].T @ t.pose[:3, :3]) > 0.5 * opt.rotation_tolerance
-            ):
-                return False
-        return True
+            pe = float(np.linalg.norm(T[:3, 3] - t.goal_position))
+            worst = max(worst, pe / opt.position_tolerance)
+            if t.pose is not None:
+                re = rotation_angle(T[:3, :3].T @ t.pose[:3, :3])
+                worst = max(worst, re / opt.rotation_tolerance)
+        return float(worst)

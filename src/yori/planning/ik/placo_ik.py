@@ -34,6 +34,7 @@ class PlacoIK(IKSolver):
     urdf_path: Path | None = None
     regularization: float = 1e-6
     switch_distance: float = 0.01  # m (and rad): soft -> hard below this error
+    stall_window: int = 25  # abandon a start whose error fell < 5 % over this many iterations
     _state: dict[str, Any] = field(default_factory=dict, init=False, repr=False)
 
     def _setup(self) -> dict[str, Any]:
@@ -78,13 +79,18 @@ class PlacoIK(IKSolver):
         self._configure(tasks, "soft")
         note = ""
         it = 0
-        for it in range(1, self.options.max_iterations + 1):  # noqa: B007 (used after)
+        opt = self.options
+        history: list[float] = []
+        for it in range(1, opt.max_iterations + 1):  # noqa: B007 (used after)
             errs = [self._errors(robot, t) for t, _ in tasks]
-            if all(
-                pe <= 0.5 * self.options.position_tolerance
-                and re <= 0.5 * self.options.rotation_tolerance
-                for pe, re in errs
-            ):
+            err = max(
+                max(pe / opt.position_tolerance, re / opt.rotation_tolerance) for pe, re in errs
+            )
+            if err <= 0.5:
+                break
+            history.append(err)
+            if len(history) > self.stall_window and err > 0.95 * history[-1 - self.stall_window]:
+                note = f"placo stalled (no progress in {self.stall_window} iterations)"
                 break
             want_hard = all(max(pe, re) < self.switch_distance for pe, re in errs)
             if want_hard != hard:

@@ -56,6 +56,7 @@ class WDLSParams:
     epsilon: float = 1e-3  # eps of eq. 2.32, rad^2
     max_step: float = 0.25  # cap on |dt qdot|_inf per iteration, rad
     directional: bool = True  # penalise only motion towards the nearer limit
+    stall_window: int = 0  # > 0: give up when |err| fell < 5 % over this many iterations
 
     def __post_init__(self) -> None:
         if self.max_iterations < 1 or self.dt <= 0 or self.damping < 0 or self.epsilon <= 0:
@@ -105,11 +106,16 @@ def wdls_solve(
     w_mid = joint_limit_weight(0.5 * (lo + hi), lo, hi, p.epsilon)
     mid = 0.5 * (lo + hi)
     err_norm = float("inf")
+    history: list[float] = []
     for i in range(p.max_iterations):
         err, J = residual(q)
         err_norm = float(np.linalg.norm(err))
         if err_norm < p.tolerance:
             return WDLSResult(q=q, converged=True, iterations=i, error_norm=err_norm)
+        history.append(err_norm)
+        w_ = p.stall_window
+        if w_ and len(history) > w_ and err_norm > 0.95 * history[-1 - w_]:
+            return WDLSResult(q=q, converged=False, iterations=i, error_norm=err_norm)
         lam = p.damping + p.adaptive_damping * err_norm * err_norm
         w = joint_limit_weight(q, lo, hi, p.epsilon)
         dq = _step(err, J, 1.0 / w, lam)

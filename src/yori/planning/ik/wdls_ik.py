@@ -34,7 +34,9 @@ class WDLSIK(IKSolver):
         base = self.params or WDLSParams()
         if self.params is None:
             tol = 0.1 * min(self.options.position_tolerance, self.options.rotation_tolerance)
-            base = replace(base, max_iterations=self.options.max_iterations, tolerance=tol)
+            base = replace(
+                base, max_iterations=self.options.max_iterations, tolerance=tol, stall_window=25
+            )
         return base
 
     def solve_from(
