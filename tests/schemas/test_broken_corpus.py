@@ -20,7 +20,8 @@ BROKEN = Path(__file__).parent / "broken"
 CASES = sorted(BROKEN.glob("*.yaml"))
 
 _BOMB = "yori: 1\nkind: recipe\nname: bomb\na: &a [1,2,3,4,5,6,7,8,9]\n" + "".join(
-    f"{c}: &{c} [{','.join('*' + p for _ in range(9))}]\n" for p, c in zip("abcdefgh", "bcdefghi")
+    f"{c}: &{c} [{','.join('*' + p for _ in range(9))}]\n"
+    for p, c in zip("abcdefgh", "bcdefghi", strict=True)
 )
 GENERATED: dict[str, tuple[bytes, str, int, int]] = {
     "binary_junk": (b"yori: 1\nkind: recipe\n\x00\x01\x02\xff\xfe", "L003", 3, 4),
@@ -69,9 +70,7 @@ def test_broken_file(
 
 
 @pytest.mark.parametrize("name", sorted(GENERATED))
-def test_generated_input(
-    name: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
+def test_generated_input(name: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     data, code, line, col = GENERATED[name]
     path = tmp_path / f"{name}.yaml"
     path.write_bytes(data)
