@@ -198,7 +198,7 @@ def test_immediate_faults(inject: Callable[[Rig], None], code: FaultCode) -> Non
     rig = make_rig()
     rig.hold(5)
     inject(rig)
-    assert run_until_damping(rig, 3) <= 2
+    assert run_until_damping(rig, 3) == 1
     assert first(rig)[0] == code
 
 
