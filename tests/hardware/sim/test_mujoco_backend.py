@@ -138,6 +138,8 @@ def test_payload_weighs_on_the_shoulder() -> None:
             sim.write_command(JointCommand.torque(RobotModel.load().gravity(q0)))
             accel[mass] = sim.read_state().dq[2] / 0.001
     loaded = RobotModel.load(payloads={"left": 2.0})
+    with MujocoBackend(SimOptions(payloads={"left": 2.0}), q0=q0) as sim:
+        np.testing.assert_allclose(sim.data.qfrc_bias, loaded.gravity(q0), atol=1e-9)
     expected = np.linalg.solve(
         loaded.mass_matrix(q0), RobotModel.load().gravity(q0) - loaded.gravity(q0)
     )[2]

@@ -146,7 +146,7 @@ class MujocoBackend(Backend):
         mujoco = require("mujoco")
         scene, data = self._require()
         if self._stopped is not None:
-            command = JointCommand.damping(self.n, self.options.damping_gain)
+            command = JointCommand.damping(self.n, self._damping_gain())
         q, dq = self.true_state()
         tau = np.clip(command.effort(q, dq), scene.ctrl_low, scene.ctrl_high)
         if not np.all(np.isfinite(tau)):
@@ -175,6 +175,11 @@ class MujocoBackend(Backend):
         if self.options.velocity_noise > 0.0:
             dq = dq + self._rng.normal(0.0, self.options.velocity_noise, self.n)
         return JointState(t=float(self._data.time), q=q, dq=dq, tau=self._applied.copy())
+
+    def _damping_gain(self) -> FloatArray:
+        if self.options.damping_gain is not None:
+            return np.full(self.n, float(self.options.damping_gain))
+        return np.where(self.description.effort_limit > 20.0, 5.0, 0.2)
 
     def safe_stop(self, reason: str) -> None:
         """Latch the damping command (see the module docstring); does not step."""

@@ -40,7 +40,8 @@ class SimOptions:
     """Seed of the noise generator (re-seeded on every :meth:`connect`)."""
     payloads: Mapping[str, float] = field(default_factory=dict)
     """Point masses (kg) fixed at an arm's tool point: ``{"left": 2.0}``."""
-    damping_gain: float = 5.0
-    """Joint damping gain (N m s/rad) of the latched safe-stop command."""
+    damping_gain: float | None = None
+    """Joint damping gain (N m s/rad) of the latched safe-stop command; None = 5 on joints
+    with a peak torque over 20 N m, 0.2 on the light wrists (stable at 1 kHz)."""
     weld_solref: tuple[float, float] = (0.005, 1.0)
     """Constraint stiffness of a held object (time constant s, damping ratio)."""

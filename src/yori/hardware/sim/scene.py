@@ -75,6 +75,8 @@ def compile_scene(options: SimOptions, description: RobotDescription) -> Compile
         site, link = _last_link(spec, arm)
         body = link.add_body(name=f"{arm}_payload", pos=list(site.pos))
         body.mass = float(mass)
+        body.ipos = [0.0, 0.0, 0.0]
+        body.iquat = [1.0, 0.0, 0.0, 0.0]
         body.inertia = [_POINT_INERTIA] * 3
         body.explicitinertial = True
 
