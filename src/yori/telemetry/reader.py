@@ -71,13 +71,14 @@ class LogScanner:
         except OSError as exc:
             raise LogReadError(f"cannot read the run log {self.path}: {exc}") from exc
         channels: dict[int, str] = {}
-        seen_any = False
+        seen_any = footer_seen = False
         with stream:
             records = StreamReader(stream, validate_crcs=True).records
             while True:
                 try:
                     record = next(records)
                 except StopIteration:
+                    self.complete = footer_seen
                     break
                 except InvalidMagic as exc:
                     raise LogReadError(f"{self.path} is not an MCAP file: {exc}") from exc
@@ -106,7 +107,7 @@ class LogScanner:
                 elif isinstance(record, rec.Metadata):
                     self.metadata[record.name] = dict(record.metadata)
                 elif isinstance(record, rec.Footer):
-                    self.complete = True
+                    footer_seen = True
 
 
 def _decompression_errors() -> tuple[type[BaseException], ...]:

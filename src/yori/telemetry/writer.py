@@ -123,6 +123,7 @@ class RunLog:
         self._t = 0.0
         self._last_flush = 0.0
         self._busy = False
+        self._closing = False
         self._broken = False
         self._pending: list[tuple[int, FrameType | None]] = []
         self._previous: dict[int, Any] = {}
@@ -174,6 +175,7 @@ class RunLog:
         exc: BaseException | None,
         tb: TracebackType | None,
     ) -> None:
+        self._closing = True  # hold signals until the file is finished
         try:
             if exc is not None and self.is_open and not self._broken:
                 self._record_abort(exc)
@@ -215,6 +217,7 @@ class RunLog:
             finally:
                 previous = self._restore_signal_handlers()
                 self._busy = False
+                self._closing = False
                 if self._pending:
                     self._deliver_pending(previous)
 
@@ -410,7 +413,7 @@ class RunLog:
             raise
         finally:
             self._busy = False
-        if self._pending:
+        if self._pending and not self._closing:
             self._deliver_pending()
         self._counts[topic] = self._counts.get(topic, 0) + 1
         if t > self._t:
@@ -432,7 +435,7 @@ class RunLog:
             raise
         finally:
             self._busy = False
-        if self._pending:
+        if self._pending and not self._closing:
             self._deliver_pending()
 
     def _install_signal_handlers(self) -> None:
@@ -452,7 +455,7 @@ class RunLog:
 
     def _on_signal(self, signum: int, frame: FrameType | None) -> None:
         handler = self._previous.get(signum)
-        if self._busy or handler is None:
+        if self._busy or self._closing or handler is None:
             self._pending.append((signum, frame))
             return
         handler(signum, frame)
