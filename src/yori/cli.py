@@ -40,7 +40,9 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     """The full parser, with one subcommand per module in :mod:`yori.commands`."""
-    parser = _Parser(prog="yori-cli", description="YORI recipe engine for the dual-arm cooking robot")
+    parser = _Parser(
+        prog="yori-cli", description="YORI recipe engine for the dual-arm cooking robot"
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):

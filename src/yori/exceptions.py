@@ -72,9 +72,7 @@ class UnknownNameError(InvalidInputError, KeyError):
         self.choices = tuple(sorted(choices))
         hint = closest(name, self.choices)
         did_you_mean = f" (did you mean {hint!r}?)" if hint else ""
-        super().__init__(
-            f"unknown {kind} {name!r}{did_you_mean}; valid: {', '.join(self.choices)}"
-        )
+        super().__init__(f"unknown {kind} {name!r}{did_you_mean}; valid: {', '.join(self.choices)}")
 
     def __str__(self) -> str:  # KeyError would repr() the message
         return str(self.args[0])
@@ -103,8 +101,7 @@ class MissingExtraError(YoriError, ImportError):
 
     def __init__(self, package: str, extra: str) -> None:
         super().__init__(
-            f"this feature needs the optional package {package!r}: "
-            f"pip install 'yori[{extra}]'"
+            f"this feature needs the optional package {package!r}: pip install 'yori[{extra}]'"
         )
 
 

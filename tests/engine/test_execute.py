@@ -15,7 +15,9 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.mark.slow
-def test_warmup_executes_and_its_log_reads_back(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_warmup_executes_and_its_log_reads_back(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     from yori.telemetry.reader import read_log
 
     log = tmp_path / "warmup.mcap"
@@ -41,7 +43,9 @@ def test_warmup_executes_and_its_log_reads_back(tmp_path: Path, capsys: pytest.C
 
 
 @pytest.mark.slow
-def test_infeasible_dish_is_refused_before_anything_moves(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_infeasible_dish_is_refused_before_anything_moves(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     """Steak Frites is not yet feasible in the default cell: execute must refuse, not start."""
     log = tmp_path / "steak.mcap"
     code = main(["execute", str(ROOT / "recipes" / "steak_frites.yaml"), "--record", str(log)])

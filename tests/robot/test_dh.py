@@ -26,7 +26,9 @@ def test_convention_map_round_trips(rng: np.random.Generator) -> None:
     np.testing.assert_allclose(dh.dh_to_model(dh.model_to_dh(q)), q)
     # model zero: upper arm down, forearm forward (Table 2.2): wrist centre 0.3988 m below
     home = dh.fk_dh("left", dh.model_to_dh(np.zeros(6)))
-    np.testing.assert_allclose(home[:3, 3], [dh.A1 * np.cos(dh.THETA_OFFSET) + dh.A4, 0.298, -dh.A3], atol=1e-4)
+    np.testing.assert_allclose(
+        home[:3, 3], [dh.A1 * np.cos(dh.THETA_OFFSET) + dh.A4, 0.298, -dh.A3], atol=1e-4
+    )
 
 
 def test_right_arm_is_the_mirror(rng: np.random.Generator) -> None:

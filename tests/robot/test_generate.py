@@ -20,7 +20,15 @@ def test_shipped_models_are_in_sync_with_the_description() -> None:
 
 def test_model_folder_follows_menagerie_layout() -> None:
     folder = model_dir()
-    for name in ("description.yaml", "robot.xml", "robot.urdf", "scene.xml", "README.md", "LICENSE", "CHANGELOG.md"):
+    for name in (
+        "description.yaml",
+        "robot.xml",
+        "robot.urdf",
+        "scene.xml",
+        "README.md",
+        "LICENSE",
+        "CHANGELOG.md",
+    ):
         assert (folder / name).is_file(), f"missing {name}"
 
 

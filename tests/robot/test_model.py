@@ -34,7 +34,9 @@ def test_pinocchio_fk_equals_closed_form(robot: RobotModel, rng: np.random.Gener
             np.testing.assert_allclose(T[:3, :3], expected[:3, :3], atol=1e-9)
 
 
-def test_mujoco_fk_equals_closed_form(mj, description: RobotDescription, rng: np.random.Generator) -> None:
+def test_mujoco_fk_equals_closed_form(
+    mj, description: RobotDescription, rng: np.random.Generator
+) -> None:
     model, data = mj
     base = np.array([0.0, 0.0, description.base_height])
     for _ in range(1000):
@@ -45,7 +47,9 @@ def test_mujoco_fk_equals_closed_form(mj, description: RobotDescription, rng: np
             expected = dh.fk_dh(arm, dh.model_to_dh(q[list(description.chain_indices(arm))]))
             site = model.site(f"{arm}_ee").id
             np.testing.assert_allclose(data.site_xpos[site] - base, expected[:3, 3], atol=1e-9)
-            np.testing.assert_allclose(data.site_xmat[site].reshape(3, 3), expected[:3, :3], atol=1e-9)
+            np.testing.assert_allclose(
+                data.site_xmat[site].reshape(3, 3), expected[:3, :3], atol=1e-9
+            )
 
 
 def test_tcp_is_offset_along_tool_axis(robot: RobotModel, rng: np.random.Generator) -> None:
@@ -55,7 +59,9 @@ def test_tcp_is_offset_along_tool_axis(robot: RobotModel, rng: np.random.Generat
 
 
 @pytest.mark.parametrize("frame", ["left_ee", "right_tcp"])
-def test_jacobian_equals_finite_differences(robot: RobotModel, rng: np.random.Generator, frame: str) -> None:
+def test_jacobian_equals_finite_differences(
+    robot: RobotModel, rng: np.random.Generator, frame: str
+) -> None:
     for _ in range(20):
         q = _random_q(robot.description, rng)
         J = robot.jacobian(q, frame)
@@ -89,11 +95,17 @@ def test_dynamics_terms_are_consistent(robot: RobotModel, rng: np.random.Generat
     np.testing.assert_allclose(M, M.T, atol=1e-14)
     assert np.linalg.eigvalsh(M).min() > 0
     np.testing.assert_allclose(robot.rnea(q, v, a), M @ a + robot.nonlinear(q, v), atol=1e-10)
-    np.testing.assert_allclose(robot.nonlinear(q, v), robot.coriolis_matrix(q, v) @ v + robot.gravity(q), atol=1e-10)
-    np.testing.assert_allclose(robot.rnea(q, np.zeros(11), np.zeros(11)), robot.gravity(q), atol=1e-12)
+    np.testing.assert_allclose(
+        robot.nonlinear(q, v), robot.coriolis_matrix(q, v) @ v + robot.gravity(q), atol=1e-10
+    )
+    np.testing.assert_allclose(
+        robot.rnea(q, np.zeros(11), np.zeros(11)), robot.gravity(q), atol=1e-12
+    )
 
 
-def test_payload_adds_its_weight_at_the_tool_point(robot: RobotModel, rng: np.random.Generator) -> None:
+def test_payload_adds_its_weight_at_the_tool_point(
+    robot: RobotModel, rng: np.random.Generator
+) -> None:
     q = _random_q(robot.description, rng)
     loaded = robot.with_payload("right", 2.0)
     J = robot.jacobian(q, "right_tcp")
@@ -107,4 +119,6 @@ def test_armature_enters_the_inertia(rng: np.random.Generator) -> None:
     plain, geared = RobotModel.load(), RobotModel.load(armature=True)
     q, a = rng.uniform(-0.5, 0.5, 11), rng.normal(size=11)
     arm = np.array([j.actuator.armature for j in plain.description.joints])
-    np.testing.assert_allclose(geared.rnea(q, np.zeros(11), a) - plain.rnea(q, np.zeros(11), a), arm * a, atol=1e-10)
+    np.testing.assert_allclose(
+        geared.rnea(q, np.zeros(11), a) - plain.rnea(q, np.zeros(11), a), arm * a, atol=1e-10
+    )

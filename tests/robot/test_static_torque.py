@@ -33,7 +33,9 @@ def test_static_torques_match_seed_and_ratings(robot: RobotModel) -> None:
     print("\njoint                 model [N m]  seed [N m]  continuous  peak")
     for name, tau in torques.items():
         act = robot.description.joint(name).actuator
-        print(f"{name:20s}  {tau:10.2f}  {SEED[name]:10.1f}  {act.continuous_torque:10.1f}  {act.peak_torque:5.1f}")
+        print(
+            f"{name:20s}  {tau:10.2f}  {SEED[name]:10.1f}  {act.continuous_torque:10.1f}  {act.peak_torque:5.1f}"
+        )
         # our link masses are assumptions: the static torque must land within 15 % of the seed's
         assert abs(tau - SEED[name]) / SEED[name] < 0.15, name
         assert tau < act.peak_torque, f"{name}: {tau:.1f} N m exceeds the actuator's peak rating"

@@ -37,8 +37,13 @@ def register(sub: Any) -> None:
 
 def _print_infeasible(problems: list[Any]) -> None:
     for step in problems:
-        print(f"{step.call.pos}: error[K001]: {step.call.skill} ({'/'.join(step.call.arms) or '-'}): {step.error}", file=sys.stderr)
-    print(f"refusing to execute: {len(problems)} infeasible step(s); nothing moved", file=sys.stderr)
+        print(
+            f"{step.call.pos}: error[K001]: {step.call.skill} ({'/'.join(step.call.arms) or '-'}): {step.error}",
+            file=sys.stderr,
+        )
+    print(
+        f"refusing to execute: {len(problems)} infeasible step(s); nothing moved", file=sys.stderr
+    )
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -65,12 +70,16 @@ def _run(args: argparse.Namespace) -> int:
         log.report(report)
     report_path = log_path.with_suffix(".report.json")
     report_path.write_text(json.dumps(report, indent=2), encoding="utf-8")
-    print(f"{cell.plan.name}: {result.status} after {result.duration:.2f} s simulated "
-          f"({result.wall_time:.1f} s wall, {result.duration / max(result.wall_time, 1e-9):.2f}x real time)")
+    print(
+        f"{cell.plan.name}: {result.status} after {result.duration:.2f} s simulated "
+        f"({result.wall_time:.1f} s wall, {result.duration / max(result.wall_time, 1e-9):.2f}x real time)"
+    )
     if result.reason:
         print(f"reason: {result.reason}")
     print(f"log: {log_path}\nreport: {report_path}")
-    return {"completed": EXIT_OK, "failed": EXIT_RUNTIME, "faulted": EXIT_FAULT}.get(result.status, EXIT_RUNTIME)
+    return {"completed": EXIT_OK, "failed": EXIT_RUNTIME, "faulted": EXIT_FAULT}.get(
+        result.status, EXIT_RUNTIME
+    )
 
 
 def _report(cell: Any, result: Any, log_path: Path) -> dict[str, Any]:

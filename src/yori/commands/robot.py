@@ -26,7 +26,9 @@ def _floats(text: str, n: int, what: str) -> list[float]:
     try:
         values = [float(v) for v in text.split(",")]
     except ValueError:
-        raise InvalidInputError(f"{what}: expected {n} comma-separated numbers, got {text!r}") from None
+        raise InvalidInputError(
+            f"{what}: expected {n} comma-separated numbers, got {text!r}"
+        ) from None
     if len(values) != n:
         raise InvalidInputError(f"{what}: expected {n} comma-separated numbers, got {len(values)}")
     return values
@@ -52,7 +54,9 @@ def register(sub: Any) -> None:
     ik = rsub.add_parser("ik", help="analytic inverse kinematics of one arm (ee frame)")
     ik.add_argument("--arm", required=True, choices=("left", "right"))
     ik.add_argument("--position", required=True, help="x,y,z in the body frame, m")
-    ik.add_argument("--rotation", help="R11,...,R33 row-major; omitted: keep tool axis forward (+x)")
+    ik.add_argument(
+        "--rotation", help="R11,...,R33 row-major; omitted: keep tool axis forward (+x)"
+    )
     ik.add_argument("--convention", choices=("dh", "model"), default="model")
     ik.add_argument("--all", action="store_true", help="print every branch, not only the best")
     ik.add_argument("--json", action="store_true", help="print JSON")
@@ -60,10 +64,10 @@ def register(sub: Any) -> None:
 
 
 def _info(args: argparse.Namespace) -> int:
+    import mujoco
+
     from yori.robot.description import load_description
     from yori.robot.paths import model_dir
-
-    import mujoco
 
     desc = load_description()
     mj = mujoco.MjModel.from_xml_path(str(model_dir(desc.name) / "robot.xml"))
@@ -81,13 +85,22 @@ def _info(args: argparse.Namespace) -> int:
                 "peak_torque": j.actuator.peak_torque,
             }
         )
-    masses = {mj.body(i).name: float(mj.body_mass[i]) for i in range(1, mj.nbody) if mj.body_mass[i] > 0}
+    masses = {
+        mj.body(i).name: float(mj.body_mass[i]) for i in range(1, mj.nbody) if mj.body_mass[i] > 0
+    }
     if args.json:
-        out = {"name": desc.name, "joints": joints, "link_masses": masses, "total_mass": sum(masses.values())}
+        out = {
+            "name": desc.name,
+            "joints": joints,
+            "link_masses": masses,
+            "total_mass": sum(masses.values()),
+        }
         print(json.dumps(out, indent=2))
         return 0
     print(f"{desc.name}: {len(joints)} joints, moving mass {sum(masses.values()):.2f} kg")
-    print(f"{'joint':22s} {'id':>3s} {'lower':>7s} {'upper':>7s} {'vel':>5s}  {'actuator':16s} {'cont':>5s} {'peak':>5s}")
+    print(
+        f"{'joint':22s} {'id':>3s} {'lower':>7s} {'upper':>7s} {'vel':>5s}  {'actuator':16s} {'cont':>5s} {'peak':>5s}"
+    )
     for j in joints:
         print(
             f"{j['name']:22s} {j['bear_id']:3d} {j['lower']:7.2f} {j['upper']:7.2f} {j['velocity_limit']:5.1f}"
@@ -98,7 +111,10 @@ def _info(args: argparse.Namespace) -> int:
 
 
 def _pose_dict(T: Any) -> dict[str, Any]:
-    return {"position": [float(v) for v in T[:3, 3]], "rotation": [[float(v) for v in row] for row in T[:3, :3]]}
+    return {
+        "position": [float(v) for v in T[:3, 3]],
+        "rotation": [[float(v) for v in row] for row in T[:3, :3]],
+    }
 
 
 def _fk(args: argparse.Namespace) -> int:

@@ -315,7 +315,7 @@ class Compiler:
         loaded = self._motion_file(path, ref.pos, scope.via)
         if loaded is None or loaded[1] is None:
             return None
-        node, motion = loaded
+        node, motion = loaded[0], loaded[1]
         values = self._arguments(motion, with_, scope, ref.pos)
         if values is None:
             return None

@@ -55,7 +55,7 @@ def validation_diagnostics(
     prefix: str = "",
 ) -> list[Diagnostic]:
     """One diagnostic per offending place (union alternatives merged)."""
-    grouped: dict[tuple[Any, ...], list[dict[str, Any]]] = {}
+    grouped: dict[tuple[Any, ...], list[Any]] = {}
     for err in exc.errors(include_url=False):
         key = tuple(p for p in err["loc"] if not (isinstance(p, str) and ("[" in p or p == "args")))
         grouped.setdefault(key, []).append(dict(err))
@@ -67,10 +67,10 @@ def validation_diagnostics(
     }
     out: list[Diagnostic] = []
     for key, errors in grouped.items():
-        err = _pick(errors)
-        if err["type"] == "missing" and key and (key[:-1], key[-1]) in typos:
+        chosen = _pick(errors)
+        if chosen["type"] == "missing" and key and (key[:-1], key[-1]) in typos:
             continue
-        out.append(_one(err, key, node, model, via, prefix))
+        out.append(_one(chosen, key, node, model, via, prefix))
     return out
 
 

@@ -98,7 +98,9 @@ class Executor:
                 message=str(fields.get("message", "")),
             )
         if self.progress is not None and kind in ("step_started", "step_failed", "fault", "retry"):
-            self.progress(f"[{t:8.2f} s] {kind:14s} {fields.get('step', '')} {fields.get('name', '')} {fields.get('message', '')}".rstrip())
+            self.progress(
+                f"[{t:8.2f} s] {kind:14s} {fields.get('step', '')} {fields.get('name', '')} {fields.get('message', '')}".rstrip()
+            )
 
     def _act(self, rt: Runtime, action: Action) -> None:
         backend: Any = self.backend
@@ -121,7 +123,9 @@ class Executor:
         payloads = rt.extras.get("payload", {})
         model = self._model(payloads)
         ref = Reference(rt.t, rt.q_ref.copy(), rt.dq_ref.copy(), rt.ddq_ref.copy())
-        stiff = controllers.setdefault(("id",) + tuple(sorted(payloads.items())), InverseDynamicsController(model))  # type: ignore[arg-type]
+        stiff = controllers.setdefault(
+            ("id",) + tuple(sorted(payloads.items())), InverseDynamicsController(model)
+        )  # type: ignore[arg-type]
         tau = stiff.compute(rt.state, ref).tau_ff
         compliant = {arm: m for arm, m in rt.modes.items() if m.kind == "compliant"}
         if compliant:
@@ -130,7 +134,9 @@ class Executor:
             for arm, m in compliant.items():
                 if m.press_force:
                     T = model.fk(ref.q, f"{arm}_tcp")
-                    tasks[arm] = TaskTarget.make(T[:3, 3], T[:3, :3], force=[0, 0, -m.press_force, 0, 0, 0])
+                    tasks[arm] = TaskTarget.make(
+                        T[:3, 3], T[:3, :3], force=[0, 0, -m.press_force, 0, 0, 0]
+                    )
             imp = ImpedanceController(model, arms)
             tau_c = imp.compute(rt.state, Reference(ref.t, ref.q, ref.dq, ref.ddq, tasks)).tau_ff
             for arm in compliant:
@@ -192,10 +198,14 @@ class Executor:
                 backend.write_command(command)
                 if self.log is not None:
                     self.log.joint_state(rt.state)
-                    self.log.joint_command(rt.t, command, applied=command.effort(rt.state.q, rt.state.dq))
+                    self.log.joint_command(
+                        rt.t, command, applied=command.effort(rt.state.q, rt.state.dq)
+                    )
                     if k % 10 == 0:
                         for arm in ("left", "right"):
-                            self.log.tool_pose(arm, rt.t, self.ctx.planner.robot.fk(rt.state.q, f"{arm}_tcp"))
+                            self.log.tool_pose(
+                                arm, rt.t, self.ctx.planner.robot.fk(rt.state.q, f"{arm}_tcp")
+                            )
                 if tree_status is not Status.RUNNING:
                     if tree_status is Status.FAILURE:
                         status = "failed"
@@ -221,7 +231,9 @@ class Executor:
             else:
                 hold_all(rt)
         self._emit("run_finished", rt.t, message=f"{status}: {reason}".rstrip(": "))
-        return ExecutionResult(status, rt.t, tree.outcomes(), reason, fault, max_err, time.perf_counter() - wall0)
+        return ExecutionResult(
+            status, rt.t, tree.outcomes(), reason, fault, max_err, time.perf_counter() - wall0
+        )
 
     def _safe_stop(self, rt: Runtime, reason: str) -> None:
         """Damping for ``STOP_TICKS`` ticks, then the backend's own safe stop."""

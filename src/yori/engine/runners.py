@@ -39,7 +39,9 @@ class Runner(abc.ABC):
         if self.status is Status.INVALID:
             self.started = rt.t
             self.status = Status.RUNNING
-            rt.emit("step_started", step=self.step_id, name=self.node.label, where=str(self.node.pos))
+            rt.emit(
+                "step_started", step=self.step_id, name=self.node.label, where=str(self.node.pos)
+            )
             self.initialise(rt)
         if self.status is Status.RUNNING:
             status, reason = self.update(rt)
@@ -51,7 +53,9 @@ class Runner(abc.ABC):
         self.status = status
         self.outcome = Outcome(status, reason, self.started, rt.t, self.margins())
         kind = "step_succeeded" if status is Status.SUCCESS else "step_failed"
-        rt.emit(kind, step=self.step_id, name=self.node.label, where=str(self.node.pos), message=reason)
+        rt.emit(
+            kind, step=self.step_id, name=self.node.label, where=str(self.node.pos), message=reason
+        )
         self.terminate(rt, status)
 
     def cancel(self, rt: Runtime, reason: str) -> None:
@@ -209,7 +213,9 @@ class ParallelRunner(SequenceRunner):
 class PolicyRunner(Runner):
     """Timeout per attempt, retries, then on_failure recovery (the failure still propagates)."""
 
-    def __init__(self, node: PlanNode, step_id: str, build: Callable[[], Runner], recovery: Runner | None) -> None:
+    def __init__(
+        self, node: PlanNode, step_id: str, build: Callable[[], Runner], recovery: Runner | None
+    ) -> None:
         super().__init__(node, step_id)
         self.build = build
         self.inner = build()
@@ -225,9 +231,15 @@ class PolicyRunner(Runner):
         policy = self.node.policy
         if self.failure and self.recovery is not None:
             status = self.recovery.tick(rt)
-            return (Status.RUNNING, "") if status is Status.RUNNING else (Status.FAILURE, self.failure)
+            return (
+                (Status.RUNNING, "") if status is Status.RUNNING else (Status.FAILURE, self.failure)
+            )
         status = self.inner.tick(rt)
-        if status is Status.RUNNING and policy.timeout is not None and rt.t - self.attempt_start > policy.timeout:
+        if (
+            status is Status.RUNNING
+            and policy.timeout is not None
+            and rt.t - self.attempt_start > policy.timeout
+        ):
             self.inner.cancel(rt, f"timeout after {policy.timeout:g} s")
             status = Status.FAILURE
         if status is Status.SUCCESS:
@@ -237,7 +249,12 @@ class PolicyRunner(Runner):
         reason = self.inner.outcome.reason if self.inner.outcome else "failed"
         if self.attempt < policy.retry:
             self.attempt += 1
-            rt.emit("retry", step=self.step_id, name=self.node.label, message=f"attempt {self.attempt + 1}: {reason}")
+            rt.emit(
+                "retry",
+                step=self.step_id,
+                name=self.node.label,
+                message=f"attempt {self.attempt + 1}: {reason}",
+            )
             self.inner = self.build()
             self.attempt_start = rt.t
             return Status.RUNNING, ""
@@ -250,7 +267,9 @@ class PolicyRunner(Runner):
         return self.inner.outcomes() + (self.recovery.outcomes() if self.recovery else [])
 
 
-def make_runner(node: PlanNode, factory: SkillFactory, step_id: str = "1", in_parallel: bool = False) -> Runner:
+def make_runner(
+    node: PlanNode, factory: SkillFactory, step_id: str = "1", in_parallel: bool = False
+) -> Runner:
     """The runner tree of a plan node."""
     policy = node.policy
 
@@ -261,14 +280,20 @@ def make_runner(node: PlanNode, factory: SkillFactory, step_id: str = "1", in_pa
             from yori.skills.builtin.waist_turn import WaistTurn
 
             branches = [
-                make_runner(seq, factory, f"{step_id}.{arm}", in_parallel=True) for arm, seq in node.branches
+                make_runner(seq, factory, f"{step_id}.{arm}", in_parallel=True)
+                for arm, seq in node.branches
             ]
-            turn = SkillRunner(_turn_call(node), f"{step_id}.waist", WaistTurn(node), with_waist=True)
+            turn = SkillRunner(
+                _turn_call(node), f"{step_id}.waist", WaistTurn(node), with_waist=True
+            )
             turn.owned_override = [0]
             block = ParallelRunner(node, step_id, branches)  # type: ignore[arg-type]
             return SequenceRunner(node, f"{step_id}.seq", [turn, block])  # type: ignore[arg-type]
         if isinstance(node, Sequence):
-            kids = [make_runner(c, factory, f"{step_id}.{i + 1}", in_parallel) for i, c in enumerate(node.steps)]
+            kids = [
+                make_runner(c, factory, f"{step_id}.{i + 1}", in_parallel)
+                for i, c in enumerate(node.steps)
+            ]
             return SequenceRunner(node, step_id, kids)
         raise TypeError(f"unknown plan node {type(node).__name__}")
 

@@ -70,7 +70,10 @@ class Cell:
 
     # belief ----------------------------------------------------------------------------------
     def initial_state(self) -> WorldState:
-        poses = {name: self.layout.body_pose(name) for name in (*self.layout.tools(), *self.layout.objects())}
+        poses = {
+            name: self.layout.body_pose(name)
+            for name in (*self.layout.tools(), *self.layout.objects())
+        }
         return WorldState(q=np.zeros(self.robot.nq), poses=poses)
 
     def context(self, state: WorldState | None = None) -> PlanContext:
@@ -95,7 +98,9 @@ class Cell:
                 out.append(PredictedStep(call, None, exc))
             except Exception as exc:  # a bug must not crash validation: report it as infeasible
                 ctx.state = before
-                out.append(PredictedStep(call, None, InfeasibleError(f"{type(exc).__name__}: {exc}")))
+                out.append(
+                    PredictedStep(call, None, InfeasibleError(f"{type(exc).__name__}: {exc}"))
+                )
         return out
 
     # execution -------------------------------------------------------------------------------
@@ -151,7 +156,17 @@ def _calls(node: PlanNode, in_parallel: bool) -> Iterator[tuple[SkillCall, bool]
         from yori.skills.builtin.waist_turn import WaistTurn
 
         turn = _turn_call(node)
-        yield SkillCall(label=turn.label, pos=turn.pos, skill="waist_turn", params=WaistTurn(node), arms=(), claims=turn.claims), False  # type: ignore[arg-type]
+        yield (
+            SkillCall(
+                label=turn.label,
+                pos=turn.pos,
+                skill="waist_turn",
+                params=WaistTurn(node),
+                arms=(),
+                claims=turn.claims,
+            ),
+            False,
+        )  # type: ignore[arg-type]
         for _arm, seq in node.branches:
             yield from _calls(seq, True)
     elif isinstance(node, Sequence):

@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from yori.engine.plan import Parallel, Plan, PlanNode, Sequence, SkillCall
-from yori.schemas.diagnostics import Diagnostic
+from yori.schemas.diagnostics import Diagnostic, Position
 from yori.schemas.world import WorldIndex
 from yori.skills.params.base import StateError
 from yori.skills.params.hands import Hands
@@ -74,7 +74,7 @@ def check_resources(root: PlanNode) -> Iterator[Diagnostic]:
                     owners.setdefault(key, (arm, call))
 
 
-def _field_of(call: SkillCall, name: str) -> object:
+def _field_of(call: SkillCall, name: str) -> Position:
     for key, value in call.params:
         if value == name and key in call.field_pos:
             return call.field_pos[key]

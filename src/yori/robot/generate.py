@@ -25,7 +25,10 @@ def generated_files() -> dict[Path, str]:
     desc = load_description()
     tree = build_tree(desc)
     folder = model_dir(desc.name)
-    return {folder / "robot.urdf": urdf_text(desc, tree), folder / "robot.xml": mjcf_text(desc, tree)}
+    return {
+        folder / "robot.urdf": urdf_text(desc, tree),
+        folder / "robot.xml": mjcf_text(desc, tree),
+    }
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -46,7 +46,9 @@ class RobotModel:
 
     # construction ------------------------------------------------------------------------
     @classmethod
-    def load(cls, payloads: Mapping[str, float] | None = None, armature: bool = False) -> RobotModel:
+    def load(
+        cls, payloads: Mapping[str, float] | None = None, armature: bool = False
+    ) -> RobotModel:
         """The packaged robot; ``payloads`` maps arm -> kg at its tool point.
 
         ``armature=True`` adds each actuator's reflected rotor inertia to the mass matrix (what
@@ -61,7 +63,9 @@ class RobotModel:
             robot = robot.with_payload(arm, mass)
         return robot
 
-    def with_payload(self, arm: str, mass: float, offset: ArrayLike = (0.0, 0.0, 0.0)) -> RobotModel:
+    def with_payload(
+        self, arm: str, mass: float, offset: ArrayLike = (0.0, 0.0, 0.0)
+    ) -> RobotModel:
         """A copy with a point mass of ``mass`` kg at ``arm``'s tool point (+ ``offset`` in it)."""
         if arm not in ARMS:
             raise UnknownNameError("arm", arm, ARMS)
@@ -125,7 +129,9 @@ class RobotModel:
 
     def gravity(self, q: ArrayLike) -> FloatArray:
         """Gravity torques g(q)."""
-        return np.array(pin.computeGeneralizedGravity(self.model, self.data, np.asarray(q, dtype=float)))
+        return np.array(
+            pin.computeGeneralizedGravity(self.model, self.data, np.asarray(q, dtype=float))
+        )
 
     def nonlinear(self, q: ArrayLike, dq: ArrayLike) -> FloatArray:
         """Coriolis, centrifugal and gravity torques ``C(q, dq) dq + g(q)``."""

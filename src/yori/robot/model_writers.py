@@ -73,8 +73,12 @@ def urdf_text(desc: RobotDescription, tree: list[LinkNode]) -> str:
             )
         if node.parent is None:
             continue
-        joint = ET.SubElement(robot, "joint", name=node.joint or f"{node.name}_fixed", type="revolute")
-        ET.SubElement(joint, "origin", xyz=_fmt(node.origin[:3, 3]), rpy=_fmt(_rpy(node.origin[:3, :3])))
+        joint = ET.SubElement(
+            robot, "joint", name=node.joint or f"{node.name}_fixed", type="revolute"
+        )
+        ET.SubElement(
+            joint, "origin", xyz=_fmt(node.origin[:3, 3]), rpy=_fmt(_rpy(node.origin[:3, :3]))
+        )
         ET.SubElement(joint, "parent", link=node.parent)
         ET.SubElement(joint, "child", link=node.name)
         ET.SubElement(joint, "axis", xyz=_fmt(node.axis))
@@ -131,7 +135,13 @@ def mjcf_text(desc: RobotDescription, tree: list[LinkNode]) -> str:
                 fullinertia=_fmt([I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]]),
             )
         if node.joint is not None:
-            ET.SubElement(el, "joint", name=node.joint, axis=_fmt(node.axis), range=_fmt([node.lower, node.upper]))
+            ET.SubElement(
+                el,
+                "joint",
+                name=node.joint,
+                axis=_fmt(node.axis),
+                range=_fmt([node.lower, node.upper]),
+            )
         for g in node.geoms:
             attrs = {"name": g.name, "type": g.type, "size": _fmt(g.size), "rgba": g.rgba}
             if g.fromto is not None:
@@ -147,6 +157,11 @@ def mjcf_text(desc: RobotDescription, tree: list[LinkNode]) -> str:
             ET.SubElement(
                 actuators,
                 "motor",
-                {"class": "yori", "name": node.joint, "joint": node.joint, "ctrlrange": _fmt([-node.effort, node.effort])},
+                {
+                    "class": "yori",
+                    "name": node.joint,
+                    "joint": node.joint,
+                    "ctrlrange": _fmt([-node.effort, node.effort]),
+                },
             )
     return _pretty(mj)

@@ -79,17 +79,29 @@ def _arm_geoms(desc: RobotDescription) -> dict[str, tuple[Geom, ...]]:
     a3, a4, d5 = dh.A3, dh.A4, dh.D5
     grey, dark = "0.2 0.2 0.22 1", "0.55 0.55 0.6 1"
     return {
-        "shoulder_yaw": (Geom("pitch_act", "cylinder", (0.056,), (0, 0.035, 0, 0, 0.085, 0), rgba=dark),),
+        "shoulder_yaw": (
+            Geom("pitch_act", "cylinder", (0.056,), (0, 0.035, 0, 0, 0.085, 0), rgba=dark),
+        ),
         "shoulder_pitch": (
             Geom("upper_arm", "capsule", (0.025,), (0.07, 0, 0, a3, 0, 0), rgba=grey),
             Geom("elbow_act", "cylinder", (0.056,), (0.06, 0, -0.055, 0.06, 0, -0.005), rgba=dark),
         ),
         "elbow": (
             Geom("forearm", "capsule", (0.02,), (0.0, 0, 0, a4, 0, 0), rgba=grey),
-            Geom("wrist_pitch_act", "cylinder", (0.032,), (a4, 0, d5 + 0.016, a4, 0, d5 + 0.05), rgba=dark),
+            Geom(
+                "wrist_pitch_act",
+                "cylinder",
+                (0.032,),
+                (a4, 0, d5 + 0.016, a4, 0, d5 + 0.05),
+                rgba=dark,
+            ),
         ),
-        "wrist_pitch": (Geom("wrist_roll_act", "cylinder", (0.032,), (0, -0.018, 0, 0, 0.018, 0), rgba=dark),),
-        "wrist_roll": (Geom("tool_changer", "box", (0.035, 0.035, 0.025), pos=(0, 0, 0.06), rgba=dark),),
+        "wrist_pitch": (
+            Geom("wrist_roll_act", "cylinder", (0.032,), (0, -0.018, 0, 0, 0.018, 0), rgba=dark),
+        ),
+        "wrist_roll": (
+            Geom("tool_changer", "box", (0.035, 0.035, 0.025), pos=(0, 0, 0.06), rgba=dark),
+        ),
     }
 
 
@@ -100,7 +112,13 @@ def _link_mass(desc: RobotDescription, link: str) -> MassProperties:
 def build_tree(desc: RobotDescription) -> list[LinkNode]:
     """All links in parent-before-child order: base, waist_link, then each arm."""
     base_geoms = (
-        Geom("pedestal", "cylinder", (0.12,), (0, 0, -desc.base_height, 0, 0, -0.25), rgba="0.8 0.8 0.82 1"),
+        Geom(
+            "pedestal",
+            "cylinder",
+            (0.12,),
+            (0, 0, -desc.base_height, 0, 0, -0.25),
+            rgba="0.8 0.8 0.82 1",
+        ),
         Geom("torso", "box", (0.09, 0.11, 0.09), pos=(0.0, 0.0, -0.16), rgba="0.8 0.8 0.82 1"),
     )
     nodes = [LinkNode(name="base", parent=None, origin=np.eye(4), geoms=base_geoms)]
@@ -113,7 +131,9 @@ def build_tree(desc: RobotDescription) -> list[LinkNode]:
     waist_parts = [_link_mass(desc, "waist")]
     yaw_geoms = []
     for side, T in (("left", left_yaw_origin), ("right", mirror_transform(left_yaw_origin))):
-        box = np.diag([0.113**2 + 0.0497**2, 0.113**2 + 0.0497**2, 2 * 0.113**2]) * yaw_act.mass / 12
+        box = (
+            np.diag([0.113**2 + 0.0497**2, 0.113**2 + 0.0497**2, 2 * 0.113**2]) * yaw_act.mass / 12
+        )
         waist_parts.append(MassProperties(yaw_act.mass, T[:3, 3] + np.array([0, 0, 0.04]), box))
         x, y = T[0, 3], T[1, 3]
         yaw_geoms.append(Geom(f"{side}_yaw_act", "cylinder", (0.056,), (x, y, 0.015, x, y, 0.065)))
@@ -145,7 +165,10 @@ def build_tree(desc: RobotDescription) -> list[LinkNode]:
             else:
                 origin = dh.link_transform(a, alpha, d, const + dh.MODEL_TO_DH[i])
             mass = _link_mass(desc, jname)
-            link_geoms = tuple(Geom(f"{side}_{g.name}", g.type, g.size, g.fromto, g.pos, g.rgba) for g in geoms[jname])
+            link_geoms = tuple(
+                Geom(f"{side}_{g.name}", g.type, g.size, g.fromto, g.pos, g.rgba)
+                for g in geoms[jname]
+            )
             axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
             if side == "right":
                 origin = mirror_transform(origin)
@@ -155,7 +178,10 @@ def build_tree(desc: RobotDescription) -> list[LinkNode]:
             spec = desc.joint(f"{side}_{jname}")
             sites: tuple[tuple[str, tuple[float, float, float]], ...] = ()
             if jname == "wrist_roll":
-                sites = ((f"{side}_ee", (0.0, 0.0, 0.0)), (f"{side}_tcp", (0.0, 0.0, desc.tcp_offset)))
+                sites = (
+                    (f"{side}_ee", (0.0, 0.0, 0.0)),
+                    (f"{side}_tcp", (0.0, 0.0, desc.tcp_offset)),
+                )
             name = f"{side}_link{i + 1}"
             nodes.append(
                 LinkNode(

@@ -55,7 +55,9 @@ class WaistTurn(Skill):
         for _arm, seq in self.block.branches:
             loc = first_location(seq, ctx)
             if loc is not None:
-                body = ctx.to_body(np.block([[np.eye(3), loc[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]))
+                body = ctx.to_body(
+                    np.block([[np.eye(3), loc[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]])
+                )
                 bearings.append(np.arctan2(body[1, 3], body[0, 3]))
         q1 = q_start.copy()
         if bearings:
