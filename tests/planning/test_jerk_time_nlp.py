@@ -13,7 +13,6 @@ from yori.planning.toppra_param import toppra_parameterize
 from yori.planning.trajectory import Trajectory
 from yori.robot.model import RobotModel
 
-pytestmark = pytest.mark.slow
 KINDS = (LimitKind.POSITION, LimitKind.VELOCITY, LimitKind.ACCELERATION, LimitKind.TORQUE)
 
 

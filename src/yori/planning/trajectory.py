@@ -267,7 +267,9 @@ class Trajectory:
         return LimitReport(margins, tol, tuple(margins))
 
     # plotting ----------------------------------------------------------------------------
-    def plot(self, path: str | Path, model: RobotModel | None = None, title: str = "") -> Path:
+    def plot(
+        self, path: str | Path, model: RobotModel | None = None, title: str = "", dpi: int = 80
+    ) -> Path:
         """Write a PNG with q, dq, ddq, jerk (and RNEA torque given ``model``) per joint."""
         from yori._optional import require
 
@@ -290,7 +292,7 @@ class Trajectory:
         fig.tight_layout()
         out = Path(path)
         out.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(out, dpi=80)
+        fig.savefig(out, dpi=dpi)
         plt.close(fig)
         return out
 
