@@ -27,10 +27,11 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from yori.engine.errors_map import validation_diagnostics
+from yori.engine.motion_args import bind_arguments
 from yori.engine.plan import Plan, Policy, Sequence
 from yori.engine.steps import StepCompiler
 from yori.engine.substitute import Scope, substitute
-from yori.exceptions import UnknownNameError, YoriError, closest
+from yori.exceptions import UnknownNameError, YoriError
 from yori.schemas.diagnostics import Diagnostic, DiagnosticsError, Position, Severity
 from yori.schemas.files import MotionFile, RecipeFile, RobotFile
 from yori.schemas.search_path import ReferenceError_, SearchPath
@@ -316,7 +317,7 @@ class Compiler:
         if loaded is None or loaded[1] is None:
             return None
         node, motion = loaded[0], loaded[1]
-        values = self._arguments(motion, with_, scope, ref.pos)
+        values = bind_arguments(motion, with_, scope, ref.pos, self.diagnostics)
         if values is None:
             return None
         inner = Scope(values, lenient=False, via=(*scope.via, step.pos))
@@ -334,57 +335,6 @@ class Compiler:
             origin=motion.name,
             args=values,
         )
-
-    def _arguments(
-        self, motion: MotionFile, with_: Node | None, scope: Scope, pos: Position
-    ) -> dict[str, object] | None:
-        given: dict[str, Node] = {}
-        ok = True
-        if with_ is not None:
-            if not isinstance(with_.value, dict):
-                self.diagnostics.append(
-                    Diagnostic(
-                        "S003",
-                        "with: takes a mapping of motion parameters",
-                        with_.pos,
-                        via=scope.via,
-                    )
-                )
-                return None
-            given = {k: substitute(v, scope, self.diagnostics) for k, v in with_.value.items()}
-        for key, value in given.items():
-            if key not in motion.params:
-                hint = closest(key, motion.params)
-                did = f" (did you mean {hint!r}?)" if hint else ""
-                self.diagnostics.append(
-                    Diagnostic(
-                        "R010",
-                        f"motion {motion.name!r} has no parameter {key!r}{did}; "
-                        f"parameters: {', '.join(motion.params) or 'none'}",
-                        value.key_pos or value.pos,
-                        via=scope.via,
-                    )
-                )
-                ok = False
-        for key, param in motion.params.items():
-            if key not in given and param.default is None:
-                self.diagnostics.append(
-                    Diagnostic(
-                        "R009",
-                        f"motion {motion.name!r} needs parameter {key!r} in with:"
-                        f"{f' ({param.description})' if param.description else ''}",
-                        pos,
-                        via=scope.via,
-                    )
-                )
-                ok = False
-        if not ok:
-            return None
-        values: dict[str, object] = {
-            k: p.default for k, p in motion.params.items() if p.default is not None
-        }
-        values.update({k: v.to_python() for k, v in given.items()})
-        return values
 
 
 def compile_file(

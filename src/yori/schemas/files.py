@@ -109,9 +109,9 @@ class BearBackendConfig(_Strict):
     type: Literal["bear"] = "bear"
     transport: Literal["can", "rs485"] = Field(default="can", description="Bus type.")
     interface: str = Field(default="socketcan", description="python-can interface name.")
-    channels: dict[Literal["left", "right", "body"], str] = Field(
+    channels: dict[str, str] = Field(
         default_factory=lambda: {"left": "can0", "right": "can1"},
-        description="Bus channel per chain.",
+        description="Bus channel per chain (left, right, body).",
     )
     port: str | None = Field(default=None, description="Serial port for rs485.")
 

@@ -135,7 +135,9 @@ def file_schema(kind: str, registry: SkillRegistry = REGISTRY) -> dict[str, Any]
 
 def schema_text(kind: str, registry: SkillRegistry = REGISTRY) -> str:
     """``file_schema(kind)`` as stable, pretty JSON text (what is written and shipped)."""
-    return json.dumps(file_schema(kind, registry), indent=2, sort_keys=True, ensure_ascii=False) + "\n"
+    return (
+        json.dumps(file_schema(kind, registry), indent=2, sort_keys=True, ensure_ascii=False) + "\n"
+    )
 
 
 def export_schemas(directory: Path, registry: SkillRegistry = REGISTRY) -> list[Path]:

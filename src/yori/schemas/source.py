@@ -15,6 +15,7 @@ empty files and multiple documents.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -290,7 +291,12 @@ class _Converter:
         if tag == _TAG + "str":
             return _resolve_plain(text) if node.style is None else text
         kind = tag[len(_TAG) :] if tag.startswith(_TAG) else ""
-        converters = {"int": _to_int, "float": float, "bool": _to_bool, "null": lambda _t: None}
+        converters: dict[str, Callable[[str], object]] = {
+            "int": _to_int,
+            "float": float,
+            "bool": _to_bool,
+            "null": lambda _t: None,
+        }
         if kind not in converters:
             raise SourceError(
                 "L006", f"tag {_short(tag)!r} is not allowed; recipes hold plain data only", pos

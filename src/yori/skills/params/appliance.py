@@ -85,8 +85,8 @@ def check_command(
     for name, value in raw.items():
         param = spec.params.get(name)
         if param is None:
-            exc = UnknownNameError(f"parameter of {kind.name}.{command}", name, spec.params)
-            problems.append(Problem((*field_prefix, name), "S001", str(exc)))
+            unknown = UnknownNameError(f"parameter of {kind.name}.{command}", name, spec.params)
+            problems.append(Problem((*field_prefix, name), "S001", str(unknown)))
             continue
         if param.dimension.value in _NUMERIC:
             try:
