@@ -139,3 +139,14 @@ def test_analytic_picks_the_branch_nearest_the_seed() -> None:
     T = tcp_pose("left", Q_SRC)
     res = make_solver("analytic").solve(IKTarget.at_pose("left", T), seed_q=Q_SRC + 0.02)
     np.testing.assert_allclose(res.q[:6], Q_SRC[:6], atol=1e-9)
+
+
+def test_wdls_runs_on_the_pinocchio_robot_model(robot) -> None:  # type: ignore[no-untyped-def]
+    from yori.planning.ik.wdls_ik import WDLSIK
+
+    targets = [IKTarget.at_pose(a, tcp_pose(a, Q_SRC)) for a in ("left", "right")]
+    res = WDLSIK(kinematics=robot).solve(targets, seed_q=np.zeros(11))
+    assert res.success, res.reason
+    for arm, t in zip(("left", "right"), targets, strict=True):
+        pe, re = pose_errors(tcp_pose(arm, res.q), t.pose)
+        assert pe < 1e-4 and re < 1e-3
