@@ -18,8 +18,12 @@ from __future__ import annotations
 import enum
 import struct
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from yori.exceptions import HardwareError, InvalidInputError
+
+if TYPE_CHECKING:
+    from yori.hardware.bear.can_parse import Decoded
 
 __all__ = [
     "BROADCAST",
@@ -350,5 +354,8 @@ def make_heartbeat_reply(
     return CanFrame(arbitration_id(Function.HEARTBEAT_REPLY, bear_id), data, is_fd=False)
 
 
-from yori.hardware.bear.can_parse import Decoded as Decoded  # noqa: E402  (re-export)
-from yori.hardware.bear.can_parse import parse_frame as parse_frame  # noqa: E402
+def parse_frame(arb_id: int, data: bytes) -> Decoded:
+    """Decode a frame; raises :class:`FrameError` if it breaks the layout (see can_parse)."""
+    from yori.hardware.bear.can_parse import parse_frame as parse
+
+    return parse(arb_id, data)
