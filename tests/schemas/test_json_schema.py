@@ -76,3 +76,11 @@ def test_schema_accepts_placeholders() -> None:
     step = {"toss": {"arm": "${arm}", "object": "x", "amplitude": "${a}", "frequency": 2}}
     recipe = {"yori": 1, "kind": "recipe", "name": "t", "steps": [step]}
     assert list(_validator("recipe").iter_errors(recipe)) == []
+
+
+def test_recipes_doc_generated_parts_up_to_date() -> None:
+    from yori.schemas.reference_doc import refresh
+
+    doc = (ROOT / "docs" / "recipes.md").read_text(encoding="utf-8")
+    assert refresh(doc) == doc, "run: python -m yori.schemas.reference_doc docs/recipes.md"
+    assert "### `transport`" in doc and "| `C002` |" in doc
