@@ -75,11 +75,18 @@ def codes_markdown() -> str:
     return "\n".join(rows) + "\n"
 
 
+def _replacer(body: str) -> typing.Callable[[re.Match[str]], str]:
+    def _sub(match: re.Match[str]) -> str:
+        return match.group(1) + body + match.group(2)
+
+    return _sub
+
+
 def refresh(text: str) -> str:
     """``text`` with both generated blocks regenerated."""
     for name, body in (("skills", skills_markdown()), ("codes", codes_markdown())):
         pattern = re.compile(rf"(<!-- generated:{name} -->\n).*?(<!-- end -->)", re.S)
-        text = pattern.sub(lambda m, b=body: m.group(1) + b + m.group(2), text)
+        text = pattern.sub(_replacer(body), text)
     return text
 
 
