@@ -11,40 +11,28 @@ Usage::
         log.joint_command(state.t, command, applied=command.effort(state.q, state.dq))
         log.tool_pose("left", state.t, T_left)
 
-Decisions:
+Decisions (docs/telemetry.md has the long version):
 
-- *Crash safety.* Leaving the ``with`` block always finishes the file (summary, indexes,
-  footer), also on an exception, ``KeyboardInterrupt`` or ``SystemExit``; on such an exit the
-  log records an ``interrupted`` event (KeyboardInterrupt/SystemExit) and a ``run_finished``
-  event with ``details.status`` ``interrupted`` or ``error`` unless one was already written.
-  While the log is open in the main thread, SIGINT/SIGTERM arriving *during* a write are held
-  until the write is complete (then the previous handler runs), so an interrupt never leaves a
-  half-built chunk behind.
-- *Killed process.* Chunks are closed and flushed to the OS every ``flush_interval`` seconds of
-  wall time, whenever a chunk reaches ``chunk_size`` bytes, and after every event and fault, so a
-  process killed with SIGKILL leaves a file that :func:`yori.telemetry.reader.read_log` reads up
-  to the last flushed chunk (it reads records in order and needs no summary).
-- *Rates.* High-rate channels are downsampled by their own ``t``: joint states at ``joint_rate``
-  and commands at ``command_rate`` (1 kHz default: every tick of the 1 kHz loop), tool and
-  object poses at
-  ``pose_rate`` (100 Hz), appliance status at ``appliance_rate`` (10 Hz, and at once whenever a
-  non-numeric status field changes). ``None`` writes every sample.
-- *Numbers.* Joint arrays are written with ``digits`` significant digits: 17 (default) is
-  exact for float64; 9 (float32-exact) halves the file. Non-finite numbers become null.
-- *Clock.* ``t`` is seconds since the backend connected; MCAP log times and the Foxglove
-  ``timestamp`` are ``start_ns`` (wall clock at :meth:`open`, or given) plus ``t``.
+- *Crash safety.* Leaving the ``with`` block always finishes the file, also on an exception,
+  ``KeyboardInterrupt`` or ``SystemExit``, recording ``interrupted`` / ``run_finished`` events
+  unless already written. SIGINT/SIGTERM during a write wait for it (:mod:`.signals`).
+- *Killed process.* Chunks go to the OS every ``flush_interval`` s, at ``chunk_size`` bytes and
+  after every event and fault; :func:`~yori.telemetry.reader.read_log` reads such a prefix.
+- *Rates.* ``joint_rate`` / ``command_rate`` (1 kHz), ``pose_rate`` (100 Hz), ``appliance_rate``
+  (10 Hz, and at once on a non-numeric change), by the message's own ``t``; None: every sample.
+- *Numbers.* ``digits`` significant digits: 17 (exact float64, default) or fewer; NaN -> null.
+- *Clock.* ``t`` is seconds since the backend connected; MCAP log times and ``timestamp`` are
+  ``start_ns`` (wall clock at :meth:`open`, or given) plus ``t``.
 """
 
 from __future__ import annotations
 
 import json
 import math
-import signal
-import threading
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from types import FrameType, TracebackType
+from types import TracebackType
 from typing import IO, Any
 
 from numpy.typing import ArrayLike
@@ -63,11 +51,11 @@ from yori.telemetry.schemas import (
     schema_bytes,
     tool_pose_topic,
 )
+from yori.telemetry.signals import SignalHold
 
 __all__ = ["RunLog", "RunLogError"]
 
 _COMPRESSION = ("zstd", "lz4", "none")
-_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
 class RunLogError(YoriError):
@@ -112,7 +100,6 @@ class RunLog:
         self._chunk_size = chunk_size
         self._flush_interval = flush_interval
         self._compression = compression
-        self._defer_signals = defer_signals
         self._writer: Any = None
         self._stream: IO[bytes] | None = None
         self._schemas: dict[str, int] = {}
@@ -122,11 +109,8 @@ class RunLog:
         self._counts: dict[str, int] = {}
         self._t = 0.0
         self._last_flush = 0.0
-        self._busy = False
-        self._closing = False
+        self._hold = SignalHold(defer_signals)
         self._broken = False
-        self._pending: list[tuple[int, FrameType | None]] = []
-        self._previous: dict[int, Any] = {}
         self._finished_run = False
         self._interrupted = False
 
@@ -163,7 +147,7 @@ class RunLog:
         )
         self._writer.start(profile="", library=f"yori/{yori.__version__}")
         self._last_flush = time.monotonic()
-        self._install_signal_handlers()
+        self._hold.install()
         return self
 
     def __enter__(self) -> RunLog:
@@ -175,7 +159,7 @@ class RunLog:
         exc: BaseException | None,
         tb: TracebackType | None,
     ) -> None:
-        self._closing = True  # hold signals until the file is finished
+        self._hold.closing = True  # hold signals until the file is finished
         try:
             if exc is not None and self.is_open and not self._broken:
                 self._record_abort(exc)
@@ -204,7 +188,8 @@ class RunLog:
         writer, stream = self._writer, self._stream
         if writer is None:
             return
-        self._busy = True  # hold signals while finishing
+        hold = self._hold
+        hold.closing = True  # hold signals while finishing
         try:
             if not self._broken:
                 writer.finish()
@@ -215,11 +200,10 @@ class RunLog:
                 if stream is not None:
                     stream.close()
             finally:
-                previous = self._restore_signal_handlers()
-                self._busy = False
-                self._closing = False
-                if self._pending:
-                    self._deliver_pending(previous)
+                previous = hold.restore()
+                hold.closing = False
+                if hold.pending:
+                    hold.release(previous)
 
     def flush(self) -> None:
         """Close the current chunk and hand everything to the OS (a killed process keeps it)."""
@@ -324,18 +308,15 @@ class RunLog:
 
     def plan(self, plan: Any, t: float | None = None) -> None:
         """Log the compiled plan tree (anything :func:`messages.to_jsonable` understands)."""
-        t = self._t if t is None else t
-        self._write(
-            "/plan", t, {"timestamp": self._stamp(t), "t": t, "plan": msg.to_jsonable(plan)}
-        )
-        self.flush()
+        self._document("/plan", "plan", plan, t)
 
     def report(self, report: Any, t: float | None = None) -> None:
         """Log the final report."""
+        self._document("/report", "report", report, t)
+
+    def _document(self, topic: str, key: str, obj: Any, t: float | None) -> None:
         t = self._t if t is None else t
-        self._write(
-            "/report", t, {"timestamp": self._stamp(t), "t": t, "report": msg.to_jsonable(report)}
-        )
+        self._write(topic, t, {"timestamp": self._stamp(t), "t": t, key: msg.to_jsonable(obj)})
         self.flush()
 
     def metadata(
@@ -396,25 +377,16 @@ class RunLog:
 
     def _put(self, topic: str, t: float, ns: int, data: bytes) -> None:
         """Add one encoded message (the hot path: keep it lean)."""
-        writer = self._writer
-        if writer is None or self._broken:
+        if self._writer is None:
             self._require_start()
-            raise RunLogError(f"the run log {self.path} failed earlier; it is closed as it is")
-        self._busy = True
-        try:
+
+        def add() -> None:
             cid = self._channels.get(topic)
             if cid is None:
                 cid = self._channel(topic)
-            writer.add_message(cid, ns, data, ns)
-        except BaseException as exc:
-            self._broken = True
-            if isinstance(exc, OSError):
-                raise RunLogError(f"cannot write the run log {self.path}: {exc}") from exc
-            raise
-        finally:
-            self._busy = False
-        if self._pending and not self._closing:
-            self._deliver_pending()
+            self._writer.add_message(cid, ns, data, ns)
+
+        self._guarded(add)
         self._counts[topic] = self._counts.get(topic, 0) + 1
         if t > self._t:
             self._t = t
@@ -425,7 +397,8 @@ class RunLog:
         """Run one writer mutation with signals held; a failure marks the writer broken."""
         if self._broken:
             raise RunLogError(f"the run log {self.path} failed earlier; it is closed as it is")
-        self._busy = True
+        hold = self._hold
+        hold.busy = True
         try:
             fn()
         except BaseException as exc:
@@ -434,39 +407,9 @@ class RunLog:
                 raise RunLogError(f"cannot write the run log {self.path}: {exc}") from exc
             raise
         finally:
-            self._busy = False
-        if self._pending and not self._closing:
-            self._deliver_pending()
-
-    def _install_signal_handlers(self) -> None:
-        if not self._defer_signals or threading.current_thread() is not threading.main_thread():
-            return
-        for sig in _SIGNALS:
-            previous = signal.getsignal(sig)
-            if callable(previous):
-                self._previous[sig] = previous
-                signal.signal(sig, self._on_signal)
-
-    def _restore_signal_handlers(self) -> dict[int, Any]:
-        previous, self._previous = self._previous, {}
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
-        return previous
-
-    def _on_signal(self, signum: int, frame: FrameType | None) -> None:
-        handler = self._previous.get(signum)
-        if self._busy or self._closing or handler is None:
-            self._pending.append((signum, frame))
-            return
-        handler(signum, frame)
-
-    def _deliver_pending(self, handlers: Mapping[int, Any] | None = None) -> None:
-        pending, self._pending = self._pending, []
-        table = self._previous if handlers is None else handlers
-        for signum, frame in pending:
-            handler = table.get(signum)
-            if callable(handler):
-                handler(signum, frame)
+            hold.busy = False
+        if hold.pending and not hold.closing:
+            hold.release()
 
 
 def _is_number(v: Any) -> bool:
