@@ -17,6 +17,7 @@ from yori.control.events import (
 from yori.control.impedance import ArmImpedance, ImpedanceController
 from yori.control.inverse_dynamics import InverseDynamicsController, TorsoSplit
 from yori.control.loop import ControlLoop, LoopResult, LoopStatus, Recording
+from yori.control.mpc import JerkMPCController, MPCBounds, MPCPlan, MPCWeights
 from yori.control.pd import PDController
 from yori.control.reference import Reference, ReferenceSource, TaskTarget, full_sampler
 from yori.control.safety import SafetyGuard, SafetyLimits
@@ -32,10 +33,14 @@ __all__ = [
     "FaultEvent",
     "ImpedanceController",
     "InverseDynamicsController",
+    "JerkMPCController",
     "LoopEvent",
     "LoopEventKind",
     "LoopResult",
     "LoopStatus",
+    "MPCBounds",
+    "MPCPlan",
+    "MPCWeights",
     "PDController",
     "Recording",
     "Reference",

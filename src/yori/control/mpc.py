@@ -1,0 +1,204 @@
+"""Jerk-optimised dynamic MPC (seed 2.3.3) as a :class:`Controller`.
+
+Every ``solve_every`` ticks the QP of :mod:`yori.control.mpc_qp` is solved from the measured
+state (the initial-state constraint that gives the seed's smooth recovery) over ``horizon``
+steps of ``step`` seconds, linearised about the reference. Between solves the plan is
+followed by computed torque with light PD on the plan (the plan itself is the feedback).
+If a solve fails (infeasible initial state, iteration limit) the previous plan is kept, or the
+reference itself is followed; :attr:`last_status` says which.
+
+Example::
+
+    mpc = JerkMPCController(model, trajectory, horizon=20, step=0.01)
+    loop.run(mpc, trajectory)
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from typing import Any, ClassVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from yori._optional import require
+from yori.control.controller import Controller
+from yori.control.gains import per_joint
+from yori.control.inverse_dynamics import TorsoSplit, rnea_split
+from yori.control.mpc_qp import MPCBounds, MPCWeights, QPLayout, build_pattern, values
+from yori.control.reference import Reference, ReferenceSource, full_sampler
+from yori.hardware.backend import JointCommand, JointState
+from yori.robot.model import RobotModel
+
+__all__ = ["JerkMPCController", "MPCBounds", "MPCPlan", "MPCWeights"]
+
+FloatArray = NDArray[np.float64]
+
+
+class MPCPlan:
+    """A solved horizon: states (N+1, n) and accelerations (N, n) from time ``t0``."""
+
+    def __init__(
+        self, t0: float, step: float, q: FloatArray, dq: FloatArray, a: FloatArray, tau: FloatArray
+    ) -> None:
+        self.t0, self.step, self.q, self.dq, self.a, self.tau = t0, step, q, dq, a, tau
+
+    def at(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """(q, dq, ddq) of the plan at time ``t`` (constant acceleration within a step)."""
+        k = int(np.clip((t - self.t0) // self.step, 0, self.a.shape[0] - 1))
+        s = t - (self.t0 + k * self.step)
+        a = self.a[k]
+        return self.q[k] + self.dq[k] * s + 0.5 * a * s * s, self.dq[k] + a * s, a
+
+
+class JerkMPCController(Controller):
+    """Seed eq. 2.34-2.37 on OSQP; the arms' tool points are the task (``frames``)."""
+
+    name: ClassVar[str] = "mpc"
+
+    def __init__(
+        self,
+        model: RobotModel,
+        reference: ReferenceSource | Callable[[float], Reference],
+        *,
+        horizon: int = 20,
+        step: float = 0.01,
+        solve_every: int = 10,
+        weights: MPCWeights | None = None,
+        bounds: MPCBounds | None = None,
+        frames: Sequence[str] = ("left_tcp", "right_tcp"),
+        kp: float = 100.0,
+        kd: float = 20.0,
+        control_dt: float = 0.001,
+    ) -> None:
+        self.model = model
+        d = model.description
+        self.sample = (
+            full_sampler(reference, d.joint_names)  # type: ignore[arg-type]
+            if hasattr(reference, "sample")
+            else reference
+        )
+        self.layout = QPLayout(model.nq, horizon, step)
+        self.weights = weights or MPCWeights()
+        self.bounds = bounds or MPCBounds(
+            q_min=d.lower,
+            q_max=d.upper,
+            dq_max=d.velocity_limit,
+            ddq_max=np.full(model.nq, 50.0),
+            tau_max=d.effort_limit,
+        )
+        self.frames = tuple(frames)
+        self.solve_every = max(1, int(solve_every))
+        self.kp = per_joint(kp, model.nq, "kp")
+        self.kd = per_joint(kd, model.nq, "kd")
+        self.control_dt = control_dt
+        self.split = TorsoSplit(model)
+        self._solver: Any = None
+        self._pattern: Any = None
+        self.reset()
+
+    def reset(self) -> None:
+        self.plan: MPCPlan | None = None
+        self.last_status = "not solved"
+        self.solve_times: list[float] = []
+        self._tick = 0
+        self._a_prev = np.zeros(self.model.nq)
+        self._x_prev: FloatArray | None = None
+
+    # the QP ------------------------------------------------------------------------------
+    def _linearise(self, t0: float) -> tuple[list[Reference], FloatArray, FloatArray, FloatArray]:
+        L, m = self.layout, self.model
+        refs = [self.sample(t0 + k * L.dt) for k in range(L.N + 1)]
+        jac = np.array([np.vstack([m.jacobian(r.q, f)[:3] for f in self.frames]) for r in refs[1:]])
+        mass = np.array([m.mass_matrix(r.q) for r in refs[:-1]])
+        bias = np.array([m.nonlinear(r.q, r.dq) for r in refs[:-1]])
+        return refs, jac, mass, bias
+
+    def solve(self, t0: float, q: FloatArray, dq: FloatArray) -> MPCPlan | None:
+        """Solve the horizon from (q, dq) at time ``t0``; the plan, or None if it failed."""
+        osqp = require("osqp")
+        L, w, n, N = self.layout, self.weights, self.layout.n, self.layout.N
+        start = time.perf_counter()
+        refs, jac, mass, bias = self._linearise(t0)
+        p_vals, a_vals = values(L, w, jac, mass)
+        c = np.zeros(L.nz)
+        for k in range(1, N + 1):
+            s = w.terminal if k == N else 1.0
+            hq = 2.0 * s * (w.task * jac[k - 1].T @ jac[k - 1] + w.joint * np.eye(n))
+            c[L.q(k)] = -hq @ refs[k].q
+            c[L.v(k)] = -2.0 * s * w.velocity * refs[k].dq
+        wj = w.jerk / L.dt**2
+        for k in range(N):
+            ha = 2.0 * w.torque * mass[k].T @ mass[k]
+            c[L.a(k)] = -ha @ refs[k].ddq
+        c[L.a(0)] += -2.0 * wj * self._a_prev
+        lo, hi = self._bounds(q, dq, bias)
+        if self._solver is None:
+            p_pat, a_pat, _ = build_pattern(L)
+            self._pattern = (p_pat, a_pat)
+            self._solver = osqp.OSQP()
+            self._solver.setup(
+                p_pat.matrix(p_vals),
+                c,
+                a_pat.matrix(a_vals),
+                lo,
+                hi,
+                warm_starting=True,
+                verbose=False,
+                eps_abs=1e-4,
+                eps_rel=1e-4,
+                max_iter=20000,
+                polishing=True,
+            )
+        else:
+            p_pat, a_pat = self._pattern
+            self._solver.update(q=c, l=lo, u=hi, Px=p_vals[p_pat.perm], Ax=a_vals[a_pat.perm])
+            if self._x_prev is not None:
+                self._solver.warm_start(x=self._x_prev)
+        res = self._solver.solve(raise_error=False)
+        self.solve_times.append(time.perf_counter() - start)
+        self.last_status = str(res.info.status)
+        if res.x is None or not str(res.info.status).startswith("solved"):
+            return None
+        z = np.asarray(res.x, dtype=float)
+        self._x_prev = z
+        xs = z[: L.n_state].reshape(N + 1, 2 * n)
+        acc = z[L.n_state :].reshape(N, n)
+        tau = np.einsum("kij,kj->ki", mass, acc) + bias
+        return MPCPlan(t0, L.dt, xs[:, :n], xs[:, n:], acc, tau)
+
+    def _bounds(
+        self, q: FloatArray, dq: FloatArray, bias: FloatArray
+    ) -> tuple[FloatArray, FloatArray]:
+        L, b, N = self.layout, self.bounds, self.layout.N
+        x0 = np.concatenate([q, dq])
+        dyn = np.zeros(2 * L.n * N)
+        box_lo = np.concatenate(
+            [np.tile(np.concatenate([b.q_min, -b.dq_max]), N), np.tile(-b.ddq_max, N)]
+        )
+        box_hi = np.concatenate(
+            [np.tile(np.concatenate([b.q_max, b.dq_max]), N), np.tile(b.ddq_max, N)]
+        )
+        tau_lo = (-b.tau_max[None, :] - bias).ravel()
+        tau_hi = (b.tau_max[None, :] - bias).ravel()
+        lo = np.concatenate([x0, dyn, box_lo, tau_lo])
+        hi = np.concatenate([x0, dyn, box_hi, tau_hi])
+        return lo, hi
+
+    # the controller ----------------------------------------------------------------------
+    def compute(self, state: JointState, reference: Reference) -> JointCommand:
+        t = reference.t
+        if self._tick % self.solve_every == 0:
+            plan = self.solve(t, state.q, state.dq)
+            if plan is not None:
+                self.plan = plan
+        self._tick += 1
+        if self.plan is not None and t < self.plan.t0 + self.layout.N * self.layout.dt:
+            q_p, dq_p, a_p = self.plan.at(t)
+        else:
+            q_p, dq_p, a_p = reference.q, reference.dq, reference.ddq
+        self._a_prev = a_p
+        ddq = a_p + self.kp * (q_p - state.q) + self.kd * (dq_p - state.dq)
+        tau, _ = rnea_split(self.model, self.split, state.q, state.dq, ddq)
+        return JointCommand.torque(tau)
