@@ -180,13 +180,18 @@ def appliance_message(
     }
 
 
+_STATE_KEYS = ("q", "dq", "tau", "temperature")
+_COMMAND_KEYS = ("tau_ff", "q", "dq", "kp", "kd", "tau_applied")
+
+
 class FastEncoder:
-    """The writer's hot path: joint-state and joint-command JSON by ``%``-formatting.
+    """The writer's hot path: joint-state and joint-command JSON by one ``%``-format each.
 
     Gives the same JSON values as :func:`joint_state_message` / :func:`joint_command_message`
-    + :func:`dumps` at about a third of the cost (``json`` spends its time in ``float.__repr__``).
-    Floats are written with ``digits`` significant digits: 17 (default) round-trips every
-    float64 exactly; 9 is float32-exact and makes the log about half as large.
+    + :func:`dumps` at about a third of the cost (``json`` spends its time in ``float.__repr__``
+    and per-object overhead). Floats are written with ``digits`` significant digits: 17
+    (default) round-trips every float64 exactly; 9 is float32-exact, about twice as fast to
+    format and about half the size. ``t`` must be finite (the writer checks it).
     """
 
     def __init__(self, names: Sequence[str], digits: int = 17) -> None:
@@ -195,58 +200,56 @@ class FastEncoder:
         self.n = len(names)
         self.digits = digits
         self._names = json.dumps(list(names), separators=(",", ":"))
-        self._fmt = "[" + ",".join([f"%.{digits}g"] * self.n) + "]"
+        self._array_fmt = "[" + ",".join([f"%.{digits}g"] * self.n) + "]"
+        self._formats: dict[tuple[tuple[str, ...], tuple[bool, ...]], str] = {}
 
-    def array(self, name: str, x: ArrayLike | None) -> str:
-        """JSON array of exactly ``n`` numbers (non-finite as null), or ``null`` for None."""
-        if x is None:
-            return "null"
-        a = np.asarray(x, dtype=float).reshape(-1)
-        if a.shape[0] != self.n:
-            raise InvalidInputError(
-                f"telemetry: {name} has {a.shape[0]} values for {self.n} joints"
+    def _format(self, keys: tuple[str, ...], present: tuple[bool, ...]) -> str:
+        fmt = self._formats.get((keys, present))
+        if fmt is None:
+            parts = [
+                f'"{k}":' + (self._array_fmt if p else "null")
+                for k, p in zip(keys, present, strict=True)
+            ]
+            fmt = self._formats[(keys, present)] = ",".join(parts)
+        return fmt
+
+    def fields(self, keys: tuple[str, ...], arrays: Sequence[ArrayLike | None]) -> str:
+        """``"k1":[...],"k2":null,...``: each array has exactly ``n`` numbers, None is null."""
+        values = []
+        for key, x in zip(keys, arrays, strict=True):
+            if x is None:
+                continue
+            a = np.asarray(x, dtype=float).reshape(-1)
+            if a.shape[0] != self.n:
+                raise InvalidInputError(
+                    f"telemetry: {key} has {a.shape[0]} values for {self.n} joints"
+                )
+            values.append(a)
+        flat = np.concatenate(values) if values else np.zeros(0)
+        if not np.isfinite(flat).all():  # rare: write null for NaN / inf the slow way
+            return ",".join(
+                f'"{k}":{json.dumps(_array(x), separators=(",", ":"))}'
+                for k, x in zip(keys, arrays, strict=True)
             )
-        text: str = self._fmt % tuple(a.tolist())
-        if "n" in text:  # nan / inf: %g never writes an "n" otherwise
-            return json.dumps(_array(a), separators=(",", ":"))
-        return text
+        present = tuple(x is not None for x in arrays)
+        return self._format(keys, present) % tuple(flat.tolist())
 
     def joint_state(self, state: JointState, ns: int) -> bytes:
         sec, nsec = divmod(ns, 1_000_000_000)
+        body = self.fields(_STATE_KEYS, (state.q, state.dq, state.tau, state.temperature))
         return (
-            '{"timestamp":{"sec":%d,"nsec":%d},"t":%r,"names":%s,"q":%s,"dq":%s,"tau":%s,'
-            '"temperature":%s,"fresh":%s}'
-            % (
-                sec,
-                nsec,
-                float(state.t),
-                self._names,
-                self.array("q", state.q),
-                self.array("dq", state.dq),
-                self.array("tau", state.tau),
-                self.array("temperature", state.temperature),
-                "true" if state.fresh else "false",
-            )
+            '{"timestamp":{"sec":%d,"nsec":%d},"t":%r,"names":%s,%s,"fresh":%s}'
+            % (sec, nsec, float(state.t), self._names, body, "true" if state.fresh else "false")
         ).encode()
 
     def joint_command(
         self, t: float, command: JointCommand, applied: ArrayLike | None, ns: int
     ) -> bytes:
         sec, nsec = divmod(ns, 1_000_000_000)
+        c = command
+        body = self.fields(_COMMAND_KEYS, (c.tau_ff, c.q, c.dq, c.kp, c.kd, applied))
         return (
-            '{"timestamp":{"sec":%d,"nsec":%d},"t":%r,"tau_ff":%s,"q":%s,"dq":%s,"kp":%s,'
-            '"kd":%s,"tau_applied":%s}'
-            % (
-                sec,
-                nsec,
-                float(t),
-                self.array("tau_ff", command.tau_ff),
-                self.array("q", command.q),
-                self.array("dq", command.dq),
-                self.array("kp", command.kp),
-                self.array("kd", command.kd),
-                self.array("tau_applied", applied),
-            )
+            '{"timestamp":{"sec":%d,"nsec":%d},"t":%r,%s}' % (sec, nsec, float(t), body)
         ).encode()
 
 
