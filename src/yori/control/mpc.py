@@ -45,11 +45,17 @@ class MPCPlan:
         self.t0, self.step, self.q, self.dq, self.a, self.tau = t0, step, q, dq, a, tau
 
     def at(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """(q, dq, ddq) of the plan at time ``t`` (constant acceleration within a step)."""
+        """(q, dq, ddq) of the plan at time ``t``.
+
+        The acceleration ramps linearly from ``a_k`` to ``a_{k+1}`` within a step (the QP's
+        jerk), so the torque has no steps at the knots; q and dq integrate that ramp.
+        """
         k = int(np.clip((t - self.t0) // self.step, 0, self.a.shape[0] - 1))
         s = t - (self.t0 + k * self.step)
-        a = self.a[k]
-        return self.q[k] + self.dq[k] * s + 0.5 * a * s * s, self.dq[k] + a * s, a
+        a0 = self.a[k]
+        j = (self.a[min(k + 1, self.a.shape[0] - 1)] - a0) / self.step
+        q = self.q[k] + self.dq[k] * s + a0 * s * s / 2.0 + j * s**3 / 6.0
+        return q, self.dq[k] + a0 * s + j * s * s / 2.0, a0 + j * s
 
 
 class JerkMPCController(Controller):

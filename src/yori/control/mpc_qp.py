@@ -44,7 +44,7 @@ class MPCWeights:
     """w_v on the velocity error, s^2/rad^2."""
     torque: float = 1e-3
     """Qu on the torque deviation from the reference torque, 1/(N m)^2."""
-    jerk: float = 1e-6
+    jerk: float = 1e-5
     """Qj on the joint jerk, s^6/rad^2."""
     terminal: float = 10.0
     """Multiplier of the state terms at the last step."""

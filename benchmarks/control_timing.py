@@ -1,0 +1,114 @@
+"""Per-tick compute time of each controller (11 joints) and MPC solve time per horizon.
+
+Usage::
+
+    python benchmarks/control_timing.py [--ticks 2000]
+
+Prints median and p99 in microseconds. States come from a recorded inverse-dynamics run of the
+tracking sequence, so every controller sees realistic, changing inputs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from yori.control import (
+    ArmImpedance,
+    ImpedanceController,
+    InverseDynamicsController,
+    JerkMPCController,
+    PDController,
+    Reference,
+    SafetyGuard,
+    TaskSpaceInverseDynamicsController,
+    full_sampler,
+)
+from yori.control.experiments import TRACKING_SEQUENCE, sequence_trajectory
+from yori.hardware.backend import JointState
+from yori.robot.model import RobotModel
+
+
+def _stats(samples: list[float]) -> tuple[float, float]:
+    us = np.array(samples) * 1e6
+    return float(np.median(us)), float(np.percentile(us, 99))
+
+
+def _time(fn: Callable[[int], object], n: int) -> tuple[float, float]:
+    out = []
+    for i in range(n):
+        t0 = time.perf_counter()
+        fn(i)
+        out.append(time.perf_counter() - t0)
+    return _stats(out)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--ticks", type=int, default=2000)
+    ap.add_argument("--solves", type=int, default=50)
+    args = ap.parse_args()
+    model = RobotModel.load(payloads={"left": 2.0}, armature=True)
+    traj = sequence_trajectory(TRACKING_SEQUENCE, 3.0)
+    sample = full_sampler(traj, model.joint_names)
+    rng = np.random.default_rng(0)
+    refs = [sample(k * 0.001) for k in range(args.ticks)]
+    states = [
+        JointState(
+            t=r.t,
+            q=r.q + rng.normal(0, 1e-3, 11),
+            dq=r.dq + rng.normal(0, 1e-2, 11),
+            tau=np.zeros(11),
+        )
+        for r in refs
+    ]
+    imp = ImpedanceController(
+        model,
+        {"left": ArmImpedance.compliant(), "right": ArmImpedance.stiff()},
+        sync_stiffness=200.0,
+    )
+    idc = InverseDynamicsController(model)
+    guard = SafetyGuard.for_robot(tracking_error=10.0)
+    rows: list[tuple[str, float, float]] = []
+    ctrls = {
+        "pd": PDController(RobotModel.load(armature=True)),
+        "inverse_dynamics": idc,
+        "task_inverse_dynamics": TaskSpaceInverseDynamicsController(model),
+        "impedance (2 arms + sync)": imp,
+    }
+    for name, ctrl in ctrls.items():
+        rows.append((name, *_time(lambda i, c=ctrl: c.compute(states[i], refs[i]), args.ticks)))
+    cmds = [idc.compute(states[i], refs[i]) for i in range(args.ticks)]
+    rows.append(
+        ("safety guard", *_time(lambda i: guard.check(states[i], cmds[i], refs[i], []), args.ticks))
+    )
+
+    def combined(i: int) -> None:
+        idc.compute(states[i], refs[i])
+        command = imp.compute(states[i], refs[i])
+        guard.check(states[i], command, refs[i], [])
+
+    rows.append(("inverse dynamics + impedance + guard", *_time(combined, args.ticks)))
+    print(f"per-tick compute, 11 joints, {args.ticks} ticks (us)")
+    print(f"{'controller':40s} {'median':>9s} {'p99':>9s}")
+    for name, med, p99 in rows:
+        print(f"{name:40s} {med:9.1f} {p99:9.1f}")
+
+    print(f"\nMPC solve (linearise + QP update + OSQP), {args.solves} warm-started solves (ms)")
+    print(f"{'horizon':>8s} {'median':>9s} {'p99':>9s} {'vars':>6s}")
+    for horizon in (10, 20, 50):
+        mpc = JerkMPCController(model, traj, horizon=horizon, step=0.01)
+        mpc.solve(1.0, refs[0].q, refs[0].dq)  # setup
+        mpc.solve_times.clear()
+        for k in range(args.solves):
+            r: Reference = refs[(10 * k) % len(refs)]
+            mpc.solve(r.t, states[(10 * k) % len(refs)].q, r.dq)
+        med, p99 = _stats(mpc.solve_times)
+        print(f"{horizon:8d} {med / 1e3:9.2f} {p99 / 1e3:9.2f} {mpc.layout.nz:6d}")
+
+
+if __name__ == "__main__":
+    main()
