@@ -36,6 +36,35 @@ def test_schema_is_valid_draft_2020_12(topic: str) -> None:
     assert json.loads(schema_bytes(CHANNELS[topic].schema_name)) == schema
 
 
+_FOXGLOVE_TYPES = {"boolean", "string", "number", "integer", "object", "array"}
+
+
+def _foxglove_parse(schema: dict[str, object], where: str) -> None:
+    """The rules of Foxglove's JSON Schema reader (mcap-support parseJsonSchema): objects list
+    ``properties``, every field has one string ``type``, array items too, no ``oneOf`` other
+    than numeric constants."""
+    assert schema.get("type") == "object", where
+    props = schema.get("properties")
+    assert isinstance(props, dict), f"{where}: an object needs properties"
+    for name, field in props.items():
+        here = f"{where}.{name}"
+        assert "oneOf" not in field, here
+        assert field.get("type") in _FOXGLOVE_TYPES, f"{here}: type {field.get('type')!r}"
+        assert field.get("contentEncoding") in (None, "base64"), here
+        if field["type"] == "object":
+            _foxglove_parse(field, here)
+        elif field["type"] == "array":
+            items = field["items"]
+            assert items.get("type") in _FOXGLOVE_TYPES - {"array"}, f"{here}[]"
+            if items["type"] == "object":
+                _foxglove_parse(items, here + "[]")
+
+
+@pytest.mark.parametrize("topic", sorted(CHANNELS))
+def test_schema_is_readable_by_foxglove(topic: str) -> None:
+    _foxglove_parse(CHANNELS[topic].schema, CHANNELS[topic].schema_name)
+
+
 def test_every_logged_message_validates(synthetic_run: SyntheticRun) -> None:
     seen: set[str] = set()
     per_topic: dict[str, int] = {}
@@ -82,14 +111,17 @@ def test_fast_encoder_equals_reference_messages(rng: np.random.Generator, bad: b
         ref = msg.joint_state_message(s, names, msg.stamp(ns))
         got = json.loads(enc.joint_state(s, ns))
         assert got == ref
-        assert validate_message("/joint_states", got) == []
         cmd = JointCommand(tau_ff=s.tau, q=s.q, kd=np.abs(s.dq))
         ref_c = msg.joint_command_message(s.t, cmd, s.q, 11, msg.stamp(ns))
         got_c = json.loads(enc.joint_command(s.t, cmd, s.q, ns))
-        assert got_c == ref_c and got_c["kp"] is None and got_c["dq"] is None
-        assert validate_message("/joint_commands", got_c) == []
-    if bad:
+        assert got_c == ref_c and "kp" not in got_c and "dq" not in got_c
+        assert "temperature" not in got  # absent, not null
+        if not bad:
+            assert validate_message("/joint_states", got) == []
+            assert validate_message("/joint_commands", got_c) == []
+    if bad:  # JSON has no NaN: null, the one documented departure from the schema
         assert got["q"][2] is None and got["dq"][0] is None and got["tau"][10] is None
+        assert len(validate_message("/joint_states", got)) == 3
 
 
 def test_wrong_joint_count_is_rejected() -> None:

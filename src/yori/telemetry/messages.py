@@ -60,11 +60,20 @@ def _checked(name: str, x: ArrayLike | None, n: int) -> list[float | None] | Non
     return out
 
 
+def _without_none(message: dict[str, Any], *optional: str) -> dict[str, Any]:
+    """Leave out optional fields that are None (absent = not given; no nullable types, which
+    Foxglove's JSON Schema reader does not accept)."""
+    for key in optional:
+        if message[key] is None:
+            del message[key]
+    return message
+
+
 def joint_state_message(
     state: JointState, names: Sequence[str], ts: dict[str, int]
 ) -> dict[str, Any]:
     n = len(names)
-    return {
+    m = {
         "timestamp": ts,
         "t": float(state.t),
         "names": list(names),
@@ -74,12 +83,13 @@ def joint_state_message(
         "temperature": _checked("temperature", state.temperature, n),
         "fresh": bool(state.fresh),
     }
+    return _without_none(m, "temperature")
 
 
 def joint_command_message(
     t: float, command: JointCommand, applied: ArrayLike | None, n: int, ts: dict[str, int]
 ) -> dict[str, Any]:
-    return {
+    m = {
         "timestamp": ts,
         "t": float(t),
         "tau_ff": _checked("tau_ff", command.tau_ff, n),
@@ -89,6 +99,7 @@ def joint_command_message(
         "kd": _checked("kd", command.kd, n),
         "tau_applied": _checked("tau_applied", applied, n),
     }
+    return _without_none(m, "q", "dq", "kp", "kd", "tau_applied")
 
 
 def quaternion_from_matrix(R: NDArray[np.float64]) -> tuple[float, float, float, float]:
@@ -144,7 +155,7 @@ def event_message(
     message: str,
     details: Mapping[str, Any] | None,
 ) -> dict[str, Any]:
-    return {
+    m = {
         "timestamp": ts,
         "t": float(t),
         "kind": kind,
@@ -155,10 +166,11 @@ def event_message(
         "message": message,
         "details": to_jsonable(dict(details or {})),
     }
+    return _without_none(m, "step_id", "step_name", "source")
 
 
 def fault_message(t: float, fault: BackendFault, ts: dict[str, int]) -> dict[str, Any]:
-    return {
+    m = {
         "timestamp": ts,
         "t": float(t),
         "joint": fault.joint,
@@ -166,6 +178,7 @@ def fault_message(t: float, fault: BackendFault, ts: dict[str, int]) -> dict[str
         "reason": fault.reason,
         "details": to_jsonable(dict(fault.details)),
     }
+    return _without_none(m, "joint")
 
 
 def appliance_message(
@@ -206,15 +219,14 @@ class FastEncoder:
     def _format(self, keys: tuple[str, ...], present: tuple[bool, ...]) -> str:
         fmt = self._formats.get((keys, present))
         if fmt is None:
-            parts = [
-                f'"{k}":' + (self._array_fmt if p else "null")
-                for k, p in zip(keys, present, strict=True)
-            ]
+            parts = [f'"{k}":{self._array_fmt}' for k, p in zip(keys, present, strict=True) if p]
             fmt = self._formats[(keys, present)] = ",".join(parts)
         return fmt
 
     def fields(self, keys: tuple[str, ...], arrays: Sequence[ArrayLike | None]) -> str:
-        """``"k1":[...],"k2":null,...``: each array has exactly ``n`` numbers, None is null."""
+        """``"k1":[...],"k3":[...]``: each array exactly ``n`` numbers; None arrays left out.
+
+        The first array must not be None (the messages start with a required one)."""
         values = []
         for key, x in zip(keys, arrays, strict=True):
             if x is None:
@@ -230,6 +242,7 @@ class FastEncoder:
             return ",".join(
                 f'"{k}":{json.dumps(_array(x), separators=(",", ":"))}'
                 for k, x in zip(keys, arrays, strict=True)
+                if x is not None
             )
         present = tuple(x is not None for x in arrays)
         return self._format(keys, present) % tuple(flat.tolist())

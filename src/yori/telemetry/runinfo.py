@@ -44,9 +44,9 @@ def run_info(
     sha: str | None,
     details: Mapping[str, Any] | None,
 ) -> dict[str, Any]:
-    """The ``/run`` message. ``sha`` None: detected with :func:`git_sha`."""
+    """The ``/run`` message. ``sha`` None: detected with :func:`git_sha` (left out if unknown)."""
     start = _dt.datetime.fromtimestamp(start_ns / 1e9, tz=_dt.UTC)
-    return {
+    info: dict[str, Any] = {
         "timestamp": stamp(start_ns),
         "recipe": None if recipe is None else str(recipe),
         "backend": backend,
@@ -56,3 +56,4 @@ def run_info(
         "joint_names": list(joint_names),
         "details": to_jsonable(dict(details or {})),
     }
+    return {k: v for k, v in info.items() if v is not None}

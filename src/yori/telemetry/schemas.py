@@ -3,8 +3,12 @@
 Every message is JSON (MCAP message encoding ``json``) described by a JSON Schema (MCAP schema
 encoding ``jsonschema``), the combination Foxglove opens without plug-ins. Each message carries
 ``timestamp`` ({sec, nsec}, Foxglove's time type: the run's wall-clock start plus ``t``) and
-``t`` (seconds since the backend connected, the control loop's clock). Schemas are inlined (no
-``$ref``) because Foxglove resolves only self-contained schemas.
+``t`` (seconds since the backend connected, the control loop's clock).
+
+The schemas follow the rules of Foxglove's JSON Schema reader: self-contained (no ``$ref``),
+one string ``type`` per field (no nullable unions: an optional field is left out, not null),
+``properties`` on every object (``{}`` for free-form ones such as ``details``). The one
+departure: NaN / infinity inside a joint array is written as null (JSON has no NaN).
 
 Topics use one ``left/`` / ``right/`` convention (STYLE.md 6):
 
@@ -103,11 +107,11 @@ def _t() -> dict[str, Any]:
     return {"type": "number", "description": "seconds since the backend connected"}
 
 
-def _numbers(what: str, nullable: bool = False) -> dict[str, Any]:
-    """An array of numbers per joint; non-finite values are written as null."""
+def _numbers(what: str) -> dict[str, Any]:
+    """An array of numbers per joint (the one exception to the schema: NaN/inf become null)."""
     return {
-        "type": ["array", "null"] if nullable else "array",
-        "items": {"type": ["number", "null"]},
+        "type": "array",
+        "items": {"type": "number"},
         "description": what + " (joint order of `names` / the /run joint_names)",
     }
 
@@ -133,8 +137,13 @@ def _obj(
     }
 
 
-_STR_OR_NULL: dict[str, Any] = {"type": ["string", "null"]}
-_ANY_OBJECT: dict[str, Any] = {"type": "object"}
+def _str(description: str = "") -> dict[str, Any]:
+    return {"type": "string", "description": description} if description else {"type": "string"}
+
+
+def _any_object(description: str) -> dict[str, Any]:
+    """An object of any fields ("properties": {} because Foxglove iterates properties)."""
+    return {"type": "object", "properties": {}, "description": description}
 
 
 def _stamped(props: dict[str, Any]) -> dict[str, Any]:
@@ -154,7 +163,7 @@ def _joint_state() -> dict[str, Any]:
                 "q": _numbers("joint positions, rad"),
                 "dq": _numbers("joint velocities, rad/s"),
                 "tau": _numbers("measured (hardware) or applied (simulation) torque, N m"),
-                "temperature": _numbers("winding temperature, degC", nullable=True),
+                "temperature": _numbers("winding temperature, degC (absent: not measured)"),
                 "fresh": {"type": "boolean", "description": "false: not refreshed this tick"},
             }
         ),
@@ -169,11 +178,11 @@ def _joint_command() -> dict[str, Any]:
         _stamped(
             {
                 "tau_ff": _numbers("feed-forward torque, N m"),
-                "q": _numbers("position target, rad", nullable=True),
-                "dq": _numbers("velocity target, rad/s", nullable=True),
-                "kp": _numbers("stiffness, N m/rad", nullable=True),
-                "kd": _numbers("damping, N m s/rad", nullable=True),
-                "tau_applied": _numbers("torque the command produced at that state, N m", True),
+                "q": _numbers("position target, rad (absent: none)"),
+                "dq": _numbers("velocity target, rad/s (absent: zero)"),
+                "kp": _numbers("stiffness, N m/rad (absent: zero)"),
+                "kd": _numbers("damping, N m s/rad (absent: zero)"),
+                "tau_applied": _numbers("torque the command produced at that state, N m"),
             }
         ),
         ["timestamp", "t", "tau_ff"],
@@ -201,16 +210,16 @@ def _event() -> dict[str, Any]:
         _stamped(
             {
                 "kind": {"type": "string", "enum": [k.value for k in EventKind]},
-                "step_id": _STR_OR_NULL,
-                "step_name": _STR_OR_NULL,
+                "step_id": _str("the step's id in the plan (absent: not about a step)"),
+                "step_name": _str("skill or step name"),
                 "source": {
-                    "type": ["string", "null"],
+                    "type": "string",
                     "pattern": r"^.+:\d+:\d+$",
                     "description": "recipe position file:line:col",
                 },
                 "arms": {"type": "array", "items": {"type": "string", "enum": list(ARMS)}},
                 "message": {"type": "string"},
-                "details": _ANY_OBJECT,
+                "details": _any_object("kind-specific values"),
             }
         ),
         ["timestamp", "t", "kind", "arms", "message", "details"],
@@ -223,13 +232,13 @@ def _fault() -> dict[str, Any]:
         "A fault a backend detected (BEAR error bits, lost replies, limits, ...).",
         _stamped(
             {
-                "joint": _STR_OR_NULL,
+                "joint": _str("the joint (absent: bus-wide)"),
                 "code": {"type": "string"},
                 "reason": {"type": "string"},
-                "details": _ANY_OBJECT,
+                "details": _any_object("measured values"),
             }
         ),
-        ["timestamp", "t", "joint", "code", "reason", "details"],
+        ["timestamp", "t", "code", "reason", "details"],
     )
 
 
@@ -242,7 +251,7 @@ def _appliance() -> dict[str, Any]:
             {
                 "appliance": {"type": "string", "description": "appliance id in the kitchen"},
                 "type": {"type": "string", "description": "appliance type (deep_fryer, ...)"},
-                "status": {"type": "object", "additionalProperties": value},
+                "status": {**_any_object("status fields"), "additionalProperties": value},
             }
         ),
         ["timestamp", "t", "appliance", "type", "status"],
@@ -251,7 +260,8 @@ def _appliance() -> dict[str, Any]:
 
 def _wrapper(title: str, key: str, description: str) -> Callable[[], dict[str, Any]]:
     def build() -> dict[str, Any]:
-        return _obj(title, description, _stamped({key: {}}), ["timestamp", "t", key])
+        props = _stamped({key: _any_object(description)})
+        return _obj(title, description, props, ["timestamp", "t", key])
 
     return build
 
@@ -262,15 +272,15 @@ def _run() -> dict[str, Any]:
         "What ran: recipe, backend, software versions, start time, joint order.",
         {
             "timestamp": _time(),
-            "recipe": _STR_OR_NULL,
+            "recipe": _str("recipe path as given (absent: none)"),
             "backend": {"type": "string"},
             "yori_version": {"type": "string"},
-            "git_sha": _STR_OR_NULL,
+            "git_sha": _str("commit of the yori checkout, -dirty if modified (absent: unknown)"),
             "start_time": {"type": "string", "description": "ISO 8601, UTC"},
             "joint_names": {"type": "array", "items": {"type": "string"}},
-            "details": _ANY_OBJECT,
+            "details": _any_object("anything else the executor records"),
         },
-        ["timestamp", "recipe", "backend", "yori_version", "git_sha", "start_time", "joint_names"],
+        ["timestamp", "backend", "yori_version", "start_time", "joint_names"],
     )
 
 

@@ -315,8 +315,13 @@ class RunLog:
         self._document("/report", "report", report, t)
 
     def _document(self, topic: str, key: str, obj: Any, t: float | None) -> None:
+        value = msg.to_jsonable(obj)
+        if not isinstance(value, dict):
+            raise InvalidInputError(
+                f"telemetry: the {key} must be a JSON object, got {value!r:.60}"
+            )
         t = self._t if t is None else t
-        self._write(topic, t, {"timestamp": self._stamp(t), "t": t, key: msg.to_jsonable(obj)})
+        self._write(topic, t, {"timestamp": self._stamp(t), "t": t, key: value})
         self.flush()
 
     def metadata(
