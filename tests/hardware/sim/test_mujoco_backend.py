@@ -234,3 +234,19 @@ def test_inject_stale_repeats_state() -> None:
             assert not s.fresh and s.t == t
         sim.write_command(JointCommand.torque(np.zeros(N)))
         assert sim.read_state().fresh
+
+
+def test_kitchen_scene_loads_and_an_arm_holds_a_tool() -> None:
+    scene = model_dir("yori_kitchen") / "scene.xml"
+    if not scene.exists():
+        pytest.skip("kitchen scene not generated yet")
+    model = RobotModel.load()
+    with MujocoBackend(SimOptions(scene=scene)) as sim:
+        assert len(sim.objects) > 0
+        obj = sim.objects[0]
+        z0 = sim.object_pose(obj)[2, 3]
+        sim.attach("left", obj)
+        _hold(sim, model, np.zeros(N), 50)
+        assert sim.held("left") == obj
+        assert abs(sim.object_pose(obj)[2, 3] - z0) < 0.01
+        assert sim.read_state().t == pytest.approx(0.05)
