@@ -126,6 +126,25 @@ def test_every_prefix_of_a_log_is_readable(synthetic_run: SyntheticRun) -> None:
     assert previous > 0.8 * len(full.joints)
 
 
+def test_mcap_library_streams_a_killed_writers_file(synthetic_run: SyntheticRun) -> None:
+    """Without yori: mcap's own non-seeking reader yields the same prefix, then EndOfFile."""
+    import io
+
+    from mcap.exceptions import EndOfFile
+    from mcap.reader import NonSeekingReader
+
+    data = synthetic_run.path.read_bytes()
+    cut = synthetic_run.path.parent / "half.mcap"
+    cut.write_bytes(data[: len(data) // 2])
+    ours = sum(read_log(cut).counts.values())
+    theirs = 0
+    with pytest.raises(EndOfFile):
+        reader = NonSeekingReader(io.BytesIO(data[: len(data) // 2]))
+        for _ in reader.iter_messages(log_time_order=False):
+            theirs += 1
+    assert theirs == ours > 0
+
+
 def test_not_an_mcap_file(tmp_path: Path) -> None:
     for name, content in (("empty.mcap", b""), ("text.mcap", b"steak frites\n" * 10)):
         (tmp_path / name).write_bytes(content)

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from yori.exceptions import UnknownNameError
 from yori.robot.description import RobotDescription
 from yori.robot.model import RobotModel
 from yori.telemetry import EventKind, StepOutcome, read_log
@@ -113,6 +114,15 @@ def test_steps_are_segmented_from_events(synthetic_run: SyntheticRun) -> None:
     assert (s2.start, s2.end) == pytest.approx((0.5, 1.0))
     assert s3.outcome is StepOutcome.CANCELLED and s3.arms == ("left", "right")
     assert s3.message == "cancelled by the user"
+
+
+def test_step_and_event_lookup(synthetic_run: SyntheticRun) -> None:
+    log = read_log(synthetic_run.path)
+    assert log.step("s2").attempts == 2
+    with pytest.raises(UnknownNameError, match="did you mean 's1'"):
+        log.step("s11")
+    assert [e.t for e in log.events_of("retry")] == pytest.approx([0.75])
+    assert len(log.events_of(EventKind.STEP_STARTED)) == 4
 
 
 def test_mcap_summary_is_what_foxglove_reads(synthetic_run: SyntheticRun) -> None:

@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from yori.exceptions import UnknownNameError
 from yori.telemetry.schemas import EventKind
 
 __all__ = [
@@ -159,6 +160,18 @@ class LogData:
     @property
     def duration(self) -> float:
         return 0.0 if self.t_range is None else self.t_range[1] - self.t_range[0]
+
+    def step(self, step_id: str) -> StepRecord:
+        """The step with this id (raises UnknownNameError listing the logged ids)."""
+        for s in self.steps:
+            if s.step_id == step_id:
+                return s
+        raise UnknownNameError("step", step_id, [s.step_id for s in self.steps])
+
+    def events_of(self, kind: str | EventKind) -> tuple[EventRecord, ...]:
+        """The events of one kind, in order."""
+        k = EventKind.parse(kind)
+        return tuple(e for e in self.events if e.kind is k)
 
     @property
     def status(self) -> str:
