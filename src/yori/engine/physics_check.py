@@ -1,0 +1,412 @@
+"""The ``physics`` level of the validation ladder: the whole dish in MuJoCo, no realtime pacing.
+
+The recipe runs through :meth:`Cell.execute` on the kitchen scene with a probe: the executor's
+log sink records every step's start and end (and the simulation state at that moment), and the
+backend counts contacts every control tick. Findings, each at the step's ``file:line:col``:
+
+* ``P001`` a step failed in the simulation (its reason); ``P002`` the run faulted (safety guard,
+  appliance bus) while the step ran -- later checks are skipped when the run did not complete;
+* ``P003`` an object did not end where the recipe says: for ``release`` (``at`` frame, or where
+  it was let go) and ``transport`` (``to``), the simulated body position vs the target, more than
+  :data:`OBJECT_TOLERANCE` apart -- a released object is judged after the run (plus
+  :data:`SETTLE_S` of settling) unless a later step touches it, a transported one at its step end;
+* ``P004`` unplanned contact: a robot geom (contype 2) touching a static cell geom, or a movable
+  nobody holds, outside a compliant segment (the segment is looked up in the planned schedule);
+* ``P005`` tracking: the run's largest |q_ref - q| over :data:`TRACKING_BOUND`, or a step whose
+  arm ends more than :data:`SETTLE_BOUND` from its planned final configuration;
+* ``P006`` an appliance does not report the state its last command asks for (``heat``: setpoint
+  and heater on; ``off``; basket, door), or reports a module error.
+
+Every finding exits 3 (the dish as planned does not work); ``P000`` (the simulation could not
+run at all: an exception in the executor or the scene) exits 1. ``P100`` notes give each step's
+planned and simulated duration, ``P101`` the dish's (critical path; ``wait until`` counts its
+timeout).
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict, deque
+from collections.abc import Iterable
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from yori.engine.checks import CheckContext, register_level
+from yori.engine.physics_probe import ProbeStep, Recorder, probe_backend, replay_appliances, settle
+from yori.exceptions import EXIT_INFEASIBLE, EXIT_RUNTIME
+from yori.schemas.diagnostics import Diagnostic, Position, Severity
+
+__all__ = [
+    "OBJECT_TOLERANCE",
+    "SETTLE_BOUND",
+    "SETTLE_S",
+    "TRACKING_BOUND",
+    "ObjectCheck",
+    "appliance_problem",
+    "check_objects",
+    "physics",
+]
+
+OBJECT_TOLERANCE = 0.05
+"""How far (m) an object may end from its target frame."""
+TRACKING_BOUND = 0.05
+"""Largest joint tracking error (rad) allowed during the run."""
+SETTLE_BOUND = 0.02
+"""Largest joint error (rad) of a step's arm against its planned final configuration."""
+SETTLE_S = 0.3
+"""Simulated seconds after a completed run before the final object poses are read."""
+
+
+@dataclass(frozen=True)
+class ObjectCheck:
+    """One object expectation of one step: where it should be and where it ended (world, m)."""
+
+    node: Any
+    object: str
+    target: str
+    expected: np.ndarray
+    observed: np.ndarray
+
+
+def check_objects(
+    checks: Iterable[ObjectCheck], tolerance: float = OBJECT_TOLERANCE
+) -> list[Diagnostic]:
+    """``P003`` for every object farther than ``tolerance`` from where its step put it."""
+    out = []
+    for c in checks:
+        miss = float(np.linalg.norm(c.observed - c.expected))
+        if miss > tolerance:
+            out.append(
+                _diag(
+                    "P003",
+                    c.node,
+                    f"{c.object} ended {miss * 100:.1f} cm from {c.target} (tolerance "
+                    f"{tolerance * 100:.0f} cm): at {_xyz(c.observed)}, expected {_xyz(c.expected)}",
+                )
+            )
+    return out
+
+
+# -- the probe ---------------------------------------------------------------------------------
+# -- the level ---------------------------------------------------------------------------------
+def physics(ctx: CheckContext) -> Iterable[Diagnostic]:
+    if ctx.plan.kind != "recipe":
+        return ()
+    p = Path(ctx.path)
+    return _physics(str(p), p.stat().st_mtime)
+
+
+@lru_cache(maxsize=8)
+def _physics(path: str, mtime: float) -> tuple[Diagnostic, ...]:
+    from yori.engine.session import Cell
+
+    cell = Cell.from_recipe(path)
+    predicted = cell.predict()
+    recorder = Recorder()
+    backend = probe_backend(cell.scene(), recorder)
+    try:
+        try:
+            result = cell.execute(backend, log=recorder, realtime=False, progress=None)
+        except Exception as exc:
+            return (
+                _diag(
+                    "P000",
+                    cell.plan.root,
+                    f"the simulation could not run: {type(exc).__name__}: {exc}",
+                    EXIT_RUNTIME,
+                ),
+            )
+        if result.status == "completed":
+            settle(backend, cell.robot, SETTLE_S)
+        final = np.array(backend.data.xpos, copy=True)
+        bodies = {name: backend.body_id(name) for name in backend.objects}
+    finally:
+        backend.shutdown()
+    run = _Run(cell, predicted, recorder, result, final, bodies)
+    return tuple(run.diagnostics())
+
+
+class _Run:
+    """One simulated run and the checks over it."""
+
+    def __init__(
+        self,
+        cell: Any,
+        predicted: list[Any],
+        rec: Recorder,
+        result: Any,
+        final: np.ndarray,
+        bodies: dict[str, int],
+    ) -> None:
+        self.cell, self.rec, self.result, self.final, self.bodies = cell, rec, result, final, bodies
+        self.predicted = predicted
+        queues: dict[tuple[str, str], deque[Any]] = defaultdict(deque)
+        for p in predicted:
+            queues[(str(p.call.pos), p.call.label)].append(p)
+        for node in cell.plan.root.skill_calls():  # on_failure steps are not predicted
+            queues.setdefault((str(node.pos), node.label), deque([_Unplanned(node)]))
+        self.leaves: list[
+            tuple[ProbeStep, Any]
+        ] = []  # (executed step, PredictedStep) in start order
+        last: dict[tuple[str, str], Any] = {}
+        for sid in rec.order:
+            s = rec.steps[sid]
+            key = (s.where, s.name)
+            if key not in queues:
+                continue  # a sequence or parallel node
+            last[key] = queues[key].popleft() if queues[key] else last.get(key)
+            if last[key] is not None:
+                self.leaves.append((s, last[key]))
+
+    def diagnostics(self) -> list[Diagnostic]:
+        out = self._run_status()
+        out += self._contacts()
+        if self.result.status == "completed":
+            out += check_objects(self._objects())
+            out += self._tracking()
+            out += self._appliances()
+        return out + self._timing()
+
+    def _run_status(self) -> list[Diagnostic]:
+        status, reason = self.result.status, self.result.reason
+        if status == "completed":
+            return []
+        if status == "failed":
+            failed = [(s, p) for s, p in self.leaves if s.kind == "step_failed"]
+            s, p = failed[0] if failed else (None, None)
+            node = p.call if p is not None else self.cell.plan.root
+            at = f" at t={s.finished:.2f} s" if s is not None and s.finished is not None else ""
+            return [
+                _diag(
+                    "P001",
+                    node,
+                    f"{_who(node)}: failed in simulation{at}: {s.reason if s else reason}",
+                )
+            ]
+        running = [(s, p) for s, p in self.leaves if s.step_id in self.rec.active]
+        t = self.rec.fault[0] if self.rec.fault else self.result.duration
+        nodes = [p.call for _s, p in running] or [self.cell.plan.root]
+        return [
+            _diag("P002", n, f"{_who(n)}: run {status} at t={t:.2f} s: {reason}") for n in nodes
+        ]
+
+    def _contacts(self) -> list[Diagnostic]:
+        """Each touching tick counts against the step driving that arm then (or the last step
+        that drove it: an idle arm left resting on the cell), unless that segment is compliant."""
+        bad: dict[int, list[tuple[float, str]]] = defaultdict(list)
+        for t, arm, pair in self.rec.contacts:
+            i = self._driver(t, arm)
+            s, p = self.leaves[i] if i >= 0 else (None, None)
+            if (
+                s is None
+                or p is None
+                or (s.finished is not None and t > s.finished + 1e-9)
+                or not _compliant(p, t - s.started)
+            ):
+                bad[i].append((t, pair))
+        out = []
+        for i, ticks in sorted(bad.items()):
+            node = self.leaves[i][1].call if i >= 0 else self.cell.plan.root
+            t0, pair = ticks[0]
+            out.append(
+                _diag(
+                    "P004",
+                    node,
+                    f"{_who(node)}: unplanned contact in {len({t for t, _ in ticks})} tick(s) from t={t0:.3f} s, first {pair}",
+                )
+            )
+        return out
+
+    def _driver(self, t: float, arm: str) -> int:
+        """Index in ``leaves`` of the step driving ``arm`` ('' = the torso) at ``t``, or -1."""
+        ran = [
+            i
+            for i, (s, p) in enumerate(self.leaves)
+            if s.started <= t + 1e-9 and (not arm or arm in p.call.arms)
+        ]
+        active = [i for i in ran if t <= _end(self.leaves[i][0]) + 1e-9]
+        return (active or ran or [-1])[-1]
+
+    def _objects(self) -> list[ObjectCheck]:
+        out = []
+        later: dict[str, int] = {}
+        for i, (_s, p) in enumerate(self.leaves):
+            for name in p.call.claims.objects:
+                later[name] = i
+        for i, (s, p) in enumerate(self.leaves):
+            params, skill = p.call.params, p.call.skill
+            if skill not in ("release", "transport") or s.xpos_end is None:
+                continue
+            name = params.object
+            if name not in self.bodies:
+                continue
+            body = self.bodies[name]
+            target = params.at if skill == "release" else params.to
+            if target is None:  # released in place: it must stay where it was let go
+                expected, label = s.xpos_end[body], "where it was released"
+            elif target in self.bodies:
+                expected, label = s.xpos_end[self.bodies[target]], target
+            else:
+                expected, label = self.cell.layout.frame(target).matrix()[:3, 3], target
+            done_with = skill == "release" and later.get(name, i) == i
+            observed = self.final[body] if done_with else s.xpos_end[body]
+            out.append(ObjectCheck(p.call, name, label, np.asarray(expected), np.asarray(observed)))
+        return out
+
+    def _tracking(self) -> list[Diagnostic]:
+        out = []
+        if self.result.max_tracking_error > TRACKING_BOUND:
+            out.append(
+                _diag(
+                    "P005",
+                    self.cell.plan.root,
+                    f"largest joint tracking error {self.result.max_tracking_error:.3f} rad, bound {TRACKING_BOUND:g} rad",
+                )
+            )
+        planner = self.cell.planner
+        for s, p in self.leaves:
+            if p.plan is None or s.q_end is None or s.kind != "step_succeeded":
+                continue
+            idx = (
+                [0]
+                if p.call.skill == "waist_turn"
+                else sorted({j for a in p.call.arms for j in planner.owned(a, False)})
+            )
+            if not idx:
+                continue
+            err = np.abs(s.q_end[idx] - p.plan.q_end[idx])
+            j = int(np.argmax(err))
+            if err[j] > SETTLE_BOUND:
+                joint = self.cell.robot.joint_names[idx[j]]
+                out.append(
+                    _diag(
+                        "P005",
+                        p.call,
+                        f"{_who(p.call)}: {joint} ended {err[j]:.3f} rad from its planned position (bound {SETTLE_BOUND:g} rad)",
+                    )
+                )
+        return out
+
+    def _appliances(self) -> list[Diagnostic]:
+        last: dict[str, tuple[ProbeStep, Any]] = {}
+        for s, p in self.leaves:
+            if p.call.skill == "appliance":
+                last[p.call.params.device] = (s, p)
+        statuses = self.rec.appliances or replay_appliances(
+            self.cell, self.leaves, self.result.duration
+        )
+        out = []
+        for device, (_s, p) in last.items():
+            status = statuses.get(device)
+            if status is None:
+                continue
+            problem = appliance_problem(p.call.params.command, dict(p.call.params.args), status)
+            if problem:
+                out.append(
+                    _diag("P006", p.call, f"{device} after {p.call.params.command}: {problem}")
+                )
+        return out
+
+    def _timing(self) -> list[Diagnostic]:
+        from yori.engine.render_tree import estimate
+
+        times = estimate(self.cell.plan, self.predicted)
+        out = []
+        for s, p in self.leaves:
+            planned = (
+                sum(g.duration for g in p.plan.segments) if p.plan is not None else float("nan")
+            )
+            ran = (s.finished if s.finished is not None else self.result.duration) - s.started
+            out.append(
+                _diag(
+                    "P100",
+                    p.call,
+                    f"{_who(p.call)}: planned {planned:.2f} s, simulated {ran:.2f} s",
+                    severity=Severity.NOTE,
+                )
+            )
+        speed = self.result.duration / max(self.result.wall_time, 1e-9)
+        out.append(
+            _diag(
+                "P101",
+                self.cell.plan.root,
+                f"dish {self.cell.plan.name!r}: planned {times.seconds(self.cell.plan.root):.2f} s, simulated {self.result.duration:.2f} s ({self.result.status}) in {self.result.wall_time:.1f} s wall ({speed:.1f}x real time)",
+                severity=Severity.NOTE,
+            )
+        )
+        return out
+
+
+@dataclass(frozen=True)
+class _Unplanned:
+    """A step ``predict`` did not plan (an on_failure recovery step)."""
+
+    call: Any
+    plan: Any = None
+
+
+def _compliant(p: Any, elapsed: float) -> bool:
+    if p.plan is None:
+        return False
+    t = 0.0
+    for seg in p.plan.segments:
+        t += seg.duration
+        if elapsed <= t + 1e-9:
+            return any(m.kind == "compliant" for m in seg.modes.values())
+    return False
+
+
+def appliance_problem(command: str, args: dict[str, Any], status: dict[str, Any]) -> str:
+    """Why ``status`` is not what ``command`` asks for ('' when it is)."""
+    if status.get("_error"):
+        return f"module error 0x{int(status['_error']):02x}"
+    if command == "heat" and "setpoint" in args and "setpoint" in status:
+        if abs(float(status["setpoint"]) - float(args["setpoint"])) > 1.0:
+            return f"setpoint {float(status['setpoint']):.1f} K, commanded {float(args['setpoint']):.1f} K"
+        if not status.get("at_temperature") and float(status.get("heater_power", 0.0)) <= 0.0:
+            return "not heating (heater off, not at temperature)"
+    if command == "off" and float(status.get("heater_power", 0.0)) > 0.0:
+        return f"still heating ({float(status['heater_power']):.0f} W)"
+    flags = {
+        "lower_basket": ("basket_down", True),
+        "raise_basket": ("basket_down", False),
+        "open_door": ("door_open", True),
+        "close_door": ("door_open", False),
+    }
+    if command in flags and status.get("ready", True):
+        key, want = flags[command]
+        if key in status and bool(status[key]) != want:
+            return f"{key} is {bool(status[key])}, expected {want}"
+    return ""
+
+
+def _end(step: ProbeStep) -> float:
+    return float("inf") if step.finished is None else step.finished
+
+
+def _who(node: Any) -> str:
+    arms = "/".join(getattr(node, "arms", ())) or "-"
+    return f"step {node.label!r} ({getattr(node, 'skill', 'sequence')}, arm {arms})"
+
+
+def _xyz(v: np.ndarray) -> str:
+    return "(" + ", ".join(f"{x:.3f}" for x in v) + ")"
+
+
+def _diag(
+    code: str,
+    node: Any,
+    message: str,
+    exit_code: int = EXIT_INFEASIBLE,
+    severity: Severity = Severity.ERROR,
+) -> Diagnostic:
+    pos = node.pos if isinstance(node.pos, Position) else Position(str(node.pos))
+    return Diagnostic(
+        code, message, pos, severity=severity, via=tuple(node.via), exit_code=exit_code
+    )
+
+
+register_level("physics", physics, replace=True)

@@ -1,0 +1,170 @@
+"""The probe behind the ``physics`` check: what a simulated run looked like, step by step.
+
+* :class:`Recorder` is the executor's log sink (the ``log`` argument of :meth:`Cell.execute`):
+  it keeps every step's start and end with the simulation state at that instant (joint
+  positions, every body's position) and, if the executor logs them, the appliance statuses;
+* :func:`probe_backend` is the kitchen's :class:`MujocoBackend` that, after every control tick,
+  records each contact between a robot geom (contype 2) and a static cell geom or a movable
+  that no arm holds; its ``close`` is deferred to ``shutdown`` so the check can look at the
+  final state;
+* :func:`settle` lets released objects come to rest after a run; :func:`replay_appliances`
+  re-runs the run's appliance commands at their simulated times on a fresh simulated kitchen
+  (used while the executor does not log appliance statuses; appliances do not depend on the
+  arms, so the statuses are the run's).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["ProbeStep", "Recorder", "probe_backend", "replay_appliances", "settle"]
+
+_ROBOT, _STATIC, _MOVABLE = (2, 1), (1, 2), (3, 3)  # (contype, conaffinity), kitchen.mjcf
+
+
+@dataclass
+class ProbeStep:
+    step_id: str
+    name: str
+    where: str
+    started: float
+    finished: float | None = None
+    kind: str = ""
+    reason: str = ""
+    q_end: np.ndarray | None = None
+    xpos_end: np.ndarray | None = None
+
+
+class Recorder:
+    """The executor's log sink: step life cycle, with the simulation state at each step end."""
+
+    def __init__(self) -> None:
+        self.backend: Any = None
+        self.steps: dict[str, ProbeStep] = {}
+        self.order: list[str] = []
+        self.active: list[str] = []
+        self.fault: tuple[float, str] | None = None
+        self.appliances: dict[str, dict[str, Any]] = {}
+        self.contacts: list[tuple[float, str, str]] = []
+        """(t, arm or '' for the torso, 'robot geom / other geom') per touching tick."""
+
+    def event(self, kind: Any, t: float | None = None, **f: Any) -> None:
+        kind, t, sid = str(getattr(kind, "value", kind)), float(t or 0.0), f.get("step_id")
+        if kind == "step_started" and sid is not None:
+            self.steps[sid] = ProbeStep(sid, f.get("step_name") or "", f.get("source") or "", t)
+            self.order.append(sid)
+            self.active.append(sid)
+        elif kind in ("step_succeeded", "step_failed", "step_cancelled") and sid in self.steps:
+            s = self.steps[sid]
+            s.finished, s.kind, s.reason = t, kind, str(f.get("message", ""))
+            s.q_end = self.backend.true_state()[0].copy()
+            s.xpos_end = np.array(self.backend.data.xpos, copy=True)
+            if sid in self.active:
+                self.active.remove(sid)
+        elif kind == "fault":
+            self.fault = (t, str(f.get("message", "")))
+
+    def appliance(self, t: float, appliance: str, type_name: str, status: Any) -> bool:
+        self.appliances[appliance] = dict(status)
+        return True
+
+    def joint_state(self, state: Any) -> bool:
+        return False
+
+    def joint_command(self, t: float, command: Any, applied: Any = None) -> bool:
+        return False
+
+    def tool_pose(self, arm: str, t: float, T: Any, frame_id: str = "body") -> bool:
+        return False
+
+    def object_pose(self, name: str, t: float, T: Any, frame_id: str = "world") -> bool:
+        return False
+
+    def contact(self, t: float, arm: str, pair: str) -> None:
+        self.contacts.append((t, arm, pair))
+
+
+def probe_backend(scene: Path, recorder: Recorder) -> Any:
+    from yori.hardware.sim import MujocoBackend, SimOptions
+    from yori.robot.description import ARMS
+
+    class Probe(MujocoBackend):
+        """Counts robot contacts each tick; ``close`` waits until the check has looked."""
+
+        def close(self) -> None:
+            pass
+
+        def shutdown(self) -> None:
+            super().close()
+
+        def write_command(self, command: Any) -> None:
+            super().write_command(command)
+            model, data = self.model, self.data
+            n = int(data.ncon)
+            if n == 0:
+                return
+            geoms = np.asarray(data.contact.geom[:n])
+            touching = np.asarray(data.contact.dist[:n]) <= 0.0
+            kind = np.stack([model.geom_contype, model.geom_conaffinity], axis=1)
+            robot = np.all(kind == _ROBOT, axis=1)
+            static = np.all(kind == _STATIC, axis=1)
+            movable = np.all(kind == _MOVABLE, axis=1)
+            held = {self.body_id(h) for h in (self.held(a) for a in ARMS) if h is not None}
+            for (g1, g2), touch in zip(geoms, touching, strict=True):
+                if not touch:
+                    continue
+                r, o = (g1, g2) if robot[g1] else (g2, g1)
+                if not robot[r] or robot[o]:
+                    continue
+                if static[o] or (movable[o] and int(model.geom_bodyid[o]) not in held):
+                    body = model.body(int(model.geom_bodyid[r])).name
+                    arm = next((a for a in ARMS if body.startswith(f"{a}_")), "")
+                    recorder.contact(data.time, arm, f"{_geom(model, r)} / {_geom(model, o)}")
+
+    backend = Probe(SimOptions(scene=scene))
+    recorder.backend = backend
+    return backend
+
+
+def _geom(model: Any, g: int) -> str:
+    name = model.geom(int(g)).name
+    return name or f"{model.body(int(model.geom_bodyid[g])).name}#geom{int(g)}"
+
+
+def settle(backend: Any, robot: Any, seconds: float) -> None:
+    """Gravity compensation plus damping for ``seconds`` (released objects come to rest)."""
+    from yori.hardware.backend import JointCommand
+
+    for _ in range(round(seconds / backend.dt)):
+        state = backend.read_state()
+        cmd = JointCommand.damping(backend.n, 5.0)
+        backend.write_command(JointCommand(robot.gravity(state.q), dq=cmd.dq, kd=cmd.kd))
+
+
+def replay_appliances(
+    cell: Any, leaves: list[tuple[ProbeStep, Any]], end: float
+) -> dict[str, dict[str, Any]]:
+    """Appliance statuses at ``end``, the run's commands sent at their simulated times."""
+    from yori.engine.cell_appliances import CellAppliances
+
+    shadow = CellAppliances(cell.layout)
+    commands = sorted(
+        (s.started, i, p.call.params)
+        for i, (s, p) in enumerate(leaves)
+        if p.call.skill == "appliance"
+    )
+    t = 0.0
+    for when, _i, params in [*commands, (end, -1, None)]:
+        while t < when:
+            shadow.advance_to(t)
+            t += 0.02
+        shadow.advance_to(when)
+        if params is not None:
+            shadow.command(params.device, params.command, dict(params.args))
+    return {
+        name: {**st.values, "_error": int(st.error)} for name, st in shadow.manager.statuses.items()
+    }
