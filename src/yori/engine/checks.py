@@ -58,7 +58,7 @@ _LEVELS: dict[str, CheckFn] = {}
 PROVIDERS: dict[str, str] = {
     "kinematic": "yori.engine.motion_checks",
     "dynamic": "yori.engine.motion_checks",
-    "physics": "yori.engine.physics_checks",
+    "physics": "yori.engine.physics_check",
 }
 """Level -> module that registers it on import (imported only when that level is asked for,
 so ``--level static`` never imports pinocchio or MuJoCo)."""
