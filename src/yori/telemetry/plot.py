@@ -1,5 +1,8 @@
 """PNG plots of a run log: joint positions and torques, one figure per step plus the whole run.
 
+Vertical lines mark step starts (grey, whole run), faults (red dashed), safe stops (red dotted)
+and retries (orange dotted).
+
 matplotlib (extra ``plot``) is imported lazily with the non-interactive Agg backend, so this works
 on a headless machine. Given a robot description, torque panels draw the actuators' peak torque
 as dashed lines (where that does not flatten the data: within 1.25 times the largest torque).
@@ -15,7 +18,7 @@ import numpy as np
 
 from yori._optional import require
 from yori.robot.description import RobotDescription
-from yori.telemetry.records import JointSeries, LogData, StepRecord
+from yori.telemetry.records import JointSeries, LogData
 
 __all__ = ["plot_log"]
 
@@ -43,7 +46,9 @@ def plot_log(
     written: list[Path] = []
     js = log.joints
     peak = _peaks(js, description)
-    whole = _figure(plt, js, f"{log.path.name}: whole run ({log.status})", peak, log.steps)
+    marks = _marks(log)
+    title = f"{log.path.name}: whole run ({log.status})"
+    whole = _figure(plt, js, title, peak, [(s.start, "0.8", "-") for s in log.steps] + marks)
     written.append(_save(plt, whole, out / "run.png", dpi))
     for i, step in enumerate(log.steps, start=1):
         end = step.end if step.end is not None else (log.t_range[1] if log.t_range else step.start)
@@ -52,9 +57,18 @@ def plot_log(
         title += f": {step.outcome.value}, {end - step.start:.3f} s"
         if step.arms:
             title += f", arms {', '.join(step.arms)}"
-        fig = _figure(plt, window, title, peak, ())
+        inside = [m for m in marks if step.start <= m[0] <= end]
+        fig = _figure(plt, window, title, peak, inside)
         written.append(_save(plt, fig, out / f"{i:02d}_{_slug(step.step_id)}.png", dpi))
     return written
+
+
+_MARKS = {"fault": ("tab:red", "--"), "safe_stop": ("tab:red", ":"), "retry": ("tab:orange", ":")}
+
+
+def _marks(log: LogData) -> list[tuple[float, str, str]]:
+    """Vertical lines (t, color, style) for faults, safe stops and retries."""
+    return [(e.t, *_MARKS[e.kind.value]) for e in log.events if e.kind.value in _MARKS]
 
 
 def _peaks(js: JointSeries, description: RobotDescription | None) -> np.ndarray | None:
@@ -71,7 +85,7 @@ def _figure(
     js: JointSeries,
     title: str,
     peak: np.ndarray | None,
-    steps: tuple[StepRecord, ...],
+    marks: list[tuple[float, str, str]],
 ) -> Any:
     fig, (ax_q, ax_tau) = plt.subplots(2, 1, sharex=True, figsize=(10, 7), layout="constrained")
     fig.suptitle(title)
@@ -87,9 +101,9 @@ def _figure(
             if p <= 1.25 * top:
                 for sign in (1.0, -1.0):
                     ax_tau.axhline(sign * p, color="0.5", ls="--", lw=0.8)
-    for s in steps:
-        ax_q.axvline(s.start, color="0.8", lw=0.8)
-        ax_tau.axvline(s.start, color="0.8", lw=0.8)
+    for t, color, style in marks:  # step starts (grey), faults and stops (red), retries
+        ax_q.axvline(t, color=color, ls=style, lw=0.8)
+        ax_tau.axvline(t, color=color, ls=style, lw=0.8)
     if not len(js):
         ax_q.text(0.5, 0.5, "no joint states in this span", ha="center", transform=ax_q.transAxes)
     ax_q.set_ylabel("position [rad]")

@@ -87,9 +87,8 @@ class LogScanner:
                         raise LogReadError(
                             f"{self.path} is not a readable MCAP file: {exc!r}"
                         ) from exc
-                    self.error = (
-                        f"log ends early (truncated or corrupt): {type(exc).__name__} {exc}"
-                    )
+                    why = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+                    self.error = f"log ends early (truncated or corrupt): {why}"
                     return
                 seen_any = True
                 if isinstance(record, rec.Channel):

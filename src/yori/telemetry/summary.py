@@ -21,7 +21,7 @@ def summarize(log: LogData, description: RobotDescription | None = None) -> dict
     run = dict(log.run or {})
     duration = log.duration
     channels = [
-        {"topic": topic, "messages": n, "rate_hz": _rate(n, log.spans.get(topic))}
+        {"topic": topic, "messages": n, "rate_hz": _rate(topic, n, log.spans.get(topic))}
         for topic, n in sorted(log.counts.items())
     ]
     steps = [
@@ -83,9 +83,12 @@ def summarize(log: LogData, description: RobotDescription | None = None) -> dict
     }
 
 
-def _rate(n: int, span: tuple[float, float] | None) -> float | None:
-    """Mean rate of a channel with at least 10 messages (fewer: no meaningful rate)."""
-    if n < 10 or span is None or span[1] <= span[0]:
+_EVENTFUL = frozenset({"/events", "/faults", "/run", "/plan", "/report"})
+
+
+def _rate(topic: str, n: int, span: tuple[float, float] | None) -> float | None:
+    """Mean rate of a sampled channel with at least 10 messages (else no meaningful rate)."""
+    if topic in _EVENTFUL or n < 10 or span is None or span[1] <= span[0]:
         return None
     return (n - 1) / (span[1] - span[0])
 
