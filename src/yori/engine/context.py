@@ -123,16 +123,19 @@ class PlanContext:
         return self.pose(name) if name in self.state.poses else self.frame(name)
 
     def grasp_pose(self, name: str) -> FloatArray:
-        """World tool-point pose that grasps ``name`` at its believed pose."""
-        spec = self.layout.tools().get(name) or self.layout.objects().get(name)
-        if spec is None:
-            valid = [*self.layout.tools(), *self.layout.objects()]
+        """World tool-point pose that grasps ``name`` at its believed pose.
+
+        The layout gives each tool/object a ``<name>.grasp`` frame at its initial pose (z = the
+        approach direction); the grasp keeps that frame's pose relative to the body.
+        """
+        frame = f"{name}.grasp"
+        if frame not in self.layout.frames():
+            valid = [f.removesuffix(".grasp") for f in self.layout.frames() if f.endswith(".grasp")]
             raise UnknownNameError("object or tool", name, valid)
-        grasp = spec.grasp_spec()
-        T_obj = self.pose(name)
-        T = np.eye(4)
-        T[:3, 3] = T_obj[:3, :3] @ np.asarray(grasp.position) + T_obj[:3, 3]
-        T[:3, :3] = tool_rotation(T_obj[:3, :3] @ np.asarray(grasp.approach))
+        T_grasp0 = self.layout.frame(frame).matrix()
+        T_body0 = self.layout.body_pose(name)
+        T = self.pose(name) @ np.linalg.solve(T_body0, T_grasp0)
+        T[:3, :3] = tool_rotation(T[:3, 2])
         return T
 
     def place_pose(self, arm: str, frame: str, lift: float = 0.0) -> FloatArray:
@@ -149,27 +152,38 @@ class PlanContext:
         T_obj[:2, :2] = [[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]]
         return T_obj @ np.linalg.inv(held.tcp_T_object)
 
-    def target(self, world_T_tcp: FloatArray, label: str, full_pose: bool = True) -> ToolTarget:
+    def target(
+        self, world_T_tcp: FloatArray, label: str, full_pose: bool = True, axis_weight: float = 1.0
+    ) -> ToolTarget:
         """A planner target (body frame) from a world tool-point pose."""
         T = self.to_body(world_T_tcp)
-        return ToolTarget(
-            T[:3, 3].copy(), T[:3, 2].copy(), label, T[:3, :3].copy() if full_pose else None
-        )
+        rotation = T[:3, :3].copy() if full_pose else None
+        return ToolTarget(T[:3, 3].copy(), T[:3, 2].copy(), label, rotation, axis_weight)
 
     def reach(
         self, arm: str, world_T_tcp: FloatArray, label: str, q_from: FloatArray
     ) -> FloatArray:
-        """IK for a world tool-point pose (full pose when possible, else tool axis only)."""
+        """IK for a world tool-point pose, relaxing orientation only as far as needed.
+
+        Full pose first (6 constraints: needs the waist), then position + tool axis (what a 5-DoF
+        arm can honour when the axis lies in its plane), then the position exactly with the tool
+        axis turned as close to the requested one as the arm allows (task priority).
+        """
         from yori.exceptions import NoSolutionFound
 
-        try:
-            return self.planner.reach(
-                arm, self.target(world_T_tcp, label), q_from, self.with_waist
-            ).q
-        except NoSolutionFound:
-            return self.planner.reach(
-                arm, self.target(world_T_tcp, label, full_pose=False), q_from, self.with_waist
-            ).q
+        attempts = [(True, 1.0), (False, 1.0), (False, 0.5)]
+        if not self.with_waist:
+            attempts = attempts[1:]
+        error: NoSolutionFound | None = None
+        for full, weight in attempts:
+            try:
+                target = self.target(world_T_tcp, label, full, weight)
+                return self.planner.reach(arm, target, q_from, self.with_waist).q
+            except NoSolutionFound as exc:
+                error = exc
+        if error is None:  # pragma: no cover - attempts is never empty
+            raise NoSolutionFound(f"{arm} arm: no IK attempt for {label}")
+        raise error
 
 
 @dataclass

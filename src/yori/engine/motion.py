@@ -44,6 +44,8 @@ class ToolTarget:
     label: str = ""
     rotation: FloatArray | None = None
     """Full orientation (3x3, body frame); when given the IK matches it exactly (6 constraints)."""
+    axis_weight: float = 1.0
+    """Below 1 the tool axis is a soft goal: best effort, only the position must be met."""
 
 
 @dataclass(frozen=True)
@@ -134,17 +136,26 @@ class MotionPlanner:
             z = T[:3, 2]
             err_r = np.cross(z, axis)
             P = np.eye(3) - np.outer(z, z)
-            return np.concatenate([err_p, err_r]), np.vstack([J[:3], P @ J[3:]])
+            w = target.axis_weight
+            return np.concatenate([err_p, w * err_r]), np.vstack([J[:3], w * (P @ J[3:])])
 
         params = WDLSParams(max_iterations=200, tolerance=tolerance * 0.01)
         rng = np.random.default_rng(abs(hash((arm, target.label))) % 2**32)
         seeds = [q0[idx]] + [rng.uniform(lo, hi) for _ in range(6)]
         best: Reach | None = None
         worst: Reach | None = None
+        soft = axis is not None and rotation is None and target.axis_weight < 1.0
         for seed in seeds:
-            result = wdls_solve(residual, seed, lo, hi, params)
+            if soft:  # position first, then the axis in the position task's null space
+                position_only = ToolTarget(goal, None, target.label)
+                result = wdls_solve(
+                    self._residual_fn(position_only, q0, idx, frame), seed, lo, hi, params
+                )
+                x = self._refine_axis(q0, idx, frame, goal, axis, result.q, lo, hi)  # type: ignore[arg-type]
+            else:
+                x = wdls_solve(residual, seed, lo, hi, params).q
             q = q0.copy()
-            q[idx] = result.q
+            q[idx] = x
             T = self.robot.fk(q, frame)
             perr = float(np.linalg.norm(T[:3, 3] - goal))
             if rotation is not None:
@@ -153,13 +164,13 @@ class MotionPlanner:
                 aerr = float(np.arccos(np.clip(T[:3, 2] @ axis, -1.0, 1.0)))
             else:
                 aerr = 0.0
-            margin = float(np.min(np.minimum(result.q - lo, hi - result.q)))
+            margin = float(np.min(np.minimum(x - lo, hi - x)))
             cand = Reach(q, perr, aerr, margin)
-            ok = perr < tolerance and aerr < 10 * tolerance
+            ok = perr < tolerance and (target.axis_weight < 1.0 or aerr < 10 * tolerance)
 
             if ok and (best is None or np.abs(q - q0).sum() < np.abs(best.q - q0).sum()):
                 best = cand
-                if np.abs(result.q - q0[idx]).max() < 2.0:
+                if np.abs(x - q0[idx]).max() < 2.0:
                     break
             elif worst is None or perr < worst.position_error:
                 worst = cand
@@ -173,6 +184,54 @@ class MotionPlanner:
                 f"{arm} arm cannot reach {target.label or goal.round(3).tolist()}: {detail}"
             )
         return best
+
+    def _residual_fn(self, target: ToolTarget, q0: FloatArray, idx: list[int], frame: str):  # type: ignore[no-untyped-def]
+        goal = np.asarray(target.position, dtype=float)
+
+        def residual(x: FloatArray) -> tuple[FloatArray, FloatArray]:
+            q = q0.copy()
+            q[idx] = x
+            return goal - self.robot.fk(q, frame)[:3, 3], self.robot.jacobian(q, frame)[:3, idx]
+
+        return residual
+
+    def _refine_axis(
+        self,
+        q0: FloatArray,
+        idx: list[int],
+        frame: str,
+        goal: FloatArray,
+        axis: FloatArray,
+        x: FloatArray,
+        lo: FloatArray,
+        hi: FloatArray,
+        iterations: int = 100,
+        damping: float = 1e-4,
+    ) -> FloatArray:
+        """Task-priority refinement (Siciliano-Slotine): hold the position, turn the tool axis
+        towards ``axis`` as far as the position task's null space allows."""
+        x = x.copy()
+        for _ in range(iterations):
+            q = q0.copy()
+            q[idx] = x
+            T = self.robot.fk(q, frame)
+            J = self.robot.jacobian(q, frame)[:, idx]
+            z = T[:3, 2]
+            e_p = goal - T[:3, 3]
+            e_r = np.cross(z, axis)
+            Jp = J[:3]
+            Jr = (np.eye(3) - np.outer(z, z)) @ J[3:]
+            Jp_pinv = Jp.T @ np.linalg.inv(Jp @ Jp.T + damping * np.eye(3))
+            dq1 = Jp_pinv @ e_p
+            N = np.eye(len(idx)) - Jp_pinv @ Jp
+            JrN = Jr @ N
+            dq2 = N @ JrN.T @ np.linalg.solve(JrN @ JrN.T + 1e-3 * np.eye(3), e_r - Jr @ dq1)
+            step = dq1 + 0.5 * dq2
+            step *= min(1.0, 0.2 / max(float(np.abs(step).max()), 1e-12))
+            x = np.clip(x + step, lo, hi)
+            if float(np.abs(step).max()) < 1e-7:
+                break
+        return x
 
     def duration_for(self, q0: ArrayLike, q1: ArrayLike, minimum: float = 0.3) -> float:
         """Shortest min-jerk duration within ``speed`` x the velocity/acceleration limits."""

@@ -51,23 +51,52 @@ class WaistTurn(Skill):
 
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         ctx.state.q = q_start.copy()
-        bearings = []
-        for _arm, seq in self.block.branches:
+        goals: list[tuple[str, np.ndarray]] = []
+        for arm, seq in self.block.branches:
             loc = first_location(seq, ctx)
             if loc is not None:
-                body = ctx.to_body(
-                    np.block([[np.eye(3), loc[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]])
-                )
-                bearings.append(np.arctan2(body[1, 3], body[0, 3]))
+                goals.append((arm, loc))
         q1 = q_start.copy()
-        if bearings:
-            angle = float(np.arctan2(np.mean(np.sin(bearings)), np.mean(np.cos(bearings))))
-            waist = ctx.robot.description.joint("waist")
-            q1[0] = float(np.clip(angle, waist.lower, waist.upper))
+        if goals:
+            q1[0] = self._choose(ctx, q_start, goals)
         T = ctx.planner.duration_for(q_start, q1)
         seg = Segment("turn waist", T, ctx.planner.segment(q_start, q1, T), payloads=payloads(ctx))
         ctx.state.q = q1
         return SkillPlan((seg,), q1)
+
+    @staticmethod
+    def _choose(ctx: PlanContext, q: np.ndarray, goals: list[tuple[str, np.ndarray]]) -> float:
+        """The waist angle nearest the mean bearing from which every branch reaches its first
+        place (tool point at the place, tool axis free); the mean bearing if none is found."""
+        from yori.exceptions import NoSolutionFound
+
+        bearings = []
+        for _arm, loc in goals:
+            p = ctx.to_body(
+                np.block([[np.eye(3), loc[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]])
+            )
+            bearings.append(np.arctan2(p[1, 3], p[0, 3]))
+        mean = float(np.arctan2(np.mean(np.sin(bearings)), np.mean(np.cos(bearings))))
+        waist = ctx.robot.description.joint("waist")
+        grid = np.arange(waist.lower, waist.upper + 1e-9, np.radians(10.0))
+        order = sorted(grid, key=lambda w: abs(np.angle(np.exp(1j * (w - mean)))))
+        with_waist = ctx.with_waist
+        ctx.with_waist = False
+        try:
+            for w in order[:18]:
+                qw = q.copy()
+                qw[0] = w
+                try:
+                    for arm, loc in goals:
+                        T = np.eye(4)
+                        T[:3, 3] = loc + np.array([0.0, 0.0, 0.08])
+                        ctx.planner.reach(arm, ctx.target(T, "waist choice", False, 0.0), qw, False)
+                except NoSolutionFound:
+                    continue
+                return float(w)
+        finally:
+            ctx.with_waist = with_waist
+        return float(np.clip(mean, waist.lower, waist.upper))
 
     def __repr__(self) -> str:
         return f"WaistTurn({self.block.label})"
