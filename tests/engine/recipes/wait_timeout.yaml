@@ -1,5 +1,5 @@
 # Negative recipe of the physics level: the fryer cannot reach 180 degC within 0.5 s, so the
-# wait step fails in the simulation (P001 at the wait step, line 12).
+# wait step fails in the simulation (P001 at the wait step, line 11).
 yori: 1
 kind: recipe
 name: wait_timeout

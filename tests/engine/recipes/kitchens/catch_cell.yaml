@@ -1,0 +1,136 @@
+# Test kitchen: the default YORI cell (src/yori/data/kitchens/yori_cell.yaml) plus two work frames
+# on the cooktop module: a catch zone for `receive` and a frame no arm can reach.
+# The default YORI cooking cell (seed Fig. 3.2/3.3): the dual-arm robot in the middle of a ring
+# of ten modular units. All numbers are SI (m, rad, kg). Dimensions are assumptions sized for the
+# robot's reach (src/yori/models/yori_kitchen/README.md says where each comes from).
+yori: 1
+kind: kitchen
+name: catch_cell
+description: The default cell plus a catch zone in front of the right arm and a frame out of reach (tests).
+robot:
+  position: [0.0, 0.0, 1.25]
+  yaw: 0.0
+ring:
+  radius: 0.68        # waist axis -> module front edges (clear of the arms at home)
+  count: 10           # 36 deg spacing; 0.40 m wide modules just fit at this radius
+  start: 0.0
+modules:
+  - name: cooktop
+    type: induction_cooktop
+    bus_id: 9
+    pose: {ring: 0}
+    size: [0.45, 0.40, 0.82]
+    frames:
+      - {name: pan_mount, kind: mount, position: [0.20, 0.0, 0.82], description: "induction zone centre, pan bottom"}
+      - {name: sweep_start, kind: work, position: [0.20, 0.06, 0.88], description: "squeegee start over the pan"}
+      - {name: catch_zone, kind: work, position: [0.02, -0.25, 1.15], description: "receive: centre of the catch envelope, in front of the right arm"}
+      - {name: out_of_reach, kind: work, position: [1.30, 0.0, 1.00], description: "1.98 m from the waist axis: no arm reaches it"}
+  - name: deep_fryer
+    type: deep_fryer
+    bus_id: 6
+    pose: {ring: 1}
+    size: [0.45, 0.40, 0.76]
+    frames:
+      - {name: basket_mount, kind: mount, position: [0.22, 0.0, 0.78], description: "basket seat on the vat floor"}
+      - {name: drop, kind: drop, position: [0.22, 0.0, 1.10], description: "release point above the vat"}
+  - name: pasta_cooker
+    type: pasta_cooker
+    bus_id: 7
+    pose: {ring: 9}
+    size: [0.45, 0.40, 0.76]
+    frames:
+      - {name: basket_mount, kind: mount, position: [0.22, 0.0, 0.78], description: "basket seat in the water bath"}
+      - {name: drop, kind: drop, position: [0.22, 0.0, 1.10], description: "release point above the bath"}
+  - name: spice_dispenser
+    type: spice_dispenser
+    bus_id: 8
+    pose: {ring: 2}
+    size: [0.45, 0.40, 0.80]
+    frames:
+      - {name: outlet, kind: outlet, position: [0.20, 0.0, 1.12], description: "hold the container centre here (nozzles 0.16 m above)"}
+      - {name: tray, kind: slot, position: [0.20, 0.0, 0.80], description: "drip tray under the outlet"}
+  - name: rotating_pot
+    type: rotating_pot
+    bus_id: 2
+    pose: {ring: 8}
+    size: [0.45, 0.40, 0.74]
+    frames:
+      - {name: mount, kind: mount, position: [0.22, 0.0, 0.80], description: "top of the rotating plate, pot bottom"}
+      - {name: drop, kind: drop, position: [0.22, 0.0, 1.12], description: "release point above the pot"}
+  - name: shelf
+    type: storage_shelf
+    bus_id: 1
+    pose: {ring: 3}
+    size: [0.45, 0.40, 0.86]
+    frames:
+      - {name: slot_1, kind: slot, position: [0.11, 0.10, 0.86]}
+      - {name: slot_2, kind: slot, position: [0.11, -0.10, 0.86]}
+      - {name: slot_3, kind: slot, position: [0.335, 0.10, 1.06]}
+      - {name: slot_4, kind: slot, position: [0.335, -0.10, 1.06]}
+  - name: oven
+    type: convection_oven
+    bus_id: 4
+    pose: {ring: 7}
+    size: [0.45, 0.40, 0.78]
+    frames:
+      - {name: tray_slot, kind: slot, position: [0.22, 0.0, 0.80], tilt: 1.5708, description: "cavity floor, tray pushed in from the front"}
+  - name: salamander
+    type: salamander_broiler
+    bus_id: 5
+    pose: {ring: 7, z: 1.10}
+    size: [0.45, 0.40, 0.30]
+    frames:
+      - {name: grill, kind: work, position: [0.20, 0.0, 0.02], tilt: 1.5708, description: "grill plate under the top heater"}
+  - name: tool_rack
+    type: tool_rack
+    bus_id: 11
+    pose: {ring: 4}
+    size: [0.50, 0.40, 0.86]
+    step_depth: 0.30
+    frames:
+      - {name: tongs, kind: tool, position: [0.14, 0.13, 0.86]}
+      - {name: spatula, kind: tool, position: [0.14, 0.0, 0.86]}
+      - {name: squeegee, kind: tool, position: [0.14, -0.13, 0.86]}
+      - {name: fry_basket, kind: tool, position: [0.40, 0.10, 1.0]}
+      - {name: pasta_basket, kind: tool, position: [0.40, -0.10, 1.0]}
+  - name: processor
+    type: food_processor
+    bus_id: 10
+    pose: {ring: 6}
+    size: [0.45, 0.40, 0.80]
+    frames:
+      - {name: chamber, kind: drop, position: [0.15, 0.0, 1.05], description: "release point above the dicing chamber"}
+  - name: trolley
+    type: dish_trolley
+    bus_id: 3
+    pose: {ring: 5}
+    size: [0.45, 0.40, 0.86]
+    frames:
+      - {name: plate_1, kind: slot, position: [0.11, 0.10, 0.86]}
+      - {name: plate_2, kind: slot, position: [0.11, -0.10, 0.86]}
+      - {name: tray, kind: slot, position: [0.345, 0.10, 1.0]}
+      - {name: box, kind: slot, position: [0.345, -0.10, 1.0]}
+tools:
+  - {name: fry_basket, type: fry_basket, mass: 0.6, size: [0.16, 0.17, 0.10], at: tool_rack.fry_basket,
+     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.20, 0.0, 0.17]}}
+  - {name: pasta_basket, type: fry_basket, mass: 0.6, size: [0.16, 0.17, 0.10], at: tool_rack.pasta_basket,
+     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.20, 0.0, 0.17]}}
+  - {name: induction_pan, type: induction_pan, mass: 1.2, size: [0.26, 0.26, 0.05], at: cooktop.pan_mount,
+     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.30, 0.0, 0.06], tilt: 0.7854}}
+  - {name: pot, type: pot, mass: 1.0, size: [0.22, 0.22, 0.16], at: rotating_pot.mount,
+     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.19, 0.0, 0.14]}}
+  - {name: tongs, type: tongs, mass: 0.25, size: [0.24, 0.04, 0.03], at: tool_rack.tongs, tip: [0.12, 0.0, 0.015],
+     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.09, 0.0, 0.03]}}
+  - {name: spatula, type: spatula, mass: 0.2, size: [0.28, 0.08, 0.02], at: tool_rack.spatula, tip: [0.14, 0.0, 0.01],
+     material: {name: nylon, friction: 0.3}, grasp: {position: [-0.11, 0.0, 0.02]}}
+  - {name: squeegee, type: squeegee, mass: 0.25, size: [0.22, 0.12, 0.04], at: tool_rack.squeegee, tip: [0.10, 0.0, 0.0],
+     material: {name: silicone, friction: 0.8}, grasp: {position: [-0.09, 0.0, 0.04]}}
+objects:
+  - {name: fries, type: food, mass: 0.15, size: [0.10, 0.10, 0.05], at: shelf.slot_1, material: {name: paper_tray, friction: 0.5}}
+  - {name: steak, type: food, mass: 0.25, size: [0.12, 0.08, 0.025], at: shelf.slot_2, material: {name: raw_beef, friction: 0.6}}
+  - {name: chicken, type: food, mass: 0.2, size: [0.10, 0.08, 0.05], at: shelf.slot_3, material: {name: breaded_chicken, friction: 0.7}}
+  - {name: penne, type: food, mass: 0.12, size: [0.10, 0.10, 0.05], at: shelf.slot_4, material: {name: paper_cup, friction: 0.45}}
+  - {name: plate_1, type: plate, shape: cylinder, mass: 0.35, size: [0.18, 0.18, 0.02], at: trolley.plate_1, material: {name: ceramic, friction: 0.5}}
+  - {name: plate_2, type: plate, shape: cylinder, mass: 0.35, size: [0.18, 0.18, 0.02], at: trolley.plate_2, material: {name: ceramic, friction: 0.5}}
+  - {name: brownie_tray, type: tray, mass: 0.4, size: [0.20, 0.15, 0.03], at: trolley.tray, material: {name: aluminium, friction: 0.45}}
+  - {name: box, type: box, mass: 0.2, size: [0.12, 0.12, 0.12], at: trolley.box, material: {name: cardboard, friction: 0.55}}
