@@ -385,7 +385,7 @@ def _conditions(arm: str, name: str, box_half: float) -> tuple[Any, Any, Any]:
         closest[name] = min(closest.get(name, np.inf), d)
         if d < CAPTURE_DISTANCE:
             tcp = rt.ctx.tcp(arm, rt.state.q)
-            latched["tcp_box"] = np.linalg.solve(tcp, _pose(rt, name))
+            latched["tcp_box"] = np.asarray(np.linalg.solve(tcp, _pose(rt, name)), dtype=np.float64)
             return True
         return False
 
