@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
 from yori.exceptions import UnknownNameError
+from yori.hardware.backend import JointState
 from yori.robot.description import RobotDescription
 from yori.robot.model import RobotModel
-from yori.telemetry import EventKind, StepOutcome, read_log
+from yori.telemetry import EventKind, RunLog, StepOutcome, read_log
 
 from .synthetic import DT, START_NS, TICKS, SyntheticRun, write_run
 
@@ -146,6 +148,24 @@ def test_downsampling_by_rate(tmp_path, description: RobotDescription, robot: Ro
     np.testing.assert_allclose(np.diff(log.joints.t), 0.004, atol=1e-12)
     assert log.counts["/joint_commands"] == TICKS  # command_rate stays at 1 kHz
     assert log.counts["/left/tool_pose"] == TICKS // 50
+
+
+def test_downsampling_tolerates_loop_jitter(tmp_path: Path, rng: np.random.Generator) -> None:
+    """A jittery 1 kHz loop (ticks 0.4..1.6 ms apart) logged at 1 kHz keeps every tick once the
+    loop's interval is known (from the second tick on); at 100 Hz about every tenth."""
+    t = np.arange(3000) * 1e-3 + rng.uniform(-0.3e-3, 0.3e-3, 3000)
+    z = np.zeros(2)
+    T = np.eye(4)
+    with RunLog(tmp_path / "jitter.mcap", ("a", "b"), start_ns=0) as log:
+        for tk in t:
+            log.joint_state(JointState(float(tk), z, z, z))
+            log.tool_pose("left", float(tk), T)
+    data = read_log(tmp_path / "jitter.mcap")
+    logged = data.joints.t
+    assert set(t[2:]) <= set(logged) and len(logged) >= len(t) - 1
+    gaps = np.diff(data.poses["/left/tool_pose"].t)
+    assert len(gaps) + 1 == pytest.approx(300, rel=0.03)
+    assert gaps.min() > 8.5e-3 and gaps.mean() == pytest.approx(10e-3, rel=0.03)
 
 
 def test_nine_digits_is_float32_exact_and_smaller(

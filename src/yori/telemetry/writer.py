@@ -104,7 +104,7 @@ class RunLog:
         self._stream: IO[bytes] | None = None
         self._schemas: dict[str, int] = {}
         self._channels: dict[str, int] = {}
-        self._last: dict[str, float] = {}
+        self._rates: dict[str, list[float]] = {}  # per key: last written t, last t, mean dt
         self._discrete: dict[str, tuple[tuple[str, Any], ...]] = {}
         self._counts: dict[str, int] = {}
         self._t = 0.0
@@ -297,10 +297,11 @@ class RunLog:
         topic = f"/appliances#{appliance}"
         discrete = tuple(sorted((k, v) for k, v in status.items() if not _is_number(v)))
         changed = self._discrete.get(appliance) != discrete
-        if not changed and not self._due(topic, t, self._periods["appliance"]):
+        if not self._due(topic, t, self._periods["appliance"]) and not changed:
             return False
+        if topic in self._rates:
+            self._rates[topic][0] = t  # a discrete change restarts the rate clock
         self._discrete[appliance] = discrete
-        self._last[topic] = t
         self._write(
             "/appliances", t, msg.appliance_message(t, appliance, type_name, status, self._stamp(t))
         )
@@ -358,10 +359,31 @@ class RunLog:
         return msg.stamp(self._ns(t))
 
     def _due(self, key: str, t: float, period: float) -> bool:
-        last = self._last.get(key)
-        if last is not None and last <= t < last + period * (1.0 - 1e-6):
+        """Downsample ``key`` to one sample per ``period``, tolerant of loop jitter.
+
+        A sample is written when at least ``period - 0.75 dt`` passed since the last written
+        one, ``dt`` being the source's mean sample interval (capped at ``period``): exact 1 kHz
+        ticks logged at 250 Hz give 0, 4, 8 ms, and a jittery 1 kHz loop logged at 1 kHz keeps
+        a tick that comes 0.5 ms after the previous one. A step back in time restarts.
+        """
+        if period <= 0.0:
+            return True
+        st = self._rates.get(key)
+        if st is None:
+            self._rates[key] = [t, t, 0.0]
+            return True
+        last_written, last_offered, dt = st
+        gap = t - last_offered
+        if gap < 0.0:
+            st[:] = [t, t, dt]
+            return True
+        if gap > 0.0:
+            gap = min(gap, period)
+            dt = gap if dt == 0.0 else dt + 0.05 * (gap - dt)
+        st[1], st[2] = t, dt
+        if t - last_written < period - 0.75 * dt - 1e-9 * period:
             return False
-        self._last[key] = t
+        st[0] = t
         return True
 
     def _channel(self, topic: str) -> int:
