@@ -63,7 +63,11 @@ class RunLogError(YoriError):
 
 
 class RunLog:
-    """A context manager writing one run's MCAP log. Construction does no I/O."""
+    """A context manager writing one run's MCAP log. Construction does no I/O.
+
+    Not thread-safe: call it from the control loop's thread (the executor ticks both arms on one
+    loop). Each channel method returns whether the sample was written (downsampling).
+    """
 
     def __init__(
         self,
