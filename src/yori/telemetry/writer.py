@@ -42,6 +42,7 @@ from yori._optional import require
 from yori.exceptions import InvalidInputError, YoriError
 from yori.hardware.backend import BackendFault, JointCommand, JointState
 from yori.telemetry import messages as msg
+from yori.telemetry.downsample import Downsampler
 from yori.telemetry.schemas import (
     MESSAGE_ENCODING,
     SCHEMA_ENCODING,
@@ -99,7 +100,7 @@ class RunLog:
         self.path = Path(path)
         self.joint_names = tuple(joint_names)
         self.start_ns = start_ns
-        self._periods = {k: 1.0 / r if r else 0.0 for k, r in rates.items()}
+        self._down = {k: Downsampler(1.0 / r if r else 0.0) for k, r in rates.items()}
         self._enc = msg.FastEncoder(self.joint_names, digits)
         self._chunk_size = chunk_size
         self._flush_interval = flush_interval
@@ -108,7 +109,6 @@ class RunLog:
         self._stream: IO[bytes] | None = None
         self._schemas: dict[str, int] = {}
         self._channels: dict[str, int] = {}
-        self._rates: dict[str, list[float]] = {}  # per key: last written t, last t, mean dt
         self._discrete: dict[str, tuple[tuple[str, Any], ...]] = {}
         self._counts: dict[str, int] = {}
         self._t = 0.0
@@ -220,7 +220,7 @@ class RunLog:
     def joint_state(self, state: JointState) -> bool:
         """Log a measured state (downsampled to ``joint_rate``); True if it was written."""
         t = state.t
-        if not self._due("/joint_states", t, self._periods["joint"]):
+        if not self._down["joint"].due("/joint_states", t):
             return False
         ns = self._ns(t)
         self._put("/joint_states", t, ns, self._enc.joint_state(state, ns))
@@ -230,7 +230,7 @@ class RunLog:
         self, t: float, command: JointCommand, applied: ArrayLike | None = None
     ) -> bool:
         """Log a command and the torque it applied (downsampled to ``command_rate``)."""
-        if not self._due("/joint_commands", t, self._periods["command"]):
+        if not self._down["command"].due("/joint_commands", t):
             return False
         ns = self._ns(t)
         self._put("/joint_commands", t, ns, self._enc.joint_command(t, command, applied, ns))
@@ -239,7 +239,7 @@ class RunLog:
     def tool_pose(self, arm: str, t: float, T: ArrayLike, frame_id: str = "body") -> bool:
         """Log an arm's tool pose, a 4x4 homogeneous transform (downsampled to ``pose_rate``)."""
         topic = tool_pose_topic(arm)
-        if not self._due(topic, t, self._periods["pose"]):
+        if not self._down["pose"].due(topic, t):
             return False
         self._write(topic, t, msg.pose_message(t, T, frame_id, self._stamp(t)))
         return True
@@ -247,7 +247,7 @@ class RunLog:
     def object_pose(self, name: str, t: float, T: ArrayLike, frame_id: str = "world") -> bool:
         """Log an object's pose (simulation), downsampled to ``pose_rate``."""
         topic = object_pose_topic(name)
-        if not self._due(topic, t, self._periods["pose"]):
+        if not self._down["pose"].due(topic, t):
             return False
         self._write(topic, t, msg.pose_message(t, T, frame_id, self._stamp(t)))
         return True
@@ -301,10 +301,9 @@ class RunLog:
         topic = f"/appliances#{appliance}"
         discrete = tuple(sorted((k, v) for k, v in status.items() if not _is_number(v)))
         changed = self._discrete.get(appliance) != discrete
-        if not self._due(topic, t, self._periods["appliance"]) and not changed:
+        if not self._down["appliance"].due(topic, t) and not changed:
             return False
-        if topic in self._rates:
-            self._rates[topic][0] = t  # a discrete change restarts the rate clock
+        self._down["appliance"].keep(topic, t)  # a discrete change restarts the rate clock
         self._discrete[appliance] = discrete
         self._write(
             "/appliances", t, msg.appliance_message(t, appliance, type_name, status, self._stamp(t))
@@ -361,34 +360,6 @@ class RunLog:
 
     def _stamp(self, t: float) -> dict[str, int]:
         return msg.stamp(self._ns(t))
-
-    def _due(self, key: str, t: float, period: float) -> bool:
-        """Downsample ``key`` to one sample per ``period``, tolerant of loop jitter.
-
-        A sample is written when at least ``period - 0.75 dt`` passed since the last written
-        one, ``dt`` being the source's mean sample interval (capped at ``period``): exact 1 kHz
-        ticks logged at 250 Hz give 0, 4, 8 ms, and a jittery 1 kHz loop logged at 1 kHz keeps
-        a tick that comes 0.5 ms after the previous one. A step back in time restarts.
-        """
-        if period <= 0.0:
-            return True
-        st = self._rates.get(key)
-        if st is None:
-            self._rates[key] = [t, t, 0.0]
-            return True
-        last_written, last_offered, dt = st
-        gap = t - last_offered
-        if gap < 0.0:
-            st[:] = [t, t, dt]
-            return True
-        if gap > 0.0:
-            gap = min(gap, period)
-            dt = gap if dt == 0.0 else dt + 0.05 * (gap - dt)
-        st[1], st[2] = t, dt
-        if t - last_written < period - 0.75 * dt - 1e-9 * period:
-            return False
-        st[0] = t
-        return True
 
     def _channel(self, topic: str) -> int:
         spec = channel_for_topic(topic)
