@@ -22,6 +22,7 @@ _EXTRAS: dict[str, tuple[str, str]] = {
     "mcap": ("mcap", "mcap"),
     "torch": ("torch", "learning"),
     "matplotlib": ("matplotlib", "plot"),
+    "jsonschema": ("jsonschema", "dev"),
 }
 
 

@@ -34,11 +34,13 @@ def test_warmup_executes_and_its_log_reads_back(
     assert not [e for e in data.events if e.kind in ("step_failed", "fault", "safe_stop")]
     desc = load_description()
     q = np.asarray(data.joints.q)
-    assert q.shape[1] == 11 and q.shape[0] > 3000  # 1 kHz for > 3 s
+    t = np.asarray(data.joints.t)
+    assert q.shape[1] == 11 and t[-1] > 3.0
+    assert np.median(np.diff(t)) == pytest.approx(0.001)  # 1 kHz while moving (waits skip ahead)
     assert np.all(q >= desc.lower - 1e-3) and np.all(q <= desc.upper + 1e-3)
     # the arms really moved: right shoulder pitch reached the "ready" pose and came home
     i = desc.joint_index("right_shoulder_pitch")
-    assert q[:, i].min() < -0.5 and abs(q[-1, i]) < 0.05
+    assert q[:, i].min() < -0.3 and abs(q[-1, i]) < 0.05
     assert (tmp_path / "warmup.report.json").is_file()
 
 

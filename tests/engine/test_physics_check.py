@@ -93,10 +93,10 @@ def test_unplanned_contact_names_the_step_that_put_the_arm_there() -> None:
     _report, file, found = _physics(path)
     contact = [d for d in found if d.code == "P004"]
     move_line = _step_lines(path)[0][1]
-    assert [d.position.line for d in contact] == [move_line]  # the idle arm during wait, too
-    assert "left_forearm" in contact[0].message and "deep_fryer" in contact[0].message
+    assert [d.position.line for d in contact] == [move_line]
+    assert "left_tool_changer" in contact[0].message and "deep_fryer" in contact[0].message
     ticks = int(re.search(r"in (\d+) tick", contact[0].message).group(1))  # type: ignore[union-attr]
-    assert ticks > 300  # still touching through the 0.3 s wait
+    assert ticks > 50  # pressing on the wall until the tracking-error guard stops the arm
     assert file.exit_code == EXIT_INFEASIBLE
 
 
@@ -112,10 +112,6 @@ def test_warmup_runs_to_completion_in_physics() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="at the 'ready' pose each forearm rests on the fryer / pasta cooker vat wall (P004)",
-)
 def test_warmup_passes_physics() -> None:
     _report, file, _found = _physics(WARMUP)
     assert file.ok, [d.format() for d in file.errors]

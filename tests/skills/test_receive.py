@@ -70,11 +70,6 @@ def test_learned_policies_are_refused_naming_mpc(cell: Cell, policy: str) -> Non
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="the executor's compliant mode is unstable at the wrist roll in the sim (no actuator "
-    "armature): a plain impedance move faults in 20 ms; see the receive report",
-)
 def test_nine_of_ten_seeded_throws_are_caught() -> None:
     spec = importlib.util.spec_from_file_location(
         "bench_receive", ROOT / "benchmarks" / "receive.py"

@@ -41,7 +41,7 @@ class CellAppliances:
         return bool(self.kitchen.condition(device, name))
 
     def statuses(self) -> Mapping[str, Any]:
-        return self.manager.statuses()
+        return self.manager.statuses
 
     def faults(self) -> tuple[Any, ...]:
         return tuple(self.kitchen.faults)

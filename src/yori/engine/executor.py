@@ -12,14 +12,14 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from yori.control.impedance import ArmImpedance, ImpedanceController
 from yori.control.inverse_dynamics import InverseDynamicsController
-from yori.control.reference import Reference, TaskTarget
+from yori.control.reference import Reference
 from yori.control.safety import SafetyGuard, SafetyLimits
 from yori.engine.context import PlanContext, Runtime
 from yori.engine.runners import Runner, hold_all, make_runner
@@ -30,6 +30,10 @@ from yori.skills.base import Action, ControlMode, Outcome, Status
 __all__ = ["ExecutionResult", "Executor"]
 
 APPLIANCE_PERIOD = 0.02
+FAST_FORWARD_MIN = 0.5
+"""Shortest idle hold (s) worth fast-forwarding."""
+REST_VELOCITY = 2e-3
+"""Largest |qvel| (rad/s, m/s) of any simulated dof for the cell to count as at rest."""
 STOP_TICKS = 300
 
 
@@ -44,6 +48,8 @@ class ExecutionResult:
     fault: Any = None
     max_tracking_error: float = 0.0
     wall_time: float = 0.0
+    fast_forwarded: float = 0.0
+    """Simulated seconds of idle waits skipped without stepping the physics."""
 
 
 class Executor:
@@ -59,6 +65,7 @@ class Executor:
         appliances: Any = None,
         log: Any = None,
         realtime: bool = False,
+        fast_forward: bool = True,
         progress: Callable[[str], None] | None = None,
         max_duration: float = 3600.0,
     ) -> None:
@@ -69,10 +76,15 @@ class Executor:
         self.appliances = appliances
         self.log = log
         self.realtime = realtime
+        self.fast_forward = fast_forward
+        self.skipped = 0.0
+        """Simulated seconds fast-forwarded through idle waits."""
         self.progress = progress
         self.max_duration = max_duration
         self.events: list[dict[str, Any]] = []
         self._models: dict[tuple[float, float], RobotModel] = {}
+        desc = ctx.planner.robot.description
+        self._arm_joints = {arm: list(desc.chain_indices(arm))[1:] for arm in ("left", "right")}
 
     # ---------------------------------------------------------------------------------------
     def _model(self, payloads: dict[str, float]) -> RobotModel:
@@ -119,32 +131,40 @@ class Executor:
                 rt.extras["fault"] = problem
         self._emit("action", rt.t, name=f"{action.kind} {action.target}", message=action.command)
 
-    def _command(self, rt: Runtime, controllers: dict[str, Any]) -> JointCommand:
+    def _command(self, rt: Runtime, controllers: dict[Any, Any]) -> JointCommand:
+        """Inverse dynamics on every joint; compliant arms' joints from the impedance law.
+
+        Controllers are built once per (payload, compliance) combination and reused: they are
+        cheap, but not free at 1 kHz. Impedance gains: the rotational stiffness is low and the
+        apparent inertia matches the light BEAR wrist (Koala) so the damping stays stable at
+        1 kHz (a larger apparent inertia drives the wrist roll unstable).
+        """
         payloads = rt.extras.get("payload", {})
+        pkey = tuple(sorted(payloads.items()))
         model = self._model(payloads)
-        ref = Reference(rt.t, rt.q_ref.copy(), rt.dq_ref.copy(), rt.ddq_ref.copy())
-        stiff = controllers.setdefault(
-            ("id",) + tuple(sorted(payloads.items())), InverseDynamicsController(model)
-        )  # type: ignore[arg-type]
+        ref = Reference(rt.t, rt.q_ref, rt.dq_ref, rt.ddq_ref)
+        stiff = controllers.get(("id", pkey))
+        if stiff is None:
+            stiff = controllers[("id", pkey)] = InverseDynamicsController(model)
         tau = stiff.compute(rt.state, ref).tau_ff
         compliant = {arm: m for arm, m in rt.modes.items() if m.kind == "compliant"}
-        if compliant:
-            arms = {arm: ArmImpedance.make(m.stiffness, 20.0) for arm, m in compliant.items()}
-            tasks = {}
-            for arm, m in compliant.items():
-                if m.press_force:
-                    T = model.fk(ref.q, f"{arm}_tcp")
-                    tasks[arm] = TaskTarget.make(
-                        T[:3, 3], T[:3, :3], force=[0, 0, -m.press_force, 0, 0, 0]
-                    )
-            imp = ImpedanceController(model, arms)
-            tau_c = imp.compute(rt.state, Reference(ref.t, ref.q, ref.dq, ref.ddq, tasks)).tau_ff
-            for arm in compliant:
-                target = tasks.get(arm)
-                if target is not None and target.force is not None:
-                    tau_c += model.jacobian(rt.state.q, f"{arm}_tcp").T @ target.force
-                idx = list(model.description.chain_indices(arm))[1:]
-                tau[idx] = tau_c[idx]
+        if not compliant:
+            return JointCommand.torque(tau)
+        ckey = ("imp", pkey, tuple(sorted((a, m.stiffness) for a, m in compliant.items())))
+        imp = controllers.get(ckey)
+        if imp is None:
+            arms = {
+                arm: ArmImpedance.make(m.stiffness, 5.0, apparent_inertia=0.002)
+                for arm, m in compliant.items()
+            }
+            imp = controllers[ckey] = ImpedanceController(model, arms, null_damping=0.05)
+        tau_c = imp.compute(rt.state, ref).tau_ff
+        for arm, mode in compliant.items():
+            if mode.press_force:  # a known contact force at the tool point, fed forward (J^T F)
+                J = model.jacobian(rt.state.q, f"{arm}_tcp")
+                tau_c = tau_c + J[:3].T @ np.array([0.0, 0.0, -mode.press_force])
+            idx = self._arm_joints[arm]
+            tau[idx] = tau_c[idx]
         return JointCommand.torque(tau)
 
     # ---------------------------------------------------------------------------------------
@@ -178,10 +198,8 @@ class Executor:
                 rt.t = k * dt
                 rt.state = backend.read_state()
                 if self.appliances is not None and rt.t >= next_appliance:
-                    self.appliances.advance_to(rt.t)
-                    next_appliance += APPLIANCE_PERIOD
-                    for f in self.appliances.faults():
-                        rt.extras["fault"] = f"appliance {f.device}: {f.reason}"
+                    self._poll_appliances(rt)
+                    next_appliance = rt.t + APPLIANCE_PERIOD
                 tree_status = tree.tick(rt)
                 command = self._command(rt, controllers)
                 ref = Reference(rt.t, rt.q_ref, rt.dq_ref, rt.ddq_ref)
@@ -197,7 +215,7 @@ class Executor:
                 max_err = max(max_err, float(np.max(np.abs(rt.q_ref - rt.state.q))))
                 backend.write_command(command)
                 if self.log is not None:
-                    self.log.joint_state(rt.state)
+                    self.log.joint_state(replace(rt.state, t=rt.t))
                     self.log.joint_command(
                         rt.t, command, applied=command.effort(rt.state.q, rt.state.dq)
                     )
@@ -218,6 +236,8 @@ class Executor:
                     lag = wall0 + (k + 1) * dt - time.perf_counter()
                     if lag > 0:
                         time.sleep(lag)
+                elif self.fast_forward:
+                    k = self._fast_forward(rt, tree, k)
                 k += 1
         except KeyboardInterrupt:
             status, reason = "interrupted", "interrupted by SIGINT"
@@ -232,8 +252,64 @@ class Executor:
                 hold_all(rt)
         self._emit("run_finished", rt.t, message=f"{status}: {reason}".rstrip(": "))
         return ExecutionResult(
-            status, rt.t, tree.outcomes(), reason, fault, max_err, time.perf_counter() - wall0
+            status,
+            rt.t,
+            tree.outcomes(),
+            reason,
+            fault,
+            max_err,
+            time.perf_counter() - wall0,
+            self.skipped,
         )
+
+    def _fast_forward(self, rt: Runtime, tree: Runner, k: int) -> int:
+        """Skip ahead through a wait in simulation while nothing can move.
+
+        When every running step is an idle hold (a ``wait``, a dispense) for more than
+        :data:`FAST_FORWARD_MIN` seconds and every body of the simulation is at rest, the robot
+        under a stable hold stays where it is, so stepping the physics would only reproduce the
+        same state. The executor then advances time in 20 ms strides (appliances keep their own
+        physics and the wait conditions are checked at 50 Hz) and resumes 1 kHz simulation as
+        soon as a step ends or something else starts. Off with ``--realtime`` or
+        ``fast_forward=False``; hardware backends never fast-forward.
+        """
+        if not getattr(self.backend, "simulated", False):
+            return k
+        idle = tree.idle_for(rt)
+        if idle < FAST_FORWARD_MIN or not self._at_rest(rt):
+            return k
+        dt = self.backend.dt
+        stride = round(APPLIANCE_PERIOD / dt)
+        start = k
+        while tree.idle_for(rt) > APPLIANCE_PERIOD * 2:
+            k += stride
+            rt.t = k * dt
+            if self.appliances is not None:
+                self._poll_appliances(rt)
+            if tree.tick(rt) is not Status.RUNNING:
+                break
+        if k > start and self.log is not None:
+            self.log.joint_state(replace(rt.state, t=rt.t))
+        self.skipped += (k - start) * dt
+        return k
+
+    def _poll_appliances(self, rt: Runtime) -> None:
+        """Advance the appliance bus to ``rt.t``; log statuses; a module fault stops the run."""
+        appliances = self.appliances
+        appliances.advance_to(rt.t)
+        for f in appliances.faults():
+            rt.extras["fault"] = f"appliance {f.device}: {f.reason}"
+        if self.log is not None:
+            for name, status in appliances.statuses().items():
+                if status is not None:
+                    self.log.appliance(rt.t, name, status.type_name, dict(status.values))
+
+    def _at_rest(self, rt: Runtime) -> bool:
+        data = getattr(self.backend, "data", None)
+        if data is None:
+            return False
+        moving = float(np.max(np.abs(data.qvel))) if data.qvel.size else 0.0
+        return moving < REST_VELOCITY and float(np.max(np.abs(rt.q_ref - rt.state.q))) < 2e-3
 
     def _safe_stop(self, rt: Runtime, reason: str) -> None:
         """Damping for ``STOP_TICKS`` ticks, then the backend's own safe stop."""

@@ -79,6 +79,10 @@ class Runner(abc.ABC):
     def margins(self) -> dict[str, float]:
         return {}
 
+    def idle_for(self, rt: Runtime) -> float:
+        """How long this running node will certainly do nothing but hold still (0 = busy)."""
+        return 0.0
+
     def outcomes(self) -> list[tuple[str, PlanNode, Outcome]]:
         """This node's outcome and its children's (depth first)."""
         return [(self.step_id, self.node, self.outcome)] if self.outcome else []
@@ -95,6 +99,7 @@ class SkillRunner(Runner):
         self.index = 0
         self.t0 = 0.0
         self.owned: list[int] = []
+        self.table: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self.arms = node.arms
 
     def initialise(self, rt: Runtime) -> None:
@@ -122,6 +127,11 @@ class SkillRunner(Runner):
         if seg is None:
             return
         self.t0 = rt.t
+        self.table = None
+        if seg.trajectory is not None:  # sample once, at the control rate (vectorised)
+            dt = rt.backend.dt
+            grid = np.arange(0.0, seg.trajectory.duration + dt, dt)
+            self.table = seg.trajectory.sample(grid)
         rt.modes.update(seg.modes)
         for action in seg.start:
             rt.extras["act"](action)
@@ -132,9 +142,9 @@ class SkillRunner(Runner):
         seg = self._segment()
         while seg is not None:
             elapsed = rt.t - self.t0
-            if seg.trajectory is not None:
-                tt = min(elapsed, seg.trajectory.duration)
-                q, dq, ddq = seg.trajectory.sample(tt)
+            if self.table is not None:
+                i = min(round(elapsed / rt.backend.dt), len(self.table[0]) - 1)
+                q, dq, ddq = self.table[0][i], self.table[1][i], self.table[2][i]
                 rt.q_ref[self.owned] = q[self.owned]
                 rt.dq_ref[self.owned] = dq[self.owned]
                 rt.ddq_ref[self.owned] = ddq[self.owned]
@@ -155,6 +165,12 @@ class SkillRunner(Runner):
                 self._start_segment(rt)
                 return Status.RUNNING, ""
         return Status.SUCCESS, ""
+
+    def idle_for(self, rt: Runtime) -> float:
+        seg = self._segment()
+        if self.status is not Status.RUNNING or seg is None or not seg.idle:
+            return 0.0
+        return max(seg.duration - (rt.t - self.t0), 0.0)
 
     def terminate(self, rt: Runtime, status: Status) -> None:
         if self.owned:
@@ -189,6 +205,11 @@ class SequenceRunner(Runner):
             child.cancel(rt, reason)
         super().cancel(rt, reason)
 
+    def idle_for(self, rt: Runtime) -> float:
+        if self.status is not Status.RUNNING or self.index >= len(self.children):
+            return 0.0
+        return self.children[self.index].idle_for(rt)
+
     def outcomes(self) -> list[tuple[str, PlanNode, Outcome]]:
         out = super().outcomes()
         for child in self.children:
@@ -197,6 +218,10 @@ class SequenceRunner(Runner):
 
 
 class ParallelRunner(SequenceRunner):
+    def idle_for(self, rt: Runtime) -> float:
+        running = [c for c in self.children if c.status is Status.RUNNING]
+        return min((c.idle_for(rt) for c in running), default=0.0)
+
     def update(self, rt: Runtime) -> tuple[Status, str]:
         running = False
         for child in self.children:
@@ -262,6 +287,14 @@ class PolicyRunner(Runner):
             self.failure = reason
             return Status.RUNNING, ""
         return Status.FAILURE, reason
+
+    def idle_for(self, rt: Runtime) -> float:
+        if self.failure and self.recovery is not None:
+            return self.recovery.idle_for(rt)
+        idle = self.inner.idle_for(rt)
+        if self.node.policy.timeout is not None:  # wake up in time to time out
+            idle = min(idle, max(self.node.policy.timeout - (rt.t - self.attempt_start), 0.0))
+        return idle
 
     def outcomes(self) -> list[tuple[str, PlanNode, Outcome]]:
         return self.inner.outcomes() + (self.recovery.outcomes() if self.recovery else [])

@@ -121,6 +121,7 @@ class Cell:
         *,
         log: Any = None,
         realtime: bool = False,
+        fast_forward: bool = True,
         progress: Callable[[str], None] | None = None,
     ) -> Any:
         """Run the plan; returns :class:`~yori.engine.executor.ExecutionResult`."""
@@ -141,6 +142,7 @@ class Cell:
                 appliances=CellAppliances(self.layout),
                 log=log,
                 realtime=realtime,
+                fast_forward=fast_forward,
                 progress=progress,
             )
             return executor.run()

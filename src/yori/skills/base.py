@@ -93,6 +93,9 @@ class Segment:
     start: tuple[Action, ...] = ()
     end: tuple[Action, ...] = ()
     until: Condition | None = None
+    idle: bool = False
+    """Nothing moves on purpose (a wait): in simulation the executor may fast-forward it while
+    every body is at rest (see :mod:`yori.engine.executor`)."""
     check: Check | None = None
     payloads: Mapping[str, float] = field(default_factory=lambda: MappingProxyType({}))
     """Mass each arm carries during the segment (dynamic check, controller model)."""

@@ -45,3 +45,7 @@ class SimOptions:
     with a peak torque over 20 N m, 0.2 on the light wrists (stable at 1 kHz)."""
     weld_solref: tuple[float, float] = (0.005, 1.0)
     """Constraint stiffness of a held object (time constant s, damping ratio)."""
+    sleep: bool = True
+    """MuJoCo 4 body sleeping: resting free bodies leave the solver until something touches,
+    welds or throws them. The actuated robot never sleeps; trajectories are identical and a
+    kitchen with 15 resting objects steps about 10x faster (docs/performance.md)."""

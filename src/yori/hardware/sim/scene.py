@@ -120,6 +120,8 @@ def compile_scene(options: SimOptions, description: RobotDescription) -> Compile
             model.dof_solref[dof] = _FRICTION_SOLREF
             model.dof_solimp[dof] = _FRICTION_SOLIMP
 
+    if options.sleep:
+        model.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_SLEEP
     timestep = float(model.opt.timestep)
     substeps = round(options.dt / timestep)
     if substeps < 1 or abs(substeps * timestep - options.dt) > 1e-9:

@@ -39,5 +39,5 @@ class Dispense(Skill):
             return bool(rt.appliances is not None and rt.appliances.condition(device, "done"))
 
         seg = hold(ctx, (), 1.0 + 2.0 * grams / RATE_G_PER_S, f"dispense {grams:g} g {p.spice}")  # type: ignore[attr-defined]
-        segments.append(replace(seg, start=(action,), until=done))
+        segments.append(replace(seg, start=(action,), until=done, idle=True))
         return SkillPlan(tuple(segments), ctx.state.q.copy(), {"amount_g": grams})

@@ -14,7 +14,7 @@ __all__ = ["NAMED_POSES", "Move"]
 #: Named arm poses (model convention, the five arm joints).
 NAMED_POSES: dict[str, tuple[float, ...]] = {
     "home": (0.0, 0.0, 0.0, 0.0, 0.0),
-    "ready": (0.0, -0.6, 0.6, 0.0, 0.0),
+    "ready": (0.0, -0.4, -0.6, 1.0, 0.0),  # tool level in front of the chest, inside the ring
     "stow": (0.0, 0.0, 1.0, -1.2, 0.0),
 }
 

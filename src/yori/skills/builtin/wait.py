@@ -22,9 +22,8 @@ class Wait(Skill):
         p = self.params
         ctx.state.q = q_start.copy()
         if p.duration is not None:
-            return SkillPlan(
-                (hold(ctx, (), float(p.duration), f"wait {p.duration:g} s"),), q_start.copy()
-            )
+            seg = hold(ctx, (), float(p.duration), f"wait {p.duration:g} s")
+            return SkillPlan((replace(seg, idle=True),), q_start.copy())
         device, cond = p.condition or ("", "")
 
         def done(rt: Runtime) -> bool:
@@ -34,4 +33,4 @@ class Wait(Skill):
             return None if done(rt) else f"{device}.{cond} not reached within {p.timeout:g} s"
 
         seg = hold(ctx, (), float(p.timeout or 0.0), f"wait until {p.until}")
-        return SkillPlan((replace(seg, until=done, check=failed),), q_start.copy())
+        return SkillPlan((replace(seg, until=done, check=failed, idle=True),), q_start.copy())
