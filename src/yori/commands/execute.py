@@ -27,7 +27,32 @@ __all__ = ["register"]
 def register(sub: Any) -> None:
     p = sub.add_parser("execute", help="run a recipe (default: MuJoCo simulation) with an MCAP log")
     p.add_argument("file", type=Path, help="recipe file")
-    p.add_argument("--backend", choices=("sim",), default="sim", help="where to run (sim: MuJoCo)")
+    p.add_argument(
+        "--backend",
+        choices=("sim", "bear"),
+        default="sim",
+        help="sim: MuJoCo kitchen; bear: BEAR actuators on CAN-FD",
+    )
+    p.add_argument(
+        "--emulate",
+        action="store_true",
+        help="bear: emulated actuators with the MuJoCo kitchen behind them",
+    )
+    p.add_argument(
+        "--interface", default="socketcan", help="bear: python-can interface (socketcan, pcan, ...)"
+    )
+    p.add_argument(
+        "--channel", default="can0,can1,can2", help="bear: waist,left,right bus channels"
+    )
+    p.add_argument(
+        "--inject",
+        action="append",
+        metavar="FAULT",
+        help="bear --emulate: fault drill (silent:ID@T, drop:P, busoff@N)",
+    )
+    p.add_argument(
+        "--no-fast-forward", action="store_true", help="sim: step the physics through waits too"
+    )
     p.add_argument("--record", type=Path, help="MCAP log path (default runs/<recipe>.mcap)")
     p.add_argument("--realtime", action="store_true", help="pace the simulation to wall time")
     p.add_argument("--skip-check", action="store_true", help="do not plan every step before moving")
@@ -47,6 +72,7 @@ def _print_infeasible(problems: list[Any]) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from yori.commands._execute_backends import make_backend
     from yori.engine.session import Cell
     from yori.telemetry.writer import RunLog
 
@@ -62,7 +88,13 @@ def _run(args: argparse.Namespace) -> int:
     with RunLog(log_path, cell.robot.joint_names) as log:
         log.metadata(recipe=str(args.file), backend=args.backend)
         try:
-            result = cell.execute(log=log, realtime=args.realtime, progress=progress)
+            result = cell.execute(
+                make_backend(args, cell),
+                log=log,
+                realtime=args.realtime or (args.backend == "bear" and not args.emulate),
+                fast_forward=not args.no_fast_forward,
+                progress=progress,
+            )
         except KeyboardInterrupt:
             print(f"interrupted: robot in damping, log {log_path}", file=sys.stderr)
             return EXIT_INTERRUPTED

@@ -202,6 +202,14 @@ class Runtime:
     t: float = 0.0
     extras: dict[str, Any] = field(default_factory=dict)
 
+    @property
+    def sim(self) -> Any:
+        """The simulation of the cell: the backend itself (MuJoCo) or the physics behind an
+        emulated hardware backend (``backend.plant``); None on real hardware."""
+        if hasattr(self.backend, "object_pose"):
+            return self.backend
+        return getattr(self.backend, "plant", None)
+
     def emit(self, kind: str, **fields: Any) -> None:
         if self.events is not None:
             self.events(kind, t=self.t, **fields)

@@ -17,13 +17,14 @@ from typing import Any
 
 import numpy as np
 
+from yori.control.gains import joint_gains
 from yori.control.impedance import ArmImpedance, ImpedanceController
 from yori.control.inverse_dynamics import InverseDynamicsController
 from yori.control.reference import Reference
 from yori.control.safety import SafetyGuard, SafetyLimits
 from yori.engine.context import PlanContext, Runtime
 from yori.engine.runners import Runner, hold_all, make_runner
-from yori.hardware.backend import Backend, JointCommand
+from yori.hardware.backend import Backend, BackendFault, JointCommand
 from yori.robot.model import RobotModel
 from yori.skills.base import Action, ControlMode, Outcome, Status
 
@@ -115,16 +116,25 @@ class Executor:
             )
 
     def _act(self, rt: Runtime, action: Action) -> None:
-        backend: Any = self.backend
+        """Carry out a segment action. Latching and releasing are the tool changer's own
+        mechanics on hardware (nothing to send); in simulation they weld / free the body."""
+        sim: Any = rt.sim
         if action.kind == "attach":
-            backend.attach(action.arm, action.target)
+            if sim is not None:
+                sim.attach(action.arm, action.target)
             held = self.ctx.state.held.get(action.arm or "")
             rt.extras.setdefault("payload", {})[action.arm] = held.mass if held else 0.0
         elif action.kind == "detach":
-            backend.detach(action.arm)
+            if sim is not None:
+                sim.detach(action.arm)
             rt.extras.setdefault("payload", {}).pop(action.arm, None)
         elif action.kind == "throw":
-            _throw(backend, action.target, action.args["position"], action.args["velocity"])
+            if sim is None:
+                rt.extras["fault"] = (
+                    "receive needs the simulated box: no perception on hardware yet"
+                )
+            else:
+                _throw(sim, action.target, action.args["position"], action.args["velocity"])
         elif action.kind == "appliance" and self.appliances is not None:
             problem = self.appliances.command(action.target, action.command, action.args)
             if problem:
@@ -203,14 +213,19 @@ class Executor:
                 tree_status = tree.tick(rt)
                 command = self._command(rt, controllers)
                 ref = Reference(rt.t, rt.q_ref, rt.dq_ref, rt.ddq_ref)
-                f = guard.check(rt.state, command, ref, backend.faults())
+                backend_faults = backend.faults()
+                for bf in backend_faults:
+                    self._fault(rt.t, bf)
+                f = guard.check(rt.state, command, ref, backend_faults)
                 if f is None and "fault" in rt.extras:
                     reason = str(rt.extras.pop("fault"))
                     status = "faulted"
+                    self._fault(rt.t, BackendFault(None, reason, "appliance"))
                     break
                 if f is not None:
                     fault, reason, status = f, f.reason, "faulted"
-                    self._emit("fault", rt.t, message=f.reason, name=str(f.code))
+                    if not backend_faults:  # the guard's own finding (limits, tracking, stale)
+                        self._fault(rt.t, BackendFault(f.joint, f.reason, str(f.code)))
                     break
                 max_err = max(max_err, float(np.max(np.abs(rt.q_ref - rt.state.q))))
                 backend.write_command(command)
@@ -246,11 +261,12 @@ class Executor:
             raise
         finally:
             if status != "completed":
+                tree.cancel(rt, f"run {status}: {reason}")
                 if status != "interrupted":
                     self._safe_stop(rt, reason)
             else:
                 hold_all(rt)
-        self._emit("run_finished", rt.t, message=f"{status}: {reason}".rstrip(": "))
+            self._emit("run_finished", rt.t, message=f"{status}: {reason}".rstrip(": "))
         return ExecutionResult(
             status,
             rt.t,
@@ -293,6 +309,22 @@ class Executor:
         self.skipped += (k - start) * dt
         return k
 
+    def _fault(self, t: float, fault: BackendFault) -> None:
+        """Record a fault: in memory, and on the log's /faults channel plus a fault event."""
+        self.events.append(
+            {
+                "kind": "fault",
+                "t": t,
+                "message": fault.reason,
+                "joint": fault.joint,
+                "code": fault.code,
+            }
+        )
+        if self.progress is not None:
+            self.progress(f"[{t:8.2f} s] fault          {fault.joint or ''} {fault.reason}")
+        if self.log is not None:
+            self.log.fault(t, fault)
+
     def _poll_appliances(self, rt: Runtime) -> None:
         """Advance the appliance bus to ``rt.t``; log statuses; a module fault stops the run."""
         appliances = self.appliances
@@ -314,13 +346,22 @@ class Executor:
     def _safe_stop(self, rt: Runtime, reason: str) -> None:
         """Damping for ``STOP_TICKS`` ticks, then the backend's own safe stop."""
         self._emit("safe_stop", rt.t, message=reason)
-        command = JointCommand.damping(self.backend.n, 5.0)
-        try:
+        # light wrists need little damping to stay stable at 1 kHz (see yori.control.gains)
+        kd = joint_gains(self.ctx.planner.robot.description, 5.0, 0.2)
+        command = JointCommand.damping(self.backend.n, kd)
+        import signal
+        import threading
+
+        main = threading.current_thread() is threading.main_thread()
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
+        try:  # a second Ctrl-C must not cut the damping stop short
             for _ in range(STOP_TICKS):
                 self.backend.read_state()
                 self.backend.write_command(command)
         finally:
             self.backend.safe_stop(reason)
+            if main:
+                signal.signal(signal.SIGINT, previous)
 
 
 def _throw(backend: Any, name: str, position: Any, velocity: Any) -> None:

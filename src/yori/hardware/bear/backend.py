@@ -116,7 +116,7 @@ class BearBackend(Backend):
     def _emulated_transports(self) -> list[CanTransport]:
         from yori.hardware.bear.emulator_bus import EmulatedRobot, SyncEmulatorBus
 
-        plant = self._plant or _default_plant(self.joint_names, self.dt)
+        plant = self._plant = self._plant or _default_plant(self.joint_names, self.dt)
         if tuple(plant.joint_names) != self.joint_names:
             raise InvalidInputError("the emulator's plant must have the backend's joints in order")
         self.robot = EmulatedRobot(
@@ -129,6 +129,11 @@ class BearBackend(Backend):
             self._emulated_buses.append(bus)
             out.append(CanTransport(bus, name=b.name, use_notifier=b.use_notifier))
         return out
+
+    @property
+    def plant(self) -> Backend | None:
+        """The physics behind the emulated actuators (None on real hardware)."""
+        return self._plant if self.emulate else None
 
     def close(self) -> None:
         for d in self.drivers:

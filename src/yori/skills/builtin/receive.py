@@ -362,7 +362,7 @@ def _facing(ctx: PlanContext, arm: str, q: FloatArray, p_body: FloatArray) -> Fl
 
 
 def _pose(rt: Runtime, name: str) -> FloatArray:
-    backend: Any = rt.backend  # the simulation backend (object poses)
+    backend: Any = rt.sim  # the simulation of the cell (object poses)
     return np.asarray(backend.object_pose(name), dtype=np.float64)
 
 
@@ -396,7 +396,7 @@ def _conditions(arm: str, name: str, box_half: float) -> tuple[Any, Any, Any]:
         return f"{name} was not caught (closest {closest:.3f} m, capture {CAPTURE_DISTANCE} m)"
 
     def still_held(rt: Runtime) -> str | None:
-        holder = getattr(rt.backend, "held", None)
+        holder = getattr(rt.sim, "held", None)
         if holder is not None and holder(arm) != name:
             return f"{name} is no longer latched by the {arm} arm"
         tcp_box = np.linalg.solve(rt.ctx.tcp(arm, rt.state.q), _pose(rt, name))
