@@ -22,7 +22,7 @@ demo: install
 lint: install
 	$(BIN)/ruff check src tests benchmarks
 	$(BIN)/ruff format --check src tests benchmarks
-	-$(BIN)/mypy  # reported, not yet blocking: see the open issues
+	$(BIN)/mypy
 
 pytest: install
 	$(BIN)/python -m pytest

@@ -71,7 +71,7 @@ def _info(args: argparse.Namespace) -> int:
 
     desc = load_description()
     mj = mujoco.MjModel.from_xml_path(str(model_dir(desc.name) / "robot.xml"))
-    joints = []
+    joints: list[dict[str, Any]] = []
     for j in desc.joints:
         joints.append(
             {
@@ -101,10 +101,10 @@ def _info(args: argparse.Namespace) -> int:
     print(
         f"{'joint':22s} {'id':>3s} {'lower':>7s} {'upper':>7s} {'vel':>5s}  {'actuator':16s} {'cont':>5s} {'peak':>5s}"
     )
-    for j in joints:
+    for row in joints:
         print(
-            f"{j['name']:22s} {j['bear_id']:3d} {j['lower']:7.2f} {j['upper']:7.2f} {j['velocity_limit']:5.1f}"
-            f"  {j['actuator']:16s} {j['continuous_torque']:5.1f} {j['peak_torque']:5.1f}"
+            f"{row['name']:22s} {row['bear_id']:3d} {row['lower']:7.2f} {row['upper']:7.2f} {row['velocity_limit']:5.1f}"
+            f"  {row['actuator']:16s} {row['continuous_torque']:5.1f} {row['peak_torque']:5.1f}"
         )
     print("link masses (kg): " + ", ".join(f"{k} {v:.3f}" for k, v in masses.items()))
     return 0
@@ -152,7 +152,13 @@ def _ik(args: argparse.Namespace) -> int:
             raise InvalidInputError("--rotation is not a rotation matrix (R R^T != I)")
     from yori.planning.ik.cli_support import ik_command
 
-    branches = ik_command(args.arm, position, rotation, args.all, args.convention)
+    branches: list[dict[str, Any]] = ik_command(
+        args.arm,
+        position,
+        None if rotation is None else rotation.tolist(),
+        args.all,
+        args.convention,
+    )
     if args.json:
         print(json.dumps(branches, indent=None))
         return 0

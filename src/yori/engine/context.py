@@ -101,7 +101,7 @@ class PlanContext:
         return T
 
     def to_body(self, world_T: FloatArray) -> FloatArray:
-        return np.linalg.solve(self.world_T_body, world_T)
+        return np.asarray(np.linalg.solve(self.world_T_body, world_T), dtype=float)
 
     def frame(self, name: str) -> FloatArray:
         """World pose of a named kitchen frame (static frames and initial movable ones)."""

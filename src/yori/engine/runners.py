@@ -91,8 +91,17 @@ class Runner(abc.ABC):
 class SkillRunner(Runner):
     """Runs one skill's segments (see module docstring)."""
 
-    def __init__(self, node: SkillCall, step_id: str, skill: Skill, with_waist: bool) -> None:
+    def __init__(
+        self,
+        node: SkillCall,
+        step_id: str,
+        skill: Skill,
+        with_waist: bool,
+        extra: tuple[int, ...] = (),
+    ) -> None:
         super().__init__(node, step_id)
+        self.extra = extra
+        """Joints the step owns besides its arms' (the waist turn owns the waist)."""
         self.skill = skill
         self.with_waist = with_waist
         self.plan: SkillPlan | None = None
@@ -111,7 +120,7 @@ class SkillRunner(Runner):
             self.plan = None
             self.error = str(exc)
             return
-        owned: set[int] = set(getattr(self, "owned_override", ()))
+        owned: set[int] = set(self.extra)
         for arm in self.arms:
             owned.update(ctx.planner.owned(arm, self.with_waist))
         self.owned = sorted(owned)
@@ -317,9 +326,8 @@ def make_runner(
                 for arm, seq in node.branches
             ]
             turn = SkillRunner(
-                _turn_call(node), f"{step_id}.waist", WaistTurn(node), with_waist=True
+                _turn_call(node), f"{step_id}.waist", WaistTurn(node), with_waist=True, extra=(0,)
             )
-            turn.owned_override = [0]
             block = ParallelRunner(node, step_id, branches)  # type: ignore[arg-type]
             return SequenceRunner(node, f"{step_id}.seq", [turn, block])  # type: ignore[arg-type]
         if isinstance(node, Sequence):

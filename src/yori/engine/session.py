@@ -85,11 +85,11 @@ class Cell:
         disjoint, so the result is the same as planning them together)."""
         ctx = self.context()
         out: list[PredictedStep] = []
-        for call, in_parallel in _calls(self.plan.root, False):
+        for call, in_parallel, given in _calls(self.plan.root, False):
             ctx.with_waist = not in_parallel
             before = ctx.state.copy()
             try:
-                skill = call.params if isinstance(call.params, Skill) else make_skill(call)
+                skill = given or make_skill(call)
                 plan = skill.plan(ctx, ctx.state.q.copy())
                 ctx.state.q = plan.q_end.copy()
                 out.append(PredictedStep(call, plan, None))
@@ -150,25 +150,16 @@ class Cell:
             backend.close()
 
 
-def _calls(node: PlanNode, in_parallel: bool) -> Iterator[tuple[SkillCall, bool]]:
+def _calls(node: PlanNode, in_parallel: bool) -> Iterator[tuple[SkillCall, bool, Skill | None]]:
+    """Every skill call in execution order, with the waist turn the executor adds before each
+    parallel block (its skill object given; ``None`` = build from the call)."""
     if isinstance(node, SkillCall):
-        yield node, in_parallel
+        yield node, in_parallel, None
     elif isinstance(node, Parallel):
         from yori.engine.runners import _turn_call
         from yori.skills.builtin.waist_turn import WaistTurn
 
-        turn = _turn_call(node)
-        yield (
-            SkillCall(
-                label=turn.label,
-                pos=turn.pos,
-                skill="waist_turn",
-                params=WaistTurn(node),
-                arms=(),
-                claims=turn.claims,
-            ),
-            False,
-        )  # type: ignore[arg-type]
+        yield _turn_call(node), False, WaistTurn(node)
         for _arm, seq in node.branches:
             yield from _calls(seq, True)
     elif isinstance(node, Sequence):

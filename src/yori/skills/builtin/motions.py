@@ -55,21 +55,19 @@ def move_tcp(
     return seg
 
 
-def hold(
-    ctx: PlanContext, arms: tuple[str, ...], duration: float, label: str, **kw: object
-) -> Segment:
+def hold(ctx: PlanContext, arms: tuple[str, ...], duration: float, label: str) -> Segment:
     """Keep the current configuration for ``duration`` seconds."""
     q = ctx.state.q
     traj = ctx.planner.segment(q, q, max(duration, 0.02))
     return Segment(
-        label=label, duration=max(duration, 0.02), trajectory=traj, payloads=payloads(ctx), **kw
-    )  # type: ignore[arg-type]
+        label=label, duration=max(duration, 0.02), trajectory=traj, payloads=payloads(ctx)
+    )
 
 
 def attach(ctx: PlanContext, arm: str, name: str) -> Action:
     """Belief update + action: ``arm`` now holds ``name`` rigidly at its current relative pose."""
     T_tcp = ctx.tcp(arm)
-    tcp_T_obj = np.linalg.solve(T_tcp, ctx.pose(name))
+    tcp_T_obj = np.asarray(np.linalg.solve(T_tcp, ctx.pose(name)), dtype=float)
     spec = ctx.layout.tools().get(name) or ctx.layout.objects().get(name)
     mass = float(spec.mass) if spec is not None else 0.0
     ctx.state.held[arm] = Held(name, tcp_T_obj, mass)

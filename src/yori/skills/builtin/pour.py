@@ -26,7 +26,7 @@ class Pour(Skill):
         desc = ctx.robot.description.joint(f"{p.arm}_wrist_roll")
         q_tilt[roll] = float(np.clip(q_up[roll] + p.angle, desc.lower, desc.upper))
         third = p.duration / 3.0
-        mode = {p.arm: ControlMode.stiff()}
+        mode: dict[str, ControlMode] = {p.arm: ControlMode.stiff()}
         tilt = Segment(
             "tilt", third, ctx.planner.segment(q_up, q_tilt, third), mode, payloads=payloads(ctx)
         )

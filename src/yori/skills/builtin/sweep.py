@@ -36,7 +36,7 @@ class Sweep(Skill):
             else:
                 d = T_pan[:3, 0].copy()
             d[2] = 0.0
-            d /= max(np.linalg.norm(d), 1e-9)
+            d /= max(float(np.linalg.norm(d)), 1e-9)
             held = ctx.state.held.get(p.squeegee_arm)
             T0 = ctx.tcp(p.squeegee_arm)
             centre = T_pan[:3, 3] + np.array([0.0, 0.0, 0.06])

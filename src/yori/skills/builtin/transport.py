@@ -44,16 +44,13 @@ class Transport(Skill):
             scale = p.duration / total
             from dataclasses import replace
 
-            segments = [
-                replace(
-                    s,
-                    duration=s.duration * scale,
-                    trajectory=ctx.planner.segment(
-                        s.trajectory.q[0], s.trajectory.q[-1], s.duration * scale
-                    ),
-                )  # type: ignore[union-attr]
-                for s in segments
-            ]
+            retimed = []
+            for s in segments:
+                traj = s.trajectory
+                if traj is not None:
+                    traj = ctx.planner.segment(traj.q[0], traj.q[-1], s.duration * scale)
+                retimed.append(replace(s, duration=s.duration * scale, trajectory=traj))
+            segments = retimed
         return SkillPlan(
             tuple(segments), ctx.state.q.copy(), {"payload_kg": held.mass if held else 0.0}
         )

@@ -30,7 +30,7 @@ def first_location(node: PlanNode, ctx: PlanContext) -> np.ndarray | None:
                 return ctx.state.poses[name][:3, 3]
             if name in ctx.layout.frames():
                 return ctx.frame(name)[:3, 3]
-            if name in {m.name for m in ctx.layout.modules}:
+            if name in ctx.layout.appliances():
                 return ctx.layout.module_pose(name)[:3, 3]
         return None
     kids = node.children() if not isinstance(node, Sequence) else node.steps
