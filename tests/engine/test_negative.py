@@ -60,3 +60,22 @@ def test_execute_refuses_an_out_of_reach_receive_before_motion(
     assert code == EXIT_INFEASIBLE, err
     assert "receive_out_of_reach.yaml:" in err and "right arm" in err and "nothing moved" in err
     assert not log.exists()
+
+
+def test_six_kilogram_transport_is_over_the_torque_rating(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    text = _validate("heavy_transport.yaml", capsys, "dynamic")
+    line = _line_of("heavy_transport.yaml", "transport:")
+    hits = [t for t in text.splitlines() if f"heavy_transport.yaml:{line}:" in t]
+    assert hits and all("error[D00" in t for t in hits), text
+    assert any(
+        "arm left" in t and "left_wrist_pitch" in t and "continuous rating" in t for t in hits
+    )
+    # the same transport with the steak's own 0.25 kg is fine: the check is about the load
+    light = tmp_path / "light.yaml"
+    light.write_text(
+        (RECIPES / "heavy_transport.yaml").read_text().replace("payload: 6 kg", "payload: 0.25 kg"),
+        encoding="utf-8",
+    )
+    assert main(["validate", str(light), "--level", "dynamic"]) == 0

@@ -9,7 +9,8 @@ is not inside a ``parallel`` block), from several seeds, and verifies the answer
 
 ``segment`` makes the minimum-jerk (quintic, zero boundary velocity/acceleration) joint motion
 between two configurations, with the shortest duration that keeps every joint inside its
-velocity and acceleration limits (peak |dq| = 1.875 dq/T, peak |ddq| = 5.7735 dq/T^2).
+velocity, acceleration and jerk limits (peak |dq| = 1.875 dq/T, |ddq| = 5.7735 dq/T^2,
+|jerk| = 60 dq/T^3).
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ FloatArray = NDArray[np.float64]
 #: Peak |velocity| and |acceleration| of the unit minimum-jerk profile over unit time.
 _PEAK_V = 1.875
 _PEAK_A = 5.773502691896258
+_PEAK_J = 60.0
 
 
 @dataclass(frozen=True)
@@ -240,7 +242,8 @@ class MotionPlanner:
         a = self.speed * self.limits.acceleration
         t_v = float(np.max(_PEAK_V * d / v))
         t_a = float(np.max(np.sqrt(_PEAK_A * d / a)))
-        return max(minimum, t_v, t_a)
+        t_j = float(np.max(np.cbrt(_PEAK_J * d / (self.speed * self.limits.jerk))))
+        return max(minimum, t_v, t_a, t_j)
 
     def segment(self, q0: ArrayLike, q1: ArrayLike, duration: float | None = None) -> Trajectory:
         """Min-jerk motion of all 11 joints from ``q0`` to ``q1``."""

@@ -4,18 +4,31 @@ Both plan every skill in order against the predicted belief (:meth:`Cell.predict
 backend. ``kinematic``: every IK target of every step is reachable within the joint limits
 (failures name the step, the arm and the residual). ``dynamic``: every planned trajectory stays
 within the position, velocity, acceleration, jerk and peak-torque limits with the payload each
-arm carries (RNEA), the worst margin named by step, joint and time. Both exit 3 (infeasible).
+arm carries (RNEA), and (D002) the RMS torque over any 15 s of the dish within each actuator's
+continuous rating (the 15 s stall torque) -- a sustained load, not a peak -- every violation
+named by step, arm, joint and time. Both exit 3 (infeasible).
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 from yori.engine.checks import CheckContext, register_level
 from yori.exceptions import EXIT_INFEASIBLE
 from yori.schemas.diagnostics import Diagnostic
+
+FloatArray = np.ndarray
+
+if TYPE_CHECKING:
+    from yori.planning.limits import JointLimits
+    from yori.planning.trajectory import Trajectory
+    from yori.robot.model import RobotModel
 
 __all__ = ["dynamic", "kinematic"]
 
@@ -48,6 +61,118 @@ def kinematic(ctx: CheckContext) -> Iterable[Diagnostic]:
             )
 
 
+def _joint_violations(
+    traj: Trajectory, limits: JointLimits, model: RobotModel
+) -> Iterator[tuple[str, str, float, float, float]]:
+    """(kind, joint, time, value, limit) of every joint over a limit, worst sample per joint."""
+    lim = limits.subset(traj.joint_names)
+    tau = traj.torques(model)
+    values = {
+        "velocity": (traj.dq, lim.velocity, "rad/s"),
+        "acceleration": (traj.ddq, lim.acceleration, "rad/s^2"),
+        "jerk": (traj.jerk, lim.jerk, "rad/s^3"),
+        "torque": (tau, lim.torque, "N m"),
+    }
+
+    for j, name in enumerate(traj.joint_names):
+        q = traj.q[:, j]
+        below, above = lim.lower[j] - q, q - lim.upper[j]
+        worst = int(np.argmax(np.maximum(below, above)))
+        if max(below[worst], above[worst]) > 1e-6:
+            bound = lim.lower[j] if below[worst] > 0 else lim.upper[j]
+            yield "position", name, float(traj.times[worst]), float(q[worst]), float(bound)
+        for kind, (val, bound_arr, _unit) in values.items():
+            k = int(np.argmax(np.abs(val[:, j])))
+            if abs(val[k, j]) > bound_arr[j] * (1 + 1e-6):
+                yield kind, name, float(traj.times[k]), float(val[k, j]), float(bound_arr[j])
+
+
+THERMAL_WINDOW = 15.0
+"""The BEAR continuous rating is a 15 s stall torque (seed Fig. 2.9): the RMS torque over any
+15 s of the dish must stay within it."""
+
+
+@dataclass
+class _Timeline:
+    """Piecewise-constant torque samples of the whole dish (t0, duration, tau, step)."""
+
+    t: list[float]
+    dt: list[float]
+    tau: list[FloatArray]
+    step: list[int]
+
+    def add(self, t0: float, traj: Trajectory, model: RobotModel, step: int) -> None:
+        held_still = not np.any(traj.dq) and not np.any(traj.ddq)
+        if held_still:  # a hold: one static torque for the whole duration
+            tau = traj.torques(model)[:1]
+            times, widths = np.array([0.0]), np.array([traj.duration])
+        else:
+            tau = traj.torques(model)
+            times = traj.times - traj.times[0]
+            widths = np.diff(np.append(times, times[-1]))
+        for ti, wi, taui in zip(times, widths, tau, strict=True):
+            if wi > 0:
+                self.t.append(t0 + float(ti))
+                self.dt.append(float(wi))
+                self.tau.append(taui)
+                self.step.append(step)
+
+    def worst_windows(self, window: float) -> tuple[FloatArray, FloatArray, list[int], float]:
+        """Per joint: the largest RMS torque over any ``window`` s (or the whole dish when it is
+        shorter), where that window starts, the step loading the joint most in it, and the
+        window length used."""
+        t, dt = np.array(self.t), np.array(self.dt)
+        tau2 = np.array(self.tau) ** 2
+        energy = np.vstack([np.zeros(tau2.shape[1]), np.cumsum(tau2 * dt[:, None], axis=0)])
+        edges = np.append(t, t[-1] + dt[-1])
+        w = min(window, float(edges[-1] - edges[0]))
+        ends = np.searchsorted(edges, edges[:-1] + w, side="right") - 1
+        ends = np.clip(ends, 0, len(edges) - 1)
+        span = np.maximum(edges[ends] - edges[:-1], 1e-9)
+        rms = np.sqrt((energy[ends] - energy[:-1]) / np.maximum(span, w)[:, None])
+        best = np.argmax(rms, axis=0)
+        steps = []
+        for j, i in enumerate(best):
+            load = tau2[i : max(ends[i], i + 1), j] * dt[i : max(ends[i], i + 1)]
+            steps.append(self.step[i + int(np.argmax(load))])
+        return rms[best, np.arange(rms.shape[1])], edges[best], steps, w
+
+
+def _thermal(cell: Any, steps: tuple) -> Iterator[Diagnostic]:  # type: ignore[type-arg]
+    """Sustained load over the whole predicted dish against the continuous ratings."""
+    line = _Timeline([], [], [], [])
+    t0 = 0.0
+    for index, step in enumerate(steps):
+        if step.plan is None:
+            continue
+        for seg in step.plan.segments:
+            if seg.trajectory is not None:
+                model = cell.robot
+                for arm, mass in seg.payloads.items():
+                    if mass > 0:
+                        model = model.with_payload(arm, mass)
+                line.add(t0, seg.trajectory, model, index)
+            t0 += seg.duration
+    if not line.t:
+        return
+    rms, start, where, window = line.worst_windows(THERMAL_WINDOW)
+    desc = cell.robot.description
+    for j, joint in enumerate(desc.joint_names):
+        rating = desc.joints[j].continuous_torque
+        if rms[j] > rating * (1 + 1e-6):
+            call = steps[where[j]].call
+            yield Diagnostic(
+                "D002",
+                f"step {call.label!r} ({call.skill}, arm {'/'.join(call.arms) or '-'}): sustained "
+                f"torque of {joint} is {rms[j]:.3g} N m RMS over {window:.3g} s from "
+                f"t={start[j]:.1f} s of the dish, over its continuous rating {rating:g} N m "
+                f"({desc.joints[j].actuator.model})",
+                call.pos,
+                via=call.via,
+                exit_code=EXIT_INFEASIBLE,
+            )
+
+
 def dynamic(ctx: CheckContext) -> Iterable[Diagnostic]:
     cell, steps = _steps(ctx)
     if cell is None:
@@ -62,18 +187,23 @@ def dynamic(ctx: CheckContext) -> Iterable[Diagnostic]:
             for arm, mass in seg.payloads.items():
                 if mass > 0:
                     model = model.with_payload(arm, mass)
-            report = seg.trajectory.check_limits(cell.limits, model)
-            for kind, margin in report.margins.items():
-                if margin.margin < 0:
-                    yield Diagnostic(
-                        "D001",
-                        f"step {step.call.label!r} ({step.call.skill}), segment {seg.label!r}: "
-                        f"{kind} of {margin.joint} reaches {margin.value:+.3g} at t={margin.time:.2f} s, "
-                        f"limit {margin.limit:.3g} (margin {margin.margin:+.3g})",
-                        step.call.pos,
-                        via=step.call.via,
-                        exit_code=EXIT_INFEASIBLE,
-                    )
+            carried = ", ".join(
+                f"{m:g} kg in the {a} arm" for a, m in seg.payloads.items() if m > 0
+            )
+            for kind, joint, t, value, limit in _joint_violations(
+                seg.trajectory, cell.limits, model
+            ):
+                yield Diagnostic(
+                    "D001",
+                    f"step {step.call.label!r} ({step.call.skill}, arm {'/'.join(step.call.arms) or '-'}), segment "
+                    f"{seg.label!r}: {kind} of {joint} reaches {value:+.4g} at t={t:.2f} s, limit "
+                    f"{limit:.4g} (over by {abs(value) - abs(limit):.3g})"
+                    + (f" with {carried}" if carried else ""),
+                    step.call.pos,
+                    via=step.call.via,
+                    exit_code=EXIT_INFEASIBLE,
+                )
+    yield from _thermal(cell, steps)
 
 
 register_level("kinematic", kinematic, replace=True)

@@ -1,7 +1,7 @@
 """``transport``: carry the held object to a frame, stiff, inverse dynamics (seed 3.2).
 
-Path: up to a safe height, through the ``via`` frames, to 0.15 m above the target, then down
-onto it at half speed. The controller model carries the payload, so the torques the dynamic
+Path: through the ``via`` frames, to 0.15 m (or, where the arm cannot reach that high, 0.075 m)
+above the target, then down onto it at two-thirds speed. The controller model carries the payload, so the torques the dynamic
 check sees (and the feed-forward the controller sends) include it.
 """
 
@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from yori.engine.context import PlanContext
+from yori.exceptions import NoSolutionFound
 from yori.skills.base import ControlMode, Skill, SkillPlan
 from yori.skills.builtin.motions import move_tcp
 from yori.skills.params.transport import TransportParams
@@ -33,9 +34,13 @@ class Transport(Skill):
         segments = []
         for via in p.via:
             segments.append(move_tcp(ctx, p.arm, ctx.place_pose(p.arm, via), f"via {via}", mode))
-        segments.append(
-            move_tcp(ctx, p.arm, ctx.place_pose(p.arm, p.to, lift=CLEARANCE), f"above {p.to}", mode)
-        )
+        for lift in (CLEARANCE, CLEARANCE / 2):  # approach from above where the arm reaches
+            try:
+                above = ctx.place_pose(p.arm, p.to, lift=lift)
+                segments.append(move_tcp(ctx, p.arm, above, f"above {p.to}", mode))
+                break
+            except NoSolutionFound:
+                continue
         segments.append(
             move_tcp(ctx, p.arm, ctx.place_pose(p.arm, p.to), f"onto {p.to}", mode, slow=1.5)
         )

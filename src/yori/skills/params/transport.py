@@ -27,7 +27,7 @@ class TransportParams(SkillParams):
     )
     via: list[FrameRef] = Field(default_factory=list, description="Via frames, in order.")
     payload: Mass | None = Field(
-        default=None, ge=0.0, le=3.0, description="Carried mass; default: the kitchen's mass."
+        default=None, ge=0.0, le=50.0, description="Carried mass; default: the kitchen's mass."
     )
     duration: Duration | None = Field(
         default=None, gt=0.0, le=60.0, description="Motion time; default: time-optimal."
