@@ -68,7 +68,8 @@ def test_contact_free_dish_passes_with_a_time_estimate_per_step() -> None:
     branch = max(by_line[13], by_line[15])
     dish = next(d for d in found if d.code == "P101")
     total = sum(_seconds(n.message, "simulated") for n in per_step) + branch
-    assert _seconds(dish.message, "simulated") == pytest.approx(total, abs=0.005)
+    # within one 20 ms stride: waits are fast-forwarded in strides (yori.engine.executor)
+    assert _seconds(dish.message, "simulated") == pytest.approx(total, abs=0.025)
 
 
 @pytest.mark.slow
@@ -108,7 +109,11 @@ def test_warmup_runs_to_completion_in_physics() -> None:
     assert len([d for d in found if d.code == "P100"]) == 7
     dish = next(d for d in found if d.code == "P101")
     assert "(completed)" in dish.message
-    assert _seconds(dish.message, "simulated") == pytest.approx(3.12, abs=0.05)
+    # open-loop timing: the simulated dish takes what was planned (within a wait stride)
+    assert _seconds(dish.message, "simulated") == pytest.approx(
+        _seconds(dish.message, "planned"), abs=0.05
+    )
+    assert file.ok, [d.format() for d in file.errors]  # and no contact or tracking problem
 
 
 @pytest.mark.slow

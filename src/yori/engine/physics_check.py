@@ -187,7 +187,7 @@ class _Run:
                 )
             ]
         running = [(s, p) for s, p in self.leaves if s.step_id in self.rec.active]
-        t = self.rec.fault[0] if self.rec.fault else self.result.duration
+        t = self.rec.fault_at[0] if self.rec.fault_at else self.result.duration
         nodes = [p.call for _s, p in running] or [self.cell.plan.root]
         return [
             _diag("P002", n, f"{_who(n)}: run {status} at t={t:.2f} s: {reason}") for n in nodes

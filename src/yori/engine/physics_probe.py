@@ -47,7 +47,7 @@ class Recorder:
         self.steps: dict[str, ProbeStep] = {}
         self.order: list[str] = []
         self.active: list[str] = []
-        self.fault: tuple[float, str] | None = None
+        self.fault_at: tuple[float, str] | None = None
         self.appliances: dict[str, dict[str, Any]] = {}
         self.contacts: list[tuple[float, str, str]] = []
         """(t, arm or '' for the torso, 'robot geom / other geom') per touching tick."""
@@ -66,7 +66,11 @@ class Recorder:
             if sid in self.active:
                 self.active.remove(sid)
         elif kind == "fault":
-            self.fault = (t, str(f.get("message", "")))
+            self.fault_at = self.fault_at or (t, str(f.get("message", "")))
+
+    def fault(self, t: float, fault: Any, *, as_event: bool = True) -> None:
+        """RunLog's fault(): the first fault is the one that stopped the run."""
+        self.event("fault", t, message=fault.reason)
 
     def appliance(self, t: float, appliance: str, type_name: str, status: Any) -> bool:
         self.appliances[appliance] = dict(status)
