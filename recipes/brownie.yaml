@@ -13,18 +13,26 @@ params:
   mix_speed: 120 rpm
 steps:
   - appliance: {device: oven, command: heat, setpoint: "${oven_temp}"}
-  - tool_change: {arm: left, tool: pot}
-  - transport: {arm: left, object: pot, to: spice_dispenser.outlet}
-  - dispense: {spice: sugar, amount: 40 g, arm: left, container: pot}
-    timeout: 60 s
+  - tool_change: {arm: right, tool: pot}
+  - parallel:
+      right:
+        - transport: {arm: right, object: pot, to: spice_dispenser.outlet}
+        - dispense: {spice: sugar, amount: 40 g, arm: right, container: pot}
+          timeout: 60 s
+    name: sweeten the batter under the dispenser
   - use: motions/park_tool.yaml
-    with: {arm: left, tool: pot, at: rotating_pot.mount}
+    with: {arm: right, tool: pot, at: rotating_pot.mount}
   - appliance: {device: rotating_pot, command: spin, speed: "${mix_speed}", duration: "${mix_time}"}
   - wait: {until: rotating_pot.spin_done, timeout: 10 min}
-  - tool_change: {arm: left, tool: pot}
-  - pour: {arm: left, object: pot, into: brownie_tray, angle: 130 deg, duration: 8 s}
+  - tool_change: {arm: right, tool: pot}
+  - parallel:
+      right:
+        - transport: {arm: right, object: pot, to: processor.chamber}
+          name: pot over to the trolley side
+        - pour: {arm: right, object: pot, into: brownie_tray, angle: 130 deg, duration: 8 s}
+    name: batter into the tray
   - use: motions/park_tool.yaml
-    with: {arm: left, tool: pot, at: rotating_pot.mount}
+    with: {arm: right, tool: pot, at: rotating_pot.mount}
 
   # Into the oven: door open, tray on the cavity floor, door closed, bake.
   - wait: {until: oven.at_temperature, timeout: 20 min}
