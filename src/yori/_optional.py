@@ -23,6 +23,8 @@ _EXTRAS: dict[str, tuple[str, str]] = {
     "torch": ("torch", "learning"),
     "matplotlib": ("matplotlib", "plot"),
     "jsonschema": ("jsonschema", "dev"),
+    "imageio": ("imageio", "video"),
+    "imageio_ffmpeg": ("imageio-ffmpeg", "video"),
 }
 
 

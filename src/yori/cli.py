@@ -19,13 +19,20 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import pkgutil
 import signal
 import sys
 from collections.abc import Sequence
 
 from yori import commands
-from yori.exceptions import EXIT_INTERRUPTED, EXIT_INVALID, EXIT_TERMINATED, YoriError
+from yori.exceptions import (
+    EXIT_INTERRUPTED,
+    EXIT_INVALID,
+    EXIT_RUNTIME,
+    EXIT_TERMINATED,
+    YoriError,
+)
 
 __all__ = ["build_parser", "main"]
 
@@ -72,6 +79,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERRUPTED
     except BrokenPipeError:
         return 0
+    except Exception as exc:  # a bug, not bad input: one line unless YORI_DEBUG is set
+        if os.environ.get("YORI_DEBUG"):
+            raise
+        print(
+            f"yori-cli: internal error: {type(exc).__name__}: {exc} "
+            "(set YORI_DEBUG=1 for the traceback, and please report it)",
+            file=sys.stderr,
+        )
+        return EXIT_RUNTIME
     return int(code or 0)
 
 

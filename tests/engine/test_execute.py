@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -55,3 +56,40 @@ def test_infeasible_dish_is_refused_before_anything_moves(
     assert code == EXIT_INFEASIBLE
     assert "error[K001]" in err and "cannot reach" in err and "nothing moved" in err
     assert not log.exists()  # nothing ran
+
+
+@pytest.mark.slow
+def test_video_renders_the_run_offscreen(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    ffmpeg = pytest.importorskip("imageio_ffmpeg").get_ffmpeg_exe()
+    video = tmp_path / "warmup.mp4"
+    args = ["execute", str(ROOT / "recipes" / "warmup.yaml"), "--record", str(tmp_path / "w.mcap")]
+    assert main([*args, "--video", str(video), "--quiet"]) == 0, capsys.readouterr().err
+    raw = subprocess.run(
+        [
+            ffmpeg,
+            "-loglevel",
+            "error",
+            "-i",
+            str(video),
+            "-f",
+            "rawvideo",
+            "-pix_fmt",
+            "rgb24",
+            "-",
+        ],
+        capture_output=True,
+        check=True,
+    ).stdout
+    frames = np.frombuffer(raw, dtype=np.uint8).reshape(-1, 480, 640, 3)
+    # ~30 frames per simulated second of motion (the 1 s wait is fast-forwarded: no frames)
+    assert 50 < frames.shape[0] < 120
+    assert frames.std() > 10  # not a blank picture
+    assert np.abs(frames[-1].astype(float) - frames[10].astype(float)).mean() > 0.5  # it moves
+
+
+def test_video_must_be_mp4(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["execute", str(ROOT / "recipes" / "warmup.yaml"), "--video", str(tmp_path / "a.avi")]
+    assert main(args) == 2
+    assert "MP4" in capsys.readouterr().err

@@ -54,6 +54,9 @@ def register(sub: Any) -> None:
         "--no-fast-forward", action="store_true", help="sim: step the physics through waits too"
     )
     p.add_argument("--record", type=Path, help="MCAP log path (default runs/<recipe>.mcap)")
+    p.add_argument(
+        "--video", type=Path, help="sim: render an MP4 of the run offscreen (MUJOCO_GL=egl)"
+    )
     p.add_argument("--realtime", action="store_true", help="pace the simulation to wall time")
     p.add_argument("--skip-check", action="store_true", help="do not plan every step before moving")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
@@ -72,8 +75,13 @@ def _print_infeasible(problems: list[Any]) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
+    if args.video:  # offscreen rendering needs its GL platform chosen before MuJoCo loads
+        import os
+
+        os.environ.setdefault("MUJOCO_GL", "egl")
     from yori.commands._execute_backends import make_backend
     from yori.engine.session import Cell
+    from yori.telemetry.video import VideoRecorder
     from yori.telemetry.writer import RunLog
 
     cell = Cell.from_recipe(args.file)
@@ -87,9 +95,11 @@ def _run(args: argparse.Namespace) -> int:
     progress = None if args.quiet else (lambda line: print(line, flush=True))
     with RunLog(log_path, cell.robot.joint_names) as log:
         log.metadata(recipe=str(args.file), backend=args.backend)
+        video = VideoRecorder(args.video) if args.video else None
         try:
             result = cell.execute(
                 make_backend(args, cell),
+                observers=(video,) if video else (),
                 log=log,
                 realtime=args.realtime or (args.backend == "bear" and not args.emulate),
                 fast_forward=not args.no_fast_forward,
@@ -98,6 +108,9 @@ def _run(args: argparse.Namespace) -> int:
         except KeyboardInterrupt:
             print(f"interrupted: robot in damping, log {log_path}", file=sys.stderr)
             return EXIT_INTERRUPTED
+        finally:
+            if video is not None:
+                video.close()
         report = _report(cell, result, log_path)
         log.report(report)
     report_path = log_path.with_suffix(".report.json")

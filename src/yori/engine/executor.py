@@ -67,6 +67,7 @@ class Executor:
         log: Any = None,
         realtime: bool = False,
         fast_forward: bool = True,
+        observers: tuple[Callable[[Runtime], None], ...] = (),
         progress: Callable[[str], None] | None = None,
         max_duration: float = 3600.0,
     ) -> None:
@@ -78,6 +79,8 @@ class Executor:
         self.log = log
         self.realtime = realtime
         self.fast_forward = fast_forward
+        self.observers = observers
+        """Called with the runtime after every simulated tick (video, probes)."""
         self.skipped = 0.0
         """Simulated seconds fast-forwarded through idle waits."""
         self.progress = progress
@@ -239,6 +242,8 @@ class Executor:
                             self.log.tool_pose(
                                 arm, rt.t, self.ctx.planner.robot.fk(rt.state.q, f"{arm}_tcp")
                             )
+                for observe in self.observers:
+                    observe(rt)
                 if tree_status is not Status.RUNNING:
                     if tree_status is Status.FAILURE:
                         status = "failed"

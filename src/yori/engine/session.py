@@ -122,6 +122,7 @@ class Cell:
         log: Any = None,
         realtime: bool = False,
         fast_forward: bool = True,
+        observers: tuple[Callable[[Any], None], ...] = (),
         progress: Callable[[str], None] | None = None,
     ) -> Any:
         """Run the plan; returns :class:`~yori.engine.executor.ExecutionResult`."""
@@ -143,6 +144,7 @@ class Cell:
                 log=log,
                 realtime=realtime,
                 fast_forward=fast_forward,
+                observers=observers,
                 progress=progress,
             )
             return executor.run()
