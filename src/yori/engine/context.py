@@ -139,13 +139,22 @@ class PlanContext:
         return T
 
     def place_pose(self, arm: str, frame: str, lift: float = 0.0) -> FloatArray:
-        """World tool-point pose that puts what ``arm`` holds at ``frame`` (+ ``lift`` up)."""
+        """World tool-point pose that puts what ``arm`` holds at ``frame`` (+ ``lift`` up).
+
+        ``frame`` may name a tool or object instead: then the held thing goes on top of it (its
+        believed pose raised by its height), e.g. the steak into the pan.
+        """
         held = self.state.held.get(arm)
         if held is None:
             from yori.exceptions import InfeasibleError
 
             raise InfeasibleError(f"the {arm} arm holds nothing to bring to {frame}")
-        T_frame = self.pose(frame) if frame in self.state.poses else self.frame(frame)
+        if frame in self.state.poses:
+            T_frame = self.pose(frame).copy()
+            spec = self.layout.tools().get(frame) or self.layout.objects().get(frame)
+            T_frame[:3, 3] += [0.0, 0.0, float(spec.size[2]) if spec is not None else 0.0]
+        else:
+            T_frame = self.frame(frame)
         yaw = np.arctan2(T_frame[1, 0], T_frame[0, 0])
         T_obj = np.eye(4)
         T_obj[:3, 3] = T_frame[:3, 3] + [0.0, 0.0, lift]

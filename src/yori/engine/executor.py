@@ -91,13 +91,14 @@ class Executor:
         self._arm_joints = {arm: list(desc.chain_indices(arm))[1:] for arm in ("left", "right")}
 
     # ---------------------------------------------------------------------------------------
-    def _model(self, payloads: dict[str, float]) -> RobotModel:
-        key = (round(payloads.get("left", 0.0), 4), round(payloads.get("right", 0.0), 4))
+    def _model(self, payloads: dict[str, tuple[float, tuple[float, float, float]]]) -> RobotModel:
+        """The robot model with what each arm carries: mass at its centre, in the tool frame."""
+        key = tuple(sorted(payloads.items()))
         if key not in self._models:
             model = self.ctx.planner.robot
-            for arm, mass in zip(("left", "right"), key, strict=True):
+            for arm, (mass, offset) in key:
                 if mass > 0:
-                    model = model.with_payload(arm, mass)
+                    model = model.with_payload(arm, mass, offset)
             self._models[key] = model
         return self._models[key]
 
@@ -125,8 +126,7 @@ class Executor:
         if action.kind == "attach":
             if sim is not None:
                 sim.attach(action.arm, action.target)
-            held = self.ctx.state.held.get(action.arm or "")
-            rt.extras.setdefault("payload", {})[action.arm] = held.mass if held else 0.0
+            rt.extras.setdefault("payload", {})[action.arm] = self._payload(action.target)
         elif action.kind == "detach":
             if sim is not None:
                 sim.detach(action.arm)
@@ -313,6 +313,22 @@ class Executor:
             self.log.joint_state(replace(rt.state, t=rt.t))
         self.skipped += (k - start) * dt
         return k
+
+    def _payload(self, name: str) -> tuple[float, tuple[float, float, float]]:
+        """Mass and centre (in the holding arm's tool frame) of a just-latched tool/object."""
+        layout = self.ctx.layout
+        spec = layout.tools().get(name) or layout.objects().get(name)
+        for held in self.ctx.state.held.values():
+            if held.name == name:
+                height = float(spec.size[2]) if spec is not None else 0.0
+                centre = held.tcp_T_object @ np.array([0.0, 0.0, height / 2.0, 1.0])
+                c = (
+                    round(float(centre[0]), 4),
+                    round(float(centre[1]), 4),
+                    round(float(centre[2]), 4),
+                )
+                return held.mass, c
+        return (float(spec.mass) if spec is not None else 0.0), (0.0, 0.0, 0.0)
 
     def _fault(self, t: float, fault: BackendFault) -> None:
         """Record a fault: in memory, and on the log's /faults channel plus a fault event."""

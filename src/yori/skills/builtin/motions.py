@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from yori.engine.context import APPROACH_CLEARANCE, LIFT, Held, PlanContext
+from yori.exceptions import NoSolutionFound
 from yori.skills.base import Action, ControlMode, Segment
 
 __all__ = ["attach", "detach", "hold", "move_tcp", "offset", "payloads", "pick", "place"]
@@ -114,8 +115,16 @@ def place(ctx: PlanContext, arm: str, frame: str, stiffness: float) -> list[Segm
     )
     let_go = detach(ctx, arm)
     T_now = ctx.tcp(arm)
+    retreat = []
+    try:  # straight up first, so the arm does not sweep through what it just put down
+        retreat.append(
+            move_tcp(ctx, arm, offset(T_now, np.array([0.0, 0.0, LIFT])), f"up from {frame}")
+        )
+        T_now = ctx.tcp(arm)
+    except NoSolutionFound:
+        pass
     back = move_tcp(
         ctx, arm, offset(T_now, along_approach=-APPROACH_CLEARANCE), f"retreat from {frame}"
     )
     down = replace(down, end=(let_go,))
-    return [above, down, back]
+    return [above, down, *retreat, back]

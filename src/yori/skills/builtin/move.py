@@ -4,12 +4,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from yori.engine.context import PlanContext
-from yori.skills.base import ControlMode, Skill, SkillPlan
-from yori.skills.builtin.motions import move_tcp, payloads
+from yori.engine.context import PlanContext, tool_rotation
+from yori.exceptions import NoSolutionFound
+from yori.skills.base import ControlMode, Segment, Skill, SkillPlan
+from yori.skills.builtin.motions import move_tcp, offset, payloads
 from yori.skills.params.move import MoveParams
 
 __all__ = ["NAMED_POSES", "Move"]
+
+HOVER = 0.08
+"""Tool-point height above a tool or object that ``move: {to: <object>}`` goes to, m."""
+LOW_TCP = 1.05
+"""Below this height (world z, m; the modules' tops are at 0.74-0.92 m) a move to a named pose
+first rises by :data:`RISE` so the joint-space swing does not cut through a module."""
+RISE = 0.12
 
 #: Named arm poses (model convention, the five arm joints).
 NAMED_POSES: dict[str, tuple[float, ...]] = {
@@ -28,20 +36,36 @@ class Move(Skill):
         mode = ControlMode.compliant() if p.controller == "impedance" else ControlMode.stiff()
         ctx.state.q = q_start.copy()
         if p.to is not None:
-            seg = move_tcp(ctx, p.arm, ctx.frame(p.to), f"move to {p.to}", mode, p.duration)
+            if p.to in ctx.state.poses:  # a tool or object: hover above it, tool pointing down
+                T = np.eye(4)
+                T[:3, :3] = tool_rotation(np.array([0.0, 0.0, -1.0]))
+                spec = ctx.layout.tools().get(p.to) or ctx.layout.objects().get(p.to)
+                height = float(spec.size[2]) if spec is not None else 0.0
+                T[:3, 3] = ctx.pose(p.to)[:3, 3] + [0.0, 0.0, height + HOVER]
+            else:
+                T = ctx.frame(p.to)
+            seg = move_tcp(ctx, p.arm, T, f"move to {p.to}", mode, p.duration)
             return SkillPlan((seg,), ctx.state.q.copy())
-        q1 = q_start.copy()
+        segments = []
+        if ctx.tcp(p.arm)[2, 3] < LOW_TCP:  # down among the modules: rise before swinging
+            try:
+                up = offset(ctx.tcp(p.arm), np.array([0.0, 0.0, RISE]))
+                segments.append(move_tcp(ctx, p.arm, up, "rise", mode))
+            except NoSolutionFound:
+                pass
+        q0 = ctx.state.q.copy()
+        q1 = q0.copy()
         idx = list(ctx.robot.description.chain_indices(p.arm))[1:]
         q1[idx] = NAMED_POSES[p.pose or "home"]
-        T = p.duration or ctx.planner.duration_for(q_start, q1)
-        from yori.skills.base import Segment
-
-        seg = Segment(
-            label=f"move to {p.pose}",
-            duration=T,
-            trajectory=ctx.planner.segment(q_start, q1, T),
-            modes={p.arm: mode},
-            payloads=payloads(ctx),
+        T_move = p.duration or ctx.planner.duration_for(q0, q1)
+        segments.append(
+            Segment(
+                label=f"move to {p.pose}",
+                duration=T_move,
+                trajectory=ctx.planner.segment(q0, q1, T_move),
+                modes={p.arm: mode},
+                payloads=payloads(ctx),
+            )
         )
         ctx.state.q = q1
-        return SkillPlan((seg,), q1)
+        return SkillPlan(tuple(segments), q1)
