@@ -86,7 +86,8 @@ def test_video_renders_the_run_offscreen(
     # ~30 frames per simulated second of motion (the 1 s wait is fast-forwarded: no frames)
     assert 50 < frames.shape[0] < 120
     assert frames.std() > 10  # not a blank picture
-    assert np.abs(frames[-1].astype(float) - frames[10].astype(float)).mean() > 0.5  # it moves
+    moved = max(np.abs(f.astype(float) - frames[0].astype(float)).mean() for f in frames[::5])
+    assert moved > 1.0  # the arms move in the picture (start and end poses are both home)
 
 
 def test_video_must_be_mp4(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

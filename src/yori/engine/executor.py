@@ -86,7 +86,7 @@ class Executor:
         self.progress = progress
         self.max_duration = max_duration
         self.events: list[dict[str, Any]] = []
-        self._models: dict[tuple[float, float], RobotModel] = {}
+        self._models: dict[tuple[Any, ...], RobotModel] = {}
         desc = ctx.planner.robot.description
         self._arm_joints = {arm: list(desc.chain_indices(arm))[1:] for arm in ("left", "right")}
 
