@@ -26,7 +26,7 @@ modules:
     type: deep_fryer
     bus_id: 6
     pose: {ring: 1}
-    size: [0.45, 0.40, 0.76]
+    size: [0.45, 0.40, 0.765]   # vat floor top at 0.78 = the basket seat
     frames:
       - {name: basket_mount, kind: mount, position: [0.22, 0.0, 0.78], description: "basket seat on the vat floor"}
       - {name: drop, kind: drop, position: [0.22, 0.0, 1.10], description: "release point above the vat"}
@@ -34,7 +34,7 @@ modules:
     type: pasta_cooker
     bus_id: 7
     pose: {ring: 9}
-    size: [0.45, 0.40, 0.76]
+    size: [0.45, 0.40, 0.765]   # vat floor top at 0.78 = the basket seat
     frames:
       - {name: basket_mount, kind: mount, position: [0.22, 0.0, 0.78], description: "basket seat in the water bath"}
       - {name: drop, kind: drop, position: [0.22, 0.0, 1.10], description: "release point above the bath"}
@@ -108,9 +108,10 @@ modules:
       - {name: tray, kind: slot, position: [0.345, 0.10, 1.0]}
       - {name: box, kind: slot, position: [0.345, -0.10, 1.0]}
 tools:
-  - {name: fry_basket, type: fry_basket, mass: 0.6, size: [0.16, 0.17, 0.10], at: tool_rack.fry_basket,
+  # The baskets live on their appliances' lifts (a tool is parked back at its `at:` frame).
+  - {name: fry_basket, type: fry_basket, mass: 0.6, size: [0.16, 0.17, 0.10], at: deep_fryer.basket_mount,
      material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.20, 0.0, 0.17]}}
-  - {name: pasta_basket, type: fry_basket, mass: 0.6, size: [0.16, 0.17, 0.10], at: tool_rack.pasta_basket,
+  - {name: pasta_basket, type: fry_basket, mass: 0.6, size: [0.16, 0.17, 0.10], at: pasta_cooker.basket_mount,
      material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.20, 0.0, 0.17]}}
   - {name: induction_pan, type: induction_pan, mass: 1.2, size: [0.26, 0.26, 0.05], at: cooktop.pan_mount,
      material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.30, 0.0, 0.06], tilt: 0.7854}}

@@ -49,26 +49,26 @@
       <site name="cooktop__sweep_start" pos="0.2 0.06 0.88" quat="0.0170158284 -0.8655237633 -0.0294722793 -0.4997103777" />
     </body>
     <body name="deep_fryer" pos="0.550132 0.399694 0" quat="0.9510565163 0 0 0.3090169944" childclass="kitchen">
-      <geom name="deep_fryer/cabinet" class="kitchen" type="box" pos="0.225 0 0.38" size="0.225 0.2 0.38" material="cabinet" />
-      <geom name="deep_fryer/vat_floor" class="kitchen" type="box" pos="0.225 0 0.7675" size="0.125 0.135 0.0075" material="steel" />
-      <geom name="deep_fryer/vat_wall_front" class="kitchen" type="box" pos="0.1075 0 0.84" size="0.0075 0.135 0.08" material="steel" />
-      <geom name="deep_fryer/vat_wall_back" class="kitchen" type="box" pos="0.3425 0 0.84" size="0.0075 0.135 0.08" material="steel" />
-      <geom name="deep_fryer/vat_wall_left" class="kitchen" type="box" pos="0.225 0.1275 0.84" size="0.11 0.0075 0.08" material="steel" />
-      <geom name="deep_fryer/vat_wall_right" class="kitchen" type="box" pos="0.225 -0.1275 0.84" size="0.11 0.0075 0.08" material="steel" />
-      <geom name="deep_fryer/oil" class="kitchen_visual" type="box" pos="0.225 0 0.7875" size="0.11 0.12 0.0125" material="oil" />
-      <geom name="deep_fryer/controls" class="kitchen" type="box" pos="0.415 0 0.885" size="0.035 0.2 0.125" material="panel" />
+      <geom name="deep_fryer/cabinet" class="kitchen" type="box" pos="0.225 0 0.3825" size="0.225 0.2 0.3825" material="cabinet" />
+      <geom name="deep_fryer/vat_floor" class="kitchen" type="box" pos="0.225 0 0.7725" size="0.125 0.135 0.0075" material="steel" />
+      <geom name="deep_fryer/vat_wall_front" class="kitchen" type="box" pos="0.1075 0 0.845" size="0.0075 0.135 0.08" material="steel" />
+      <geom name="deep_fryer/vat_wall_back" class="kitchen" type="box" pos="0.3425 0 0.845" size="0.0075 0.135 0.08" material="steel" />
+      <geom name="deep_fryer/vat_wall_left" class="kitchen" type="box" pos="0.225 0.1275 0.845" size="0.11 0.0075 0.08" material="steel" />
+      <geom name="deep_fryer/vat_wall_right" class="kitchen" type="box" pos="0.225 -0.1275 0.845" size="0.11 0.0075 0.08" material="steel" />
+      <geom name="deep_fryer/oil" class="kitchen_visual" type="box" pos="0.225 0 0.7925" size="0.11 0.12 0.0125" material="oil" />
+      <geom name="deep_fryer/controls" class="kitchen" type="box" pos="0.415 0 0.89" size="0.035 0.2 0.125" material="panel" />
       <site name="deep_fryer__basket_mount" pos="0.22 0 0.78" quat="0 -0.8660254038 0 -0.5" />
       <site name="deep_fryer__drop" pos="0.22 0 1.1" quat="0 -0.8660254038 0 -0.5" />
     </body>
     <body name="pasta_cooker" pos="0.550132 -0.399694 0" quat="0.9510565163 0 0 -0.3090169944" childclass="kitchen">
-      <geom name="pasta_cooker/cabinet" class="kitchen" type="box" pos="0.225 0 0.38" size="0.225 0.2 0.38" material="cabinet" />
-      <geom name="pasta_cooker/vat_floor" class="kitchen" type="box" pos="0.225 0 0.7675" size="0.125 0.135 0.0075" material="steel" />
-      <geom name="pasta_cooker/vat_wall_front" class="kitchen" type="box" pos="0.1075 0 0.84" size="0.0075 0.135 0.08" material="steel" />
-      <geom name="pasta_cooker/vat_wall_back" class="kitchen" type="box" pos="0.3425 0 0.84" size="0.0075 0.135 0.08" material="steel" />
-      <geom name="pasta_cooker/vat_wall_left" class="kitchen" type="box" pos="0.225 0.1275 0.84" size="0.11 0.0075 0.08" material="steel" />
-      <geom name="pasta_cooker/vat_wall_right" class="kitchen" type="box" pos="0.225 -0.1275 0.84" size="0.11 0.0075 0.08" material="steel" />
-      <geom name="pasta_cooker/water" class="kitchen_visual" type="box" pos="0.225 0 0.7875" size="0.11 0.12 0.0125" material="water" />
-      <geom name="pasta_cooker/controls" class="kitchen" type="box" pos="0.415 0 0.885" size="0.035 0.2 0.125" material="panel" />
+      <geom name="pasta_cooker/cabinet" class="kitchen" type="box" pos="0.225 0 0.3825" size="0.225 0.2 0.3825" material="cabinet" />
+      <geom name="pasta_cooker/vat_floor" class="kitchen" type="box" pos="0.225 0 0.7725" size="0.125 0.135 0.0075" material="steel" />
+      <geom name="pasta_cooker/vat_wall_front" class="kitchen" type="box" pos="0.1075 0 0.845" size="0.0075 0.135 0.08" material="steel" />
+      <geom name="pasta_cooker/vat_wall_back" class="kitchen" type="box" pos="0.3425 0 0.845" size="0.0075 0.135 0.08" material="steel" />
+      <geom name="pasta_cooker/vat_wall_left" class="kitchen" type="box" pos="0.225 0.1275 0.845" size="0.11 0.0075 0.08" material="steel" />
+      <geom name="pasta_cooker/vat_wall_right" class="kitchen" type="box" pos="0.225 -0.1275 0.845" size="0.11 0.0075 0.08" material="steel" />
+      <geom name="pasta_cooker/water" class="kitchen_visual" type="box" pos="0.225 0 0.7925" size="0.11 0.12 0.0125" material="water" />
+      <geom name="pasta_cooker/controls" class="kitchen" type="box" pos="0.415 0 0.89" size="0.035 0.2 0.125" material="panel" />
       <site name="pasta_cooker__basket_mount" pos="0.22 0 0.78" quat="0 0.8660254038 0 0.5" />
       <site name="pasta_cooker__drop" pos="0.22 0 1.1" quat="0 0.8660254038 0 0.5" />
     </body>
@@ -140,7 +140,7 @@
       <site name="trolley__tray" pos="0.345 0.1 1" quat="0.024303719 -0.865001727 -0.0420952762 -0.4994089799" />
       <site name="trolley__box" pos="0.345 -0.1 1" quat="0.024303719 0.865001727 -0.0420952762 0.4994089799" />
     </body>
-    <body name="fry_basket" pos="-0.932517 0.553906 1.002" quat="0.3090169944 0 0 0.9510565163" childclass="kitchen_movable">
+    <body name="fry_basket" pos="0.728115 0.529007 0.782" quat="0.9510565163 0 0 0.3090169944" childclass="kitchen_movable">
       <freejoint name="fry_basket__joint" />
       <geom name="fry_basket/floor" class="kitchen_movable" type="box" pos="0 0 0.0025" size="0.08 0.085 0.0025" material="fry_basket_mat" mass="0.134992598" friction="0.4 0.005 0.0001" />
       <geom name="fry_basket/wall_front" class="kitchen_movable" type="box" pos="-0.0775 0 0.05" size="0.0025 0.085 0.05" material="fry_basket_mat" mass="0.084370374" friction="0.4 0.005 0.0001" />
@@ -149,10 +149,10 @@
       <geom name="fry_basket/wall_right" class="kitchen_movable" type="box" pos="0 -0.0825 0.05" size="0.075 0.0025 0.05" material="fry_basket_mat" mass="0.0744444477" friction="0.4 0.005 0.0001" />
       <geom name="fry_basket/riser" class="kitchen_movable" type="box" pos="-0.086 0 0.134" size="0.006 0.008 0.044" material="fry_basket_mat" mass="0.0167708452" friction="0.4 0.005 0.0001" />
       <geom name="fry_basket/handle" class="kitchen_movable" type="box" pos="-0.14 0 0.17" size="0.06 0.012 0.008" material="fry_basket_mat" mass="0.0457386687" friction="0.4 0.005 0.0001" />
-      <geom name="fry_basket/interface" class="kitchen_movable" type="capsule" size="0.018" material="fry_basket_mat" fromto="-0.2 0 0.17 -0.251629 -0.005867 0.2" mass="0.0848682443" friction="0.4 0.005 0.0001" />
-      <site name="fry_basket__grasp" pos="-0.2 0 0.17" quat="0.0282726573 -0.8646397924 -0.0489696789 -0.4992000169" />
+      <geom name="fry_basket/interface" class="kitchen_movable" type="capsule" size="0.018" material="fry_basket_mat" fromto="-0.2 0 0.17 -0.251962 0 0.2" mass="0.0848682443" friction="0.4 0.005 0.0001" />
+      <site name="fry_basket__grasp" pos="-0.2 0 0.17" quat="0 -0.8660254038 0 -0.5" />
     </body>
-    <body name="pasta_basket" pos="-0.81496 0.71571 1.002" quat="0.3090169944 0 0 0.9510565163" childclass="kitchen_movable">
+    <body name="pasta_basket" pos="0.728115 -0.529007 0.782" quat="0.9510565163 0 0 -0.3090169944" childclass="kitchen_movable">
       <freejoint name="pasta_basket__joint" />
       <geom name="pasta_basket/floor" class="kitchen_movable" type="box" pos="0 0 0.0025" size="0.08 0.085 0.0025" material="pasta_basket_mat" mass="0.134992598" friction="0.4 0.005 0.0001" />
       <geom name="pasta_basket/wall_front" class="kitchen_movable" type="box" pos="-0.0775 0 0.05" size="0.0025 0.085 0.05" material="pasta_basket_mat" mass="0.084370374" friction="0.4 0.005 0.0001" />
@@ -161,8 +161,8 @@
       <geom name="pasta_basket/wall_right" class="kitchen_movable" type="box" pos="0 -0.0825 0.05" size="0.075 0.0025 0.05" material="pasta_basket_mat" mass="0.0744444477" friction="0.4 0.005 0.0001" />
       <geom name="pasta_basket/riser" class="kitchen_movable" type="box" pos="-0.086 0 0.134" size="0.006 0.008 0.044" material="pasta_basket_mat" mass="0.0167708452" friction="0.4 0.005 0.0001" />
       <geom name="pasta_basket/handle" class="kitchen_movable" type="box" pos="-0.14 0 0.17" size="0.06 0.012 0.008" material="pasta_basket_mat" mass="0.0457386687" friction="0.4 0.005 0.0001" />
-      <geom name="pasta_basket/interface" class="kitchen_movable" type="capsule" size="0.018" material="pasta_basket_mat" fromto="-0.2 0 0.17 -0.251629 0.005867 0.2" mass="0.0848682443" friction="0.4 0.005 0.0001" />
-      <site name="pasta_basket__grasp" pos="-0.2 0 0.17" quat="0.0282726573 0.8646397924 -0.0489696789 0.4992000169" />
+      <geom name="pasta_basket/interface" class="kitchen_movable" type="capsule" size="0.018" material="pasta_basket_mat" fromto="-0.2 0 0.17 -0.251962 0 0.2" mass="0.0848682443" friction="0.4 0.005 0.0001" />
+      <site name="pasta_basket__grasp" pos="-0.2 0 0.17" quat="0 -0.8660254038 0 -0.5" />
     </body>
     <body name="induction_pan" pos="0.88 0 0.822" quat="1 0 0 0" childclass="kitchen_movable">
       <freejoint name="induction_pan__joint" />
