@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -64,8 +66,12 @@ def test_video_renders_the_run_offscreen(
 ) -> None:
     ffmpeg = pytest.importorskip("imageio_ffmpeg").get_ffmpeg_exe()
     video = tmp_path / "warmup.mp4"
-    args = ["execute", str(ROOT / "recipes" / "warmup.yaml"), "--record", str(tmp_path / "w.mcap")]
-    assert main([*args, "--video", str(video), "--quiet"]) == 0, capsys.readouterr().err
+    # a fresh process, as a user runs it: the GL platform is chosen when MuJoCo is first imported
+    cmd = [sys.executable, "-m", "yori.cli", "execute", str(ROOT / "recipes" / "warmup.yaml")]
+    cmd += ["--record", str(tmp_path / "w.mcap"), "--video", str(video), "--quiet"]
+    env = {k: v for k, v in os.environ.items() if k != "MUJOCO_GL"}
+    run = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
+    assert run.returncode == 0, run.stderr
     raw = subprocess.run(
         [
             ffmpeg,
