@@ -1,6 +1,10 @@
 # yaml-language-server: $schema=../src/yori/schemas/json/recipe.schema.json
 # Spicy Fried Chicken (seed Fig. 3.1): breaded chicken fried in the basket, then seasoned with
 # chili, cajun spice and salt from the dispenser while the left arm tosses compliantly.
+#
+# The left arm does the cooking: the shelf, the fryer and the spice dispenser are on its side.
+# Each place it works at is a `parallel` block: the waist turns once to face that place (both
+# arms turn with it) and stays put while the arm works there.
 yori: 1
 kind: recipe
 name: spicy_fried_chicken
@@ -15,31 +19,53 @@ steps:
   - appliance: {device: trolley, command: home}
   - parallel:
       left:
-        - use: motions/wear_tool.yaml
-          with: {arm: left, tool: fry_basket}
-      right:
-        - use: motions/pick_with_tool.yaml
-          with: {arm: right, tool: tongs, object: chicken, at: shelf.slot_3}
-  - transport: {arm: right, object: chicken, to: fry_basket}
-  - release: {arm: right, object: chicken}
-  - tool_change: {arm: right, tool: none}
+        - use: motions/pick.yaml
+          with: {arm: left, object: chicken, at: shelf.slot_3}
+    name: fetch the chicken
+
+  # Into the basket on the fryer's lift, then down into the oil.
   - wait: {until: deep_fryer.at_temperature, timeout: 900 s}
-  - use: motions/basket_in.yaml
-    with: {arm: left, basket: fry_basket, device: deep_fryer, time: "${fry_time}"}
-  - use: motions/basket_out.yaml
-    with: {arm: left, basket: fry_basket, device: deep_fryer, timeout: 900 s}
-  - use: motions/season_toss.yaml
-    with: {arm: left, container: fry_basket, spice: chili_powder, amount: "${heat_level}",
-           cycles: 6}
-    retry: 1
-  - use: motions/season_toss.yaml
-    with: {arm: left, container: fry_basket, spice: cajun_seasoning, amount: 2 g,
-           amplitude: 3 cm, frequency: 2.5 Hz}
-  - dispense: {spice: salt, amount: 1 g, arm: left, container: fry_basket,
-               at: spice_dispenser.outlet}
+  - parallel:
+      left:
+        - transport: {arm: left, object: chicken, to: deep_fryer.drop}
+        - release: {arm: left, object: chicken}
+          name: drop the chicken into the basket
+    name: chicken into the fry basket
+  - use: motions/lower_basket.yaml
+    with: {device: deep_fryer, time: "${fry_time}"}
+    name: basket into the oil
+
+  # Out of the oil, drained, seasoned under the dispenser with compliant tosses.
+  - parallel:
+      left:
+        - use: motions/basket_out.yaml
+          with: {arm: left, basket: fry_basket, device: deep_fryer, timeout: 900 s}
+    name: basket out
+  - parallel:
+      left:
+        - use: motions/season_toss.yaml
+          with: {arm: left, container: fry_basket, spice: chili_powder, amount: "${heat_level}",
+                 cycles: 6}
+          retry: 1
+        - use: motions/season_toss.yaml
+          with: {arm: left, container: fry_basket, spice: cajun_seasoning, amount: 2 g,
+                 amplitude: 2 cm, frequency: 1.8 Hz}
+        - dispense: {spice: salt, amount: 1 g, arm: left, container: fry_basket,
+                     at: spice_dispenser.outlet}
+    name: season and toss
+
+  # Plating: the basket swings over the processor side to the trolley and pours onto the plate.
   - wait: {until: trolley.plate_present, timeout: 30 s}
-  - pour: {arm: left, object: fry_basket, into: plate_1, angle: 120 deg}
-  - use: motions/park_tool.yaml
-    with: {arm: left, tool: fry_basket, at: tool_rack.fry_basket}
+  - parallel:
+      left:
+        - transport: {arm: left, object: fry_basket, to: tool_rack.fry_basket}
+          name: basket over to the trolley side (by its rack holder)
+        - pour: {arm: left, object: fry_basket, into: plate_1, angle: 120 deg}
+    name: chicken onto the plate
+  - parallel:
+      left:
+        - use: motions/park_tool.yaml
+          with: {arm: left, tool: fry_basket, at: deep_fryer.basket_mount}
+    name: basket back on the fryer
   - appliance: {device: deep_fryer, command: "off"}
   - appliance: {device: trolley, command: advance}

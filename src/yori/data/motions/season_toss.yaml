@@ -8,8 +8,8 @@ params:
   container: {description: "Held basket, pan or pot."}
   spice: {description: "Spice module (salt, black_pepper, paprika, chili_powder, ...)."}
   amount: {default: 2 g, description: "Mass to dispense."}
-  amplitude: {default: 4 cm, description: "Toss half stroke."}
-  frequency: {default: 2 Hz, description: "Toss frequency."}
+  amplitude: {default: 2 cm, description: "Toss half stroke."}
+  frequency: {default: 1.5 Hz, description: "Toss frequency."}
   cycles: {default: 5, description: "Toss periods."}
 steps:
   - transport: {arm: "${arm}", object: "${container}", to: spice_dispenser.outlet}
