@@ -2,6 +2,12 @@
 # Tomato Penne Pasta (seed Fig. 3.1): penne boiled in the pasta cooker's basket, the tomato
 # sauce seasoned and mixed in the rotating pot, warmed in the induction pan, the pasta tossed
 # through it in the pan and poured onto the plate.
+#
+# Where the arms work: the left arm handles the penne (the shelf is on its side) and the pan;
+# the right arm the rotating pot and the pasta basket (the pot and the pasta cooker are on its
+# side). Each place an arm works at is a `parallel` block: the waist turns once to face it and
+# stays put while the arm works there.
+
 yori: 1
 kind: recipe
 name: tomato_penne_pasta
@@ -14,24 +20,31 @@ params:
 steps:
   - appliance: {device: pasta_cooker, command: heat, setpoint: 100 degC}
   - appliance: {device: trolley, command: home}
+
+  # Penne into the basket on the pasta cooker's lift, the cup back on the shelf.
+  - use: motions/pick.yaml
+    with: {arm: left, object: penne, at: shelf.slot_4}
+    name: fetch the penne
   - parallel:
       left:
-        - use: motions/wear_tool.yaml
-          with: {arm: left, tool: pasta_basket}
-      right:
-        - use: motions/pick.yaml
-          with: {arm: right, object: penne, at: shelf.slot_4}
-  - pour: {arm: right, object: penne, into: pasta_basket, angle: 140 deg}
-  - release: {arm: right, object: penne, at: shelf.slot_4}
+        - transport: {arm: left, object: penne, to: pasta_cooker.drop}
+        - pour: {arm: left, object: penne, into: pasta_basket, angle: 140 deg}
+    name: penne into the pasta basket
+  - release: {arm: left, object: penne, at: shelf.slot_4}
+    name: cup back on the shelf
   - wait: {until: pasta_cooker.boiling, timeout: 1200 s}
-  - use: motions/basket_in.yaml
-    with: {arm: left, basket: pasta_basket, device: pasta_cooker, time: "${boil_time}"}
+  - use: motions/lower_basket.yaml
+    with: {device: pasta_cooker, time: "${boil_time}"}
+    name: basket into the water
 
   # Sauce while the pasta boils: the pot goes under the dispenser, then spins to mix.
   - tool_change: {arm: right, tool: pot}
-  - transport: {arm: right, object: pot, to: spice_dispenser.outlet}
-  - dispense: {spice: oregano, amount: 1 g, arm: right, container: pot}
-  - dispense: {spice: salt, amount: 2 g, arm: right, container: pot}
+  - parallel:
+      right:
+        - transport: {arm: right, object: pot, to: spice_dispenser.outlet}
+        - dispense: {spice: oregano, amount: 1 g, arm: right, container: pot}
+        - dispense: {spice: salt, amount: 2 g, arm: right, container: pot}
+    name: season the sauce under the dispenser
   - use: motions/park_tool.yaml
     with: {arm: right, tool: pot, at: rotating_pot.mount}
   - appliance: {device: rotating_pot, command: spin, speed: "${mix_speed}", duration: 60 s}
@@ -45,18 +58,35 @@ steps:
     with: {arm: right, tool: pot, at: rotating_pot.mount}
 
   # Pasta out, drained, into the sauce; tossed in the pan; plated.
-  - use: motions/basket_out.yaml
-    with: {arm: left, basket: pasta_basket, device: pasta_cooker, timeout: 900 s}
-  - pour: {arm: left, object: pasta_basket, into: induction_pan, angle: 130 deg}
-  - use: motions/park_tool.yaml
-    with: {arm: left, tool: pasta_basket, at: tool_rack.pasta_basket}
-  - tool_change: {arm: left, tool: induction_pan}
-  - toss: {arm: left, object: induction_pan, amplitude: 3 cm, frequency: 1.5 Hz, cycles: 4,
-           stiffness: soft}
+  - parallel:
+      right:
+        - use: motions/basket_out.yaml
+          with: {arm: right, basket: pasta_basket, device: pasta_cooker, timeout: 900 s}
+    name: pasta out
+  - parallel:
+      right:
+        - pour: {arm: right, object: pasta_basket, into: induction_pan, angle: 130 deg}
+        - use: motions/park_tool.yaml
+          with: {arm: right, tool: pasta_basket, at: pasta_cooker.basket_mount}
+    name: pasta into the sauce
+  - parallel:
+      left:
+        - tool_change: {arm: left, tool: induction_pan}
+        - toss: {arm: left, object: induction_pan, amplitude: 3 cm, frequency: 1.5 Hz, cycles: 4,
+                 stiffness: soft}
+    name: toss the pasta in the pan
   - wait: {until: trolley.plate_present, timeout: 30 s}
-  - pour: {arm: left, object: induction_pan, into: plate_1, angle: 100 deg, duration: 3 s}
-  - use: motions/park_tool.yaml
-    with: {arm: left, tool: induction_pan, at: cooktop.pan_mount}
+  - parallel:
+      left:
+        - transport: {arm: left, object: induction_pan, to: tool_rack.fry_basket}
+          name: pan over to the trolley side (by the rack)
+        - pour: {arm: left, object: induction_pan, into: plate_1, angle: 100 deg, duration: 3 s}
+    name: pasta onto the plate
+  - parallel:
+      left:
+        - use: motions/park_tool.yaml
+          with: {arm: left, tool: induction_pan, at: cooktop.pan_mount}
+    name: pan back on the cooktop
   - appliance: {device: cooktop, command: "off"}
   - appliance: {device: pasta_cooker, command: "off"}
   - appliance: {device: trolley, command: advance}
