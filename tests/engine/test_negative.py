@@ -79,3 +79,11 @@ def test_six_kilogram_transport_is_over_the_torque_rating(
         encoding="utf-8",
     )
     assert main(["validate", str(light), "--level", "dynamic"]) == 0
+
+
+def test_planner_refuses_a_motion_through_the_cell(capsys: pytest.CaptureFixture[str]) -> None:
+    """Driving the tool point straight into the fryer vat: the plan-time collision check
+    (robot geoms vs the kitchen scene) finds the contact and no detour clears it."""
+    text = _validate("forearm_contact.yaml", capsys, "kinematic")
+    assert re.search(r"forearm_contact\.yaml:8:5: error\[K001\]", text), text
+    assert "left arm" in text and ("collides" in text or "cannot reach" in text)

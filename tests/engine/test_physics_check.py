@@ -89,9 +89,19 @@ def test_a_step_that_fails_in_simulation_is_named_with_exit_3() -> None:
 
 
 @pytest.mark.slow
-def test_unplanned_contact_names_the_step_that_put_the_arm_there() -> None:
+def test_unplanned_contact_names_the_step_that_put_the_arm_there(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # the planner's own collision check would refuse this motion (K001): switch it off so the
+    # plan really drives into the vat wall, and the physics level must catch it
+    from yori.engine import motion_checks
+    from yori.engine.session import Cell
+
+    monkeypatch.setattr(Cell, "collisions", lambda self: None)
+    motion_checks._predicted.cache_clear()
     path = RECIPES / "forearm_contact.yaml"
     _report, file, found = _physics(path)
+    motion_checks._predicted.cache_clear()
     contact = [d for d in found if d.code == "P004"]
     move_line = _step_lines(path)[0][1]
     assert [d.position.line for d in contact] == [move_line]

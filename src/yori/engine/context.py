@@ -86,6 +86,8 @@ class PlanContext:
     state: WorldState
     with_waist: bool = True
     speed: float = 0.5
+    collisions: Any = None
+    """A :class:`~yori.engine.collision.CollisionChecker` (None: no collision checks)."""
 
     @property
     def robot(self) -> Any:
@@ -117,6 +119,10 @@ class PlanContext:
         """World pose of ``arm``'s tool point at ``q`` (default: the believed configuration)."""
         qq = self.state.q if q is None else q
         return self.world_T_body @ self.robot.fk(qq, f"{arm}_tcp")
+
+    def carried(self, q: FloatArray) -> dict[str, FloatArray]:
+        """World poses of what the arms hold, with the arms at ``q``."""
+        return {h.name: self.tcp(arm, q) @ h.tcp_T_object for arm, h in self.state.held.items()}
 
     def location(self, name: str) -> FloatArray:
         """World pose of a tool/object (believed) or of a kitchen frame."""

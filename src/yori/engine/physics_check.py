@@ -247,8 +247,12 @@ class _Run:
             target = params.at if skill == "release" else params.to
             if target is None:  # released in place: it must stay where it was let go
                 expected, label = s.xpos_end[body], "where it was released"
-            elif target in self.bodies:
-                expected, label = s.xpos_end[self.bodies[target]], target
+            elif target in self.bodies:  # onto a tool or object: on top of it
+                spec = self.cell.layout.tools().get(target) or self.cell.layout.objects().get(
+                    target
+                )
+                top = np.array([0.0, 0.0, float(spec.size[2]) if spec is not None else 0.0])
+                expected, label = s.xpos_end[self.bodies[target]] + top, f"on {target}"
             else:
                 expected, label = self.cell.layout.frame(target).matrix()[:3, 3], target
             done_with = skill == "release" and later.get(name, i) == i

@@ -56,6 +56,7 @@ class Cell:
         self.robot = RobotModel.load()
         self.limits = JointLimits.from_description()
         self.planner = MotionPlanner(self.robot, self.limits)
+        self._collisions: Any = None
 
     @classmethod
     def from_recipe(cls, path: str | Path) -> Cell:
@@ -77,7 +78,21 @@ class Cell:
         return WorldState(q=np.zeros(self.robot.nq), poses=poses)
 
     def context(self, state: WorldState | None = None) -> PlanContext:
-        return PlanContext(self.planner, self.layout, state or self.initial_state())
+        return PlanContext(
+            self.planner, self.layout, state or self.initial_state(), collisions=self.collisions()
+        )
+
+    def collisions(self) -> Any:
+        """The plan-time collision checker of this kitchen (built once; None without MuJoCo)."""
+        if self._collisions is None:
+            from yori.engine.collision import CollisionChecker
+            from yori.exceptions import MissingExtraError
+
+            try:
+                self._collisions = CollisionChecker(self.scene(), self.robot.joint_names)
+            except MissingExtraError:
+                return None
+        return self._collisions
 
     # prediction ------------------------------------------------------------------------------
     def predict(self) -> list[PredictedStep]:

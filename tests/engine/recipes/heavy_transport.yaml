@@ -5,4 +5,4 @@ name: heavy_transport
 kitchen: kitchens/yori_cell.yaml
 steps:
   - grasp: {arm: left, object: steak}
-  - transport: {arm: left, object: steak, to: cooktop.pan_mount, payload: 6 kg}
+  - transport: {arm: left, object: steak, to: induction_pan, payload: 6 kg}

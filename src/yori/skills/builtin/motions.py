@@ -8,11 +8,27 @@ from dataclasses import replace
 import numpy as np
 from numpy.typing import NDArray
 
+from yori.engine.collision import Contact
 from yori.engine.context import APPROACH_CLEARANCE, LIFT, Held, PlanContext
 from yori.exceptions import NoSolutionFound
+from yori.planning.trajectory import Trajectory, concatenate
 from yori.skills.base import Action, ControlMode, Segment
 
-__all__ = ["attach", "detach", "hold", "move_tcp", "offset", "payloads", "pick", "place"]
+DETOUR_HEIGHTS = (0.15, 0.08, 0.25)
+"""How far above the start and the goal a detour passes, m, in the order tried."""
+
+__all__ = [
+    "attach",
+    "collision",
+    "detach",
+    "hold",
+    "move_tcp",
+    "offset",
+    "payloads",
+    "pick",
+    "place",
+    "require_clear",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -40,20 +56,85 @@ def move_tcp(
     mode: ControlMode | None = None,
     duration: float | None = None,
     slow: float = 1.0,
+    ignore: tuple[str, ...] = (),
 ) -> Segment:
-    """A min-jerk segment taking ``arm``'s tool point to a world pose; updates ``ctx.state.q``."""
+    """A min-jerk segment taking ``arm``'s tool point to a world pose; updates ``ctx.state.q``.
+
+    A stiff segment is collision-checked (``ignore``: bodies it is meant to come close to, e.g.
+    the handle it is about to grasp) and detours over the top when the direct motion hits."""
     q0 = ctx.state.q
     q1 = ctx.reach(arm, world_T_tcp, label, q0)
     T = duration if duration is not None else ctx.planner.duration_for(q0, q1) * slow
+    traj = ctx.planner.segment(q0, q1, T)
+    mode = mode or ControlMode.stiff()
+    if mode.kind == "stiff" and collision(ctx, traj, ignore) is not None:
+        traj = _detour(ctx, arm, q0, q1, world_T_tcp, label, ignore)
+        T = traj.duration
     seg = Segment(
         label=label,
         duration=T,
-        trajectory=ctx.planner.segment(q0, q1, T),
-        modes={arm: mode or ControlMode.stiff()},
+        trajectory=traj,
+        modes={arm: mode},
         payloads=payloads(ctx),
     )
     ctx.state.q = q1
     return seg
+
+
+def collision(ctx: PlanContext, traj: Trajectory, ignore: tuple[str, ...] = ()) -> Contact | None:
+    """The first contact along a planned joint motion (None: clear, or no checker)."""
+    if ctx.collisions is None:
+        return None
+    held = {h.name for h in ctx.state.held.values()}
+    ctx.collisions.place({n: T for n, T in ctx.state.poses.items() if n not in held})
+    hit = ctx.collisions.first_contact(np.asarray(traj.q), ctx.carried, ignore)
+    return None if hit is None else hit[1]
+
+
+def require_clear(ctx: PlanContext, seg: Segment, who: str) -> Segment:
+    """``seg`` if its motion is collision-free; else :class:`NoSolutionFound` naming the contact."""
+    if seg.trajectory is not None:
+        hit = collision(ctx, seg.trajectory)
+        if hit is not None:
+            raise NoSolutionFound(
+                f"{who}: {seg.label} collides ({hit.robot_geom} into {hit.other_geom}, "
+                f"{hit.depth * 1000:.0f} mm)"
+            )
+    return seg
+
+
+def _detour(
+    ctx: PlanContext,
+    arm: str,
+    q0: FloatArray,
+    q1: FloatArray,
+    target: FloatArray,
+    label: str,
+    ignore: tuple[str, ...] = (),
+) -> Trajectory:
+    """Up from where the tool is, across above the target, down onto it (one trajectory).
+
+    Tries :data:`DETOUR_HEIGHTS` in turn (the first the arm reaches that clears the cell)."""
+    hit: Contact | None = None
+    for height in DETOUR_HEIGHTS:
+        up = np.array([0.0, 0.0, height])
+        try:
+            qa = ctx.reach(arm, offset(ctx.tcp(arm, q0), up), f"{label} (rise)", q0)
+            qb = ctx.reach(arm, offset(target, up), f"{label} (above)", qa)
+        except NoSolutionFound:
+            continue
+        pieces = [
+            ctx.planner.segment(a, b, ctx.planner.duration_for(a, b))
+            for a, b in ((q0, qa), (qa, qb), (qb, q1))
+        ]
+        path = concatenate(pieces, label=f"{label} (detour)")
+        hit = collision(ctx, path, ignore)
+        if hit is None:
+            return path
+    what = f" ({hit.robot_geom} into {hit.other_geom}, {hit.depth * 1000:.0f} mm)" if hit else ""
+    raise NoSolutionFound(
+        f"{arm} arm: {label}: the direct path collides and no detour over the top clears{what}"
+    )
 
 
 def hold(ctx: PlanContext, arms: tuple[str, ...], duration: float, label: str) -> Segment:
@@ -86,7 +167,11 @@ def pick(ctx: PlanContext, arm: str, name: str, stiffness: float) -> list[Segmen
     """Pre-grasp (stiff), approach (compliant), latch, lift (stiff)."""
     T_grasp = ctx.grasp_pose(name)
     pre = move_tcp(
-        ctx, arm, offset(T_grasp, along_approach=-APPROACH_CLEARANCE), f"pre-grasp {name}"
+        ctx,
+        arm,
+        offset(T_grasp, along_approach=-APPROACH_CLEARANCE),
+        f"pre-grasp {name}",
+        ignore=(name,),
     )
     approach = move_tcp(
         ctx, arm, T_grasp, f"approach {name}", ControlMode.compliant(stiffness), slow=2.0

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from yori.engine.context import PlanContext, tool_rotation
 from yori.exceptions import NoSolutionFound
+from yori.planning.trajectory import concatenate
 from yori.skills.base import ControlMode, Segment, Skill, SkillPlan
-from yori.skills.builtin.motions import move_tcp, offset, payloads
+from yori.skills.builtin.motions import collision, move_tcp, offset, payloads, require_clear
 from yori.skills.params.move import MoveParams
 
 __all__ = ["NAMED_POSES", "Move"]
@@ -57,15 +60,26 @@ class Move(Skill):
         q1 = q0.copy()
         idx = list(ctx.robot.description.chain_indices(p.arm))[1:]
         q1[idx] = NAMED_POSES[p.pose or "home"]
+        if ctx.with_waist and (p.pose or "home") == "home":
+            q1[0] = 0.0  # outside a parallel block the waist is this step's: home is all zero
         T_move = p.duration or ctx.planner.duration_for(q0, q1)
-        segments.append(
-            Segment(
-                label=f"move to {p.pose}",
-                duration=T_move,
-                trajectory=ctx.planner.segment(q0, q1, T_move),
-                modes={p.arm: mode},
-                payloads=payloads(ctx),
-            )
+        seg = Segment(
+            label=f"move to {p.pose}",
+            duration=T_move,
+            trajectory=ctx.planner.segment(q0, q1, T_move),
+            modes={p.arm: mode},
+            payloads=payloads(ctx),
         )
+        if collision(ctx, seg.trajectory) is not None and p.pose != "ready":  # type: ignore[arg-type]
+            # via the ready pose: the tool level in front of the chest, above every module
+            qv = q0.copy()
+            qv[idx] = NAMED_POSES["ready"]
+            parts = [
+                ctx.planner.segment(a, b, ctx.planner.duration_for(a, b))
+                for a, b in ((q0, qv), (qv, q1))
+            ]
+            path = concatenate(parts, label=f"move to {p.pose} via ready")
+            seg = replace(seg, label=path.label, duration=path.duration, trajectory=path)
+        segments.append(require_clear(ctx, seg, f"{p.arm} arm"))
         ctx.state.q = q1
         return SkillPlan(tuple(segments), q1)

@@ -12,7 +12,7 @@ import numpy as np
 from yori.engine.context import PlanContext
 from yori.engine.plan import Parallel, PlanNode, Sequence, SkillCall
 from yori.skills.base import Segment, Skill, SkillPlan
-from yori.skills.builtin.motions import payloads
+from yori.skills.builtin.motions import payloads, require_clear
 
 __all__ = ["WaistTurn", "first_location"]
 
@@ -61,6 +61,7 @@ class WaistTurn(Skill):
             q1[0] = self._choose(ctx, q_start, goals)
         T = ctx.planner.duration_for(q_start, q1)
         seg = Segment("turn waist", T, ctx.planner.segment(q_start, q1, T), payloads=payloads(ctx))
+        seg = require_clear(ctx, seg, "waist")
         ctx.state.q = q1
         return SkillPlan((seg,), q1)
 
