@@ -11,11 +11,14 @@ import numpy as np
 
 from yori.engine.context import PlanContext
 from yori.engine.plan import Parallel, PlanNode, Sequence, SkillCall
+from yori.exceptions import NoSolutionFound
 from yori.skills.base import Segment, Skill, SkillPlan
-from yori.skills.builtin.motions import payloads, require_clear
+from yori.skills.builtin.motions import collision, move_tcp, payloads, require_clear
 
 __all__ = ["WaistTurn", "first_location"]
 
+TUCK = 0.2
+"""How far (m) an arm pulls its tool point in towards the waist axis before a blocked turn."""
 _LOCATION_FIELDS = ("at", "to", "object", "tool", "into", "catch_zone", "pan", "dispenser")
 
 
@@ -56,14 +59,39 @@ class WaistTurn(Skill):
             loc = first_location(seq, ctx)
             if loc is not None:
                 goals.append((arm, loc))
-        q1 = q_start.copy()
-        if goals:
-            q1[0] = self._choose(ctx, q_start, goals)
-        T = ctx.planner.duration_for(q_start, q1)
-        seg = Segment("turn waist", T, ctx.planner.segment(q_start, q1, T), payloads=payloads(ctx))
-        seg = require_clear(ctx, seg, "waist")
+        angle = self._choose(ctx, q_start, goals) if goals else float(q_start[0])
+        segments: list[Segment] = []
+        turn = self._turn(ctx, angle)
+        if collision(ctx, turn.trajectory) is not None:  # type: ignore[arg-type]
+            # tuck in: each arm brings its tool point (and load) towards the torso and up,
+            # keeping its orientation, so the turn sweeps clear of the modules
+            for arm in ("left", "right"):
+                T = ctx.tcp(arm)
+                radial = T[:3, 3] - ctx.world_T_body[:3, 3]
+                radial[2] = 0.0
+                tucked = T.copy()
+                tucked[:3, 3] += -TUCK * radial / max(float(np.linalg.norm(radial)), 1e-9)
+                tucked[2, 3] += TUCK / 2
+                with_waist, ctx.with_waist = ctx.with_waist, False
+                try:
+                    segments.append(move_tcp(ctx, arm, tucked, f"tuck {arm} arm"))
+                except NoSolutionFound:
+                    pass
+                finally:
+                    ctx.with_waist = with_waist
+            turn = self._turn(ctx, angle)
+        segments.append(require_clear(ctx, turn, "waist"))
+        return SkillPlan(tuple(segments), ctx.state.q.copy())
+
+    @staticmethod
+    def _turn(ctx: PlanContext, angle: float) -> Segment:
+        q0 = ctx.state.q.copy()
+        q1 = q0.copy()
+        q1[0] = angle
+        T = ctx.planner.duration_for(q0, q1)
+        seg = Segment("turn waist", T, ctx.planner.segment(q0, q1, T), payloads=payloads(ctx))
         ctx.state.q = q1
-        return SkillPlan((seg,), q1)
+        return seg
 
     @staticmethod
     def _choose(ctx: PlanContext, q: np.ndarray, goals: list[tuple[str, np.ndarray]]) -> float:
