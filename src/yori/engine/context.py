@@ -110,9 +110,12 @@ class PlanContext:
         return self.layout.frame(name).matrix()
 
     def pose(self, name: str) -> FloatArray:
-        """Believed world pose of a tool or object."""
+        """Believed world pose of a tool or object (where its holder's tool point has it)."""
         if name not in self.state.poses:
             raise UnknownNameError("object or tool", name, self.state.poses)
+        arm = self.state.holder_of(name)
+        if arm is not None:
+            return self.tcp(arm) @ self.state.held[arm].tcp_T_object
         return self.state.poses[name]
 
     def tcp(self, arm: str, q: FloatArray | None = None) -> FloatArray:

@@ -15,6 +15,7 @@ velocity, acceleration and jerk limits (peak |dq| = 1.875 dq/T, |ddq| = 5.7735 d
 
 from __future__ import annotations
 
+import zlib
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -35,6 +36,8 @@ FloatArray = NDArray[np.float64]
 _PEAK_V = 1.875
 _PEAK_A = 5.773502691896258
 _PEAK_J = 60.0
+FAR = 0.08
+"""A residual (m) that no further restart will close: the target is out of reach."""
 
 
 @dataclass(frozen=True)
@@ -142,12 +145,15 @@ class MotionPlanner:
             return np.concatenate([err_p, w * err_r]), np.vstack([J[:3], w * (P @ J[3:])])
 
         params = WDLSParams(max_iterations=200, tolerance=tolerance * 0.01)
-        rng = np.random.default_rng(abs(hash((arm, target.label))) % 2**32)
+        # restarts seeded by the target's name: the same plan in every process (hash() is not)
+        rng = np.random.default_rng(zlib.crc32(f"{arm}/{target.label}".encode()))
         seeds = [q0[idx]] + [rng.uniform(lo, hi) for _ in range(6)]
         best: Reach | None = None
         worst: Reach | None = None
         soft = axis is not None and rotation is None and target.axis_weight < 1.0
-        for seed in seeds:
+        for attempt, seed in enumerate(seeds):
+            if best is None and worst is not None and attempt >= 3 and worst.position_error > FAR:
+                break  # every start ends far away: out of reach, do not burn the other restarts
             if soft:  # position first, then the axis in the position task's null space
                 position_only = ToolTarget(goal, None, target.label)
                 result = wdls_solve(

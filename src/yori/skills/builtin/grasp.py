@@ -38,6 +38,13 @@ class Grasp(Skill):
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
         ctx.state.q = q_start.copy()
+        holding = ctx.state.held.get(p.arm)
+        if holding is not None:
+            raise InfeasibleError(
+                f"grasp {p.object}: the {p.arm} arm already holds {holding.name}; the gripper "
+                "latches one body at a time (grasping with a worn tool such as the tongs is not "
+                "modelled yet: park the tool and grasp with the bare gripper)"
+            )
         spec = ctx.layout.tools().get(p.object) or ctx.layout.objects().get(p.object)
         mu = float(spec.material.friction) if spec is not None else 0.5
         mass = float(spec.mass) if spec is not None else 0.0

@@ -203,13 +203,23 @@ def place(ctx: PlanContext, arm: str, frame: str, stiffness: float) -> list[Segm
     retreat = []
     try:  # straight up first, so the arm does not sweep through what it just put down
         retreat.append(
-            move_tcp(ctx, arm, offset(T_now, np.array([0.0, 0.0, LIFT])), f"up from {frame}")
+            move_tcp(
+                ctx,
+                arm,
+                offset(T_now, np.array([0.0, 0.0, LIFT])),
+                f"up from {frame}",
+                ignore=(held.name,),  # leaving what was just let go: the gripper starts at it
+            )
         )
         T_now = ctx.tcp(arm)
     except NoSolutionFound:
         pass
     back = move_tcp(
-        ctx, arm, offset(T_now, along_approach=-APPROACH_CLEARANCE), f"retreat from {frame}"
+        ctx,
+        arm,
+        offset(T_now, along_approach=-APPROACH_CLEARANCE),
+        f"retreat from {frame}",
+        ignore=(held.name,),
     )
     down = replace(down, end=(let_go,))
     return [above, down, *retreat, back]

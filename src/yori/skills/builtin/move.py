@@ -21,6 +21,8 @@ LOW_TCP = 1.05
 """Below this height (world z, m; the modules' tops are at 0.74-0.92 m) a move to a named pose
 first rises by :data:`RISE` so the joint-space swing does not cut through a module."""
 RISE = 0.12
+NEAR = 0.2
+"""Bodies resting this close (m) to a ``move: {to: frame}`` target may be touched on arrival."""
 
 #: Named arm poses (model convention, the five arm joints).
 NAMED_POSES: dict[str, tuple[float, ...]] = {
@@ -47,7 +49,14 @@ class Move(Skill):
                 T[:3, 3] = ctx.pose(p.to)[:3, 3] + [0.0, 0.0, height + HOVER]
             else:
                 T = ctx.frame(p.to)
-            seg = move_tcp(ctx, p.arm, T, f"move to {p.to}", mode, p.duration)
+            # what rests at the frame is what the next step works on: coming close is intended
+            near = tuple(
+                name
+                for name, pose in ctx.state.poses.items()
+                if np.linalg.norm(pose[:3, 3] - T[:3, 3]) < NEAR
+                and ctx.state.holder_of(name) is None
+            )
+            seg = move_tcp(ctx, p.arm, T, f"move to {p.to}", mode, p.duration, ignore=near)
             return SkillPlan((seg,), ctx.state.q.copy())
         segments = []
         if ctx.tcp(p.arm)[2, 3] < LOW_TCP:  # down among the modules: rise before swinging

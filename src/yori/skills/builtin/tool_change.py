@@ -22,7 +22,7 @@ class ToolChange(Skill):
         segments = []
         current = ctx.state.tool.get(p.arm)
         if current is not None and current != p.tool:
-            home = ctx.layout.tools()[current].at
+            home = p.at or ctx.layout.tools()[current].at  # where to leave it (default: its home)
             segments += place(ctx, p.arm, home, 600.0)
             ctx.state.tool.pop(p.arm)
         if p.tool != "none" and current != p.tool:

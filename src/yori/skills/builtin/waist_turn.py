@@ -19,7 +19,7 @@ __all__ = ["WaistTurn", "first_location"]
 
 TUCK = 0.2
 """How far (m) an arm pulls its tool point in towards the waist axis before a blocked turn."""
-_LOCATION_FIELDS = ("at", "to", "object", "tool", "into", "catch_zone", "pan", "dispenser")
+_LOCATION_FIELDS = ("at", "to", "into", "catch_zone", "pan", "dispenser", "object", "tool")
 
 
 def first_location(node: PlanNode, ctx: PlanContext) -> np.ndarray | None:
@@ -63,9 +63,13 @@ class WaistTurn(Skill):
         segments: list[Segment] = []
         turn = self._turn(ctx, angle)
         if collision(ctx, turn.trajectory) is not None:  # type: ignore[arg-type]
-            # tuck in: each arm brings its tool point (and load) towards the torso and up,
-            # keeping its orientation, so the turn sweeps clear of the modules
+            # tuck in: an empty arm goes to its ready pose (tool level in front of the chest,
+            # above the modules); a loaded one brings its tool point towards the torso and up,
+            # keeping the load's orientation, so the turn sweeps clear of the modules
             for arm in ("left", "right"):
+                if arm not in ctx.state.held:
+                    segments.append(_ready(ctx, arm))
+                    continue
                 T = ctx.tcp(arm)
                 radial = T[:3, 3] - ctx.world_T_body[:3, 3]
                 radial[2] = 0.0
@@ -129,3 +133,15 @@ class WaistTurn(Skill):
 
     def __repr__(self) -> str:
         return f"WaistTurn({self.block.label})"
+
+
+def _ready(ctx: PlanContext, arm: str) -> Segment:
+    """The joint motion of an empty ``arm`` to its ready pose (see :mod:`...move`)."""
+    from yori.skills.builtin.move import NAMED_POSES
+
+    q0 = ctx.state.q.copy()
+    q1 = q0.copy()
+    q1[list(ctx.robot.description.chain_indices(arm))[1:]] = NAMED_POSES["ready"]
+    T = ctx.planner.duration_for(q0, q1)
+    ctx.state.q = q1
+    return Segment(f"{arm} arm to ready", T, ctx.planner.segment(q0, q1, T), payloads=payloads(ctx))
