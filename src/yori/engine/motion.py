@@ -16,7 +16,6 @@ velocity, acceleration and jerk limits (peak |dq| = 1.875 dq/T, |ddq| = 5.7735 d
 from __future__ import annotations
 
 import zlib
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,10 +24,11 @@ from numpy.typing import ArrayLike, NDArray
 from yori.exceptions import NoSolutionFound
 from yori.planning.ik.wdls import WDLSParams, wdls_solve
 from yori.planning.limits import JointLimits
+from yori.planning.min_jerk import min_jerk
 from yori.planning.trajectory import Trajectory
 from yori.robot.model import RobotModel
 
-__all__ = ["MotionPlanner", "Reach", "ToolTarget", "min_jerk"]
+__all__ = ["MotionPlanner", "Reach", "ToolTarget"]
 
 FloatArray = NDArray[np.float64]
 
@@ -69,30 +69,6 @@ def _rotvec(R: FloatArray) -> FloatArray:
     from scipy.spatial.transform import Rotation
 
     return np.asarray(Rotation.from_matrix(R).as_rotvec())
-
-
-def min_jerk(
-    q0: ArrayLike, q1: ArrayLike, duration: float, joint_names: Sequence[str], dt: float = 0.01
-) -> Trajectory:
-    """The minimum-jerk quintic from ``q0`` to ``q1`` (rest to rest) with exact derivatives."""
-    a, b = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
-    n = max(int(np.ceil(duration / dt)), 2)
-    t = np.linspace(0.0, duration, n + 1)
-    s = t / duration
-    d = b - a
-    pos = 10 * s**3 - 15 * s**4 + 6 * s**5
-    vel = (30 * s**2 - 60 * s**3 + 30 * s**4) / duration
-    acc = (60 * s - 180 * s**2 + 120 * s**3) / duration**2
-    jer = (60 - 360 * s + 360 * s**2) / duration**3
-    return Trajectory(
-        t,
-        a + np.outer(pos, d),
-        np.outer(vel, d),
-        np.outer(acc, d),
-        np.outer(jer, d),
-        tuple(joint_names),
-        label="min_jerk",
-    )
 
 
 class MotionPlanner:
@@ -254,4 +230,4 @@ class MotionPlanner:
     def segment(self, q0: ArrayLike, q1: ArrayLike, duration: float | None = None) -> Trajectory:
         """Min-jerk motion of all 11 joints from ``q0`` to ``q1``."""
         T = self.duration_for(q0, q1) if duration is None else float(duration)
-        return min_jerk(q0, q1, T, self.robot.joint_names)
+        return min_jerk(q0, q1, self.robot.joint_names, T, dt=0.01, label="min_jerk")
