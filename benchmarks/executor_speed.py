@@ -36,7 +36,9 @@ def main(argv: list[str]) -> int:
         tmp = Path(tempfile.mkdtemp()) / "fryer_heat_up.yaml"
         tmp.write_text(WAIT, encoding="utf-8")
         recipes = [ROOT / "recipes" / "warmup.yaml", tmp]
-    print(f"{'recipe':22s} {'fast-forward':>12s} {'simulated s':>12s} {'wall s':>8s} {'x real time':>12s} {'skipped s':>10s}")
+    print(
+        f"{'recipe':22s} {'fast-forward':>12s} {'simulated s':>12s} {'wall s':>8s} {'x real time':>12s} {'skipped s':>10s}"
+    )
     for path in recipes:
         for ff in (True, False):
             if not ff and "heat_up" in path.name:
