@@ -1,0 +1,54 @@
+"""Every shipped dish that passes validation executes to completion in the MuJoCo kitchen.
+
+Runs ``yori-cli execute`` on each dish, then reads its MCAP log back: every step started also
+succeeded (none failed or was cancelled), no fault or safe stop, and every joint stayed within
+its limits (``check_joint_limits``). A dish that is not yet kinematically feasible is refused by
+``execute`` before moving (exit 3); that is asserted, and its feasibility is tracked by
+``tests/test_dishes_feasible.py``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from yori.cli import main
+from yori.exceptions import EXIT_INFEASIBLE, EXIT_OK
+
+RECIPES = Path(__file__).resolve().parents[1] / "recipes"
+DISHES = [
+    "steak_frites.yaml",
+    "tomato_penne_pasta.yaml",
+    "spicy_fried_chicken.yaml",
+    "brownie.yaml",
+]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("dish", DISHES)
+def test_dish_executes_and_its_log_reads_back(
+    dish: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from yori.robot.description import load_description
+    from yori.telemetry.limits import check_joint_limits
+    from yori.telemetry.reader import read_log
+
+    log = tmp_path / f"{dish}.mcap"
+    code = main(["execute", str(RECIPES / dish), "--record", str(log), "--quiet"])
+    out = capsys.readouterr()
+    if code == EXIT_INFEASIBLE:
+        assert "nothing moved" in out.err and not log.exists()
+        pytest.skip(f"{dish} is not kinematically feasible yet (see test_dishes_feasible.py)")
+    assert code == EXIT_OK, out.out + out.err
+    data = read_log(log)
+    assert data.complete
+    kinds = [e.kind for e in data.events]
+    assert kinds[0] == "run_started" and kinds[-1] == "run_finished"
+    started = {e.step_id for e in data.events if e.kind == "step_started"}
+    succeeded = {e.step_id for e in data.events if e.kind == "step_succeeded"}
+    assert started and started == succeeded
+    assert not [
+        e for e in data.events if e.kind in ("step_failed", "step_cancelled", "fault", "safe_stop")
+    ]
+    assert check_joint_limits(data, load_description()) == []
