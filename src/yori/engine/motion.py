@@ -65,10 +65,17 @@ class Reach:
 
 
 def _rotvec(R: FloatArray) -> FloatArray:
-    """Rotation vector (axis * angle) of a rotation matrix."""
-    from scipy.spatial.transform import Rotation
+    """Rotation vector (axis * angle) of a rotation matrix (closed form; scipy near pi)."""
+    cos = float(np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0))
+    skew = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    if cos > 0.999999:  # small angle: log(R) ~ vee(R - R^T) / 2
+        return 0.5 * skew
+    if cos < -0.99:
+        from scipy.spatial.transform import Rotation
 
-    return np.asarray(Rotation.from_matrix(R).as_rotvec())
+        return np.asarray(Rotation.from_matrix(R).as_rotvec())
+    angle = float(np.arccos(cos))
+    return angle / (2.0 * np.sin(angle)) * skew
 
 
 class MotionPlanner:
@@ -126,6 +133,10 @@ class MotionPlanner:
         seeds = [q0[idx]] + [rng.uniform(lo, hi) for _ in range(6)]
         best: Reach | None = None
         worst: Reach | None = None
+        if rotation is not None and with_waist:  # 6 joints, 6 constraints: closed form first
+            exact = self._analytic(arm, goal, rotation, q0, tolerance)
+            if exact is not None:
+                return exact
         soft = axis is not None and rotation is None and target.axis_weight < 1.0
         for attempt, seed in enumerate(seeds):
             if best is None and worst is not None and attempt >= 3 and worst.position_error > FAR:
@@ -168,6 +179,30 @@ class MotionPlanner:
                 f"{arm} arm cannot reach {target.label or goal.round(3).tolist()}: {detail}"
             )
         return best
+
+    def _analytic(
+        self, arm: str, goal: FloatArray, rotation: FloatArray, q0: FloatArray, tolerance: float
+    ) -> Reach | None:
+        """The branch of the seed's closed-form IK nearest ``q0`` within the limits, if any."""
+        from yori.planning.ik.analytic import solve_analytic
+
+        chain = list(self.robot.description.chain_indices(arm))
+        T_ee = np.eye(4)
+        T_ee[:3, :3] = rotation
+        T_ee[:3, 3] = goal - self.robot.description.tcp_offset * rotation[:, 2]
+        lo, hi = self.limits.lower[chain], self.limits.upper[chain]
+        branch = solve_analytic(arm, T_ee, "model", lower=lo, upper=hi).nearest(q0[chain])
+        if branch is None:
+            return None
+        q = q0.copy()
+        q[chain] = branch.q
+        T = self.robot.fk(q, f"{arm}_tcp")  # verify independently of the closed form
+        perr = float(np.linalg.norm(T[:3, 3] - goal))
+        aerr = float(np.linalg.norm(_rotvec(rotation @ T[:3, :3].T)))
+        if perr > tolerance or aerr > 10 * tolerance:
+            return None
+        margin = float(np.min(np.minimum(branch.q - lo, hi - branch.q)))
+        return Reach(q, perr, aerr, margin)
 
     def _residual_fn(self, target: ToolTarget, q0: FloatArray, idx: list[int], frame: str):  # type: ignore[no-untyped-def]
         goal = np.asarray(target.position, dtype=float)
