@@ -2,7 +2,7 @@
 PY ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
-RECIPE ?= recipes/steak_frites.yaml
+RECIPE ?= recipes/warmup.yaml
 
 .PHONY: install demo test lint pytest wheel clean
 
@@ -17,7 +17,7 @@ $(BIN)/yori-cli: pyproject.toml
 install: $(BIN)/yori-cli
 
 demo: install
-	$(BIN)/yori-cli execute $(RECIPE) --record runs/steak_frites.mcap
+	$(BIN)/yori-cli execute $(RECIPE) --record runs/$(basename $(notdir $(RECIPE))).mcap
 
 lint: install
 	$(BIN)/ruff check src tests benchmarks
