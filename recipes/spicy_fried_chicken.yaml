@@ -21,6 +21,8 @@ steps:
       left:
         - use: motions/pick.yaml
           with: {arm: left, object: chicken, at: shelf.slot_3}
+        - move: {arm: left, pose: ready}
+          name: chicken in front of the chest (clear of the modules for the turn)
     name: fetch the chicken
 
   # Into the basket on the fryer's lift, then down into the oil.
@@ -35,14 +37,17 @@ steps:
     with: {device: deep_fryer, time: "${fry_time}"}
     name: basket into the oil
 
-  # Out of the oil, drained, seasoned under the dispenser with compliant tosses.
+  # Out of the oil, drained, seasoned under the dispenser with compliant tosses. The fryer and
+  # the dispenser are neighbours: one waist angle (set by the empty arm's first stop at the
+  # outlet) reaches both, so the basket never swings with the waist near the modules.
   - parallel:
       left:
+        - move: {arm: left, to: spice_dispenser.outlet}
+          name: empty arm by the dispenser (the waist faces fryer and dispenser)
         - use: motions/basket_out.yaml
           with: {arm: left, basket: fry_basket, device: deep_fryer, timeout: 900 s}
-    name: basket out
-  - parallel:
-      left:
+        - transport: {arm: left, object: fry_basket, to: deep_fryer.lift_out}
+          name: basket out in front of the vat (under the drop point)
         - use: motions/season_toss.yaml
           with: {arm: left, container: fry_basket, spice: chili_powder, amount: "${heat_level}",
                  cycles: 6}
@@ -52,15 +57,26 @@ steps:
                  amplitude: 2 cm, frequency: 1.8 Hz}
         - dispense: {spice: salt, amount: 1 g, arm: left, container: fry_basket,
                      at: spice_dispenser.outlet}
-    name: season and toss
+        - transport: {arm: left, object: fry_basket, to: deep_fryer.lift_out}
+          name: basket down and out from under the dispenser head
+    name: basket out, season and toss
+  - parallel:
+      left:
+        - transport: {arm: left, object: fry_basket, to: deep_fryer.lift_out}
+          name: basket in front of the vat (the waist faces the fryer again)
+        - move: {arm: left, pose: ready}
+          name: basket in front of the chest (clear of the modules for the turn)
+    name: basket clear of the dispenser
 
   # Plating: the basket swings over the processor side to the trolley and pours onto the plate.
   - wait: {until: trolley.plate_present, timeout: 30 s}
   - parallel:
       left:
-        - transport: {arm: left, object: fry_basket, to: tool_rack.fry_basket}
-          name: basket over to the trolley side (by its rack holder)
-        - pour: {arm: left, object: fry_basket, into: plate_1, angle: 120 deg}
+        - transport: {arm: left, object: fry_basket, to: trolley.pour_approach}
+          name: basket in front of the trolley
+        - pour: {arm: left, object: fry_basket, into: plate_2, angle: 120 deg}
+        - move: {arm: left, pose: ready}
+          name: basket back in front of the chest
     name: chicken onto the plate
   - parallel:
       left:

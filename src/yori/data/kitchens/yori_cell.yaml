@@ -30,6 +30,7 @@ modules:
     frames:
       - {name: basket_mount, kind: mount, position: [0.22, 0.0, 0.78], description: "basket seat on the vat floor"}
       - {name: drop, kind: drop, position: [0.22, 0.0, 1.10], description: "release point above the vat"}
+      - {name: lift_out, kind: work, position: [-0.06, 0.06, 0.90], description: "basket waypoint in front of the vat, under the drop point's height"}
   - name: pasta_cooker
     type: pasta_cooker
     bus_id: 7
@@ -107,6 +108,7 @@ modules:
       - {name: plate_2, kind: slot, position: [0.11, -0.10, 0.86]}
       - {name: tray, kind: slot, position: [0.345, 0.10, 1.0]}
       - {name: box, kind: slot, position: [0.345, -0.10, 1.0]}
+      - {name: pour_approach, kind: work, position: [-0.05, -0.15, 1.0], description: "waypoint in front of the trolley for a held container before it pours onto a plate"}
 tools:
   # The baskets live on their appliances' lifts (a tool is parked back at its `at:` frame).
   - {name: fry_basket, type: fry_basket, mass: 0.6, size: [0.16, 0.17, 0.10], at: deep_fryer.basket_mount,

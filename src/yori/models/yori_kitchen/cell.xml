@@ -59,6 +59,7 @@
       <geom name="deep_fryer/controls" class="kitchen" type="box" pos="0.415 0 0.89" size="0.035 0.2 0.125" material="panel" />
       <site name="deep_fryer__basket_mount" pos="0.22 0 0.78" quat="0 -0.8660254038 0 -0.5" />
       <site name="deep_fryer__drop" pos="0.22 0 1.1" quat="0 -0.8660254038 0 -0.5" />
+      <site name="deep_fryer__lift_out" pos="-0.06 0.06 0.9" quat="0.0241090918 -0.8650180663 -0.0417581719 -0.4994184135" />
     </body>
     <body name="pasta_cooker" pos="0.550132 -0.399694 0" quat="0.9510565163 0 0 -0.3090169944" childclass="kitchen">
       <geom name="pasta_cooker/cabinet" class="kitchen" type="box" pos="0.225 0 0.3825" size="0.225 0.2 0.3825" material="cabinet" />
@@ -139,6 +140,7 @@
       <site name="trolley__plate_2" pos="0.11 -0.1 0.86" quat="0.0314573666 0.8643097259 -0.0544857572 0.4990094529" />
       <site name="trolley__tray" pos="0.345 0.1 1" quat="0.024303719 -0.865001727 -0.0420952762 -0.4994089799" />
       <site name="trolley__box" pos="0.345 -0.1 1" quat="0.024303719 0.865001727 -0.0420952762 0.4994089799" />
+      <site name="trolley__pour_approach" pos="-0.05 -0.15 1" quat="0.0583028573 0.860117626 -0.100983511 0.4965891429" />
     </body>
     <body name="fry_basket" pos="0.728115 0.529007 0.782" quat="0.9510565163 0 0 0.3090169944" childclass="kitchen_movable">
       <freejoint name="fry_basket__joint" />
