@@ -117,6 +117,8 @@ class WaistTurn(Skill):
         ctx.with_waist = False
         try:
             for w in order[:18]:
+                if not all(_plausible(ctx, arm, loc, float(w)) for arm, loc in goals):
+                    continue  # cheap geometric test first: IK only where it can succeed
                 qw = q.copy()
                 qw[0] = w
                 try:
@@ -133,6 +135,28 @@ class WaistTurn(Skill):
 
     def __repr__(self) -> str:
         return f"WaistTurn({self.block.label})"
+
+
+REACH = 0.3988 + 0.3748 + 0.15 + 0.05
+"""Upper bound of the shoulder-to-tool-point distance (upper arm + forearm + tool point + the
+shoulder offsets), m: beyond it no IK can succeed."""
+
+
+def _plausible(ctx: PlanContext, arm: str, loc: np.ndarray, waist: float) -> bool:
+    """Can ``arm`` possibly reach world point ``loc`` with the waist at ``waist``? (distance from
+    its shoulder and the shoulder-yaw range; a necessary condition only)."""
+    from yori.kitchen.reach import shoulder_centre
+
+    T = np.eye(4)
+    T[:3, 3] = loc
+    p = ctx.to_body(T)[:3, 3]
+    d = p - shoulder_centre(arm, waist)
+    if float(np.linalg.norm(d)) > REACH:
+        return False
+    yaw = float(np.arctan2(d[1], d[0])) - waist
+    limit = ctx.robot.description.joint(f"{arm}_shoulder_yaw")
+    wrapped = float(np.angle(np.exp(1j * yaw)))
+    return limit.lower - 0.3 <= wrapped <= limit.upper + 0.3
 
 
 def _ready(ctx: PlanContext, arm: str) -> Segment:
