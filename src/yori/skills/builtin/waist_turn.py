@@ -17,8 +17,9 @@ from yori.skills.builtin.motions import collision, move_tcp, payloads, require_c
 
 __all__ = ["WaistTurn", "first_location"]
 
-TUCK = 0.2
-"""How far (m) an arm pulls its tool point in towards the waist axis before a blocked turn."""
+TUCKS = (0.15, 0.25, 0.35)
+"""How far (m) a loaded arm pulls its tool point in towards the waist axis (and half that up)
+before a blocked turn, in the order tried."""
 _LOCATION_FIELDS = ("at", "to", "into", "catch_zone", "pan", "dispenser", "object", "tool")
 
 
@@ -60,32 +61,42 @@ class WaistTurn(Skill):
             if loc is not None:
                 goals.append((arm, loc))
         angle = self._choose(ctx, q_start, goals) if goals else float(q_start[0])
-        segments: list[Segment] = []
         turn = self._turn(ctx, angle)
-        if collision(ctx, turn.trajectory) is not None:  # type: ignore[arg-type]
-            # tuck in: an empty arm goes to its ready pose (tool level in front of the chest,
-            # above the modules); a loaded one brings its tool point towards the torso and up,
-            # keeping the load's orientation, so the turn sweeps clear of the modules
-            for arm in ("left", "right"):
-                if arm not in ctx.state.held:
-                    segments.append(_ready(ctx, arm))
-                    continue
-                T = ctx.tcp(arm)
-                radial = T[:3, 3] - ctx.world_T_body[:3, 3]
-                radial[2] = 0.0
-                tucked = T.copy()
-                tucked[:3, 3] += -TUCK * radial / max(float(np.linalg.norm(radial)), 1e-9)
-                tucked[2, 3] += TUCK / 2
-                with_waist, ctx.with_waist = ctx.with_waist, False
-                try:
-                    segments.append(move_tcp(ctx, arm, tucked, f"tuck {arm} arm"))
-                except NoSolutionFound:
-                    pass
-                finally:
-                    ctx.with_waist = with_waist
+        if collision(ctx, turn.trajectory) is None:  # type: ignore[arg-type]
+            return SkillPlan((turn,), ctx.state.q.copy())
+        # tuck in: an empty arm goes to its ready pose (tool level in front of the chest, above
+        # the modules); a loaded one pulls its tool point towards the torso and up, keeping the
+        # load's orientation; further each try, until the turn sweeps clear of the cell
+        for tuck in TUCKS:
+            ctx.state.q = q_start.copy()
+            segments = self._tuck(ctx, tuck)
             turn = self._turn(ctx, angle)
-        segments.append(require_clear(ctx, turn, "waist"))
+            if collision(ctx, turn.trajectory) is None:  # type: ignore[arg-type]
+                return SkillPlan((*segments, turn), ctx.state.q.copy())
+        require_clear(ctx, turn, "waist")  # raises, naming the contact
         return SkillPlan(tuple(segments), ctx.state.q.copy())
+
+    @staticmethod
+    def _tuck(ctx: PlanContext, tuck: float) -> list[Segment]:
+        segments = []
+        for arm in ("left", "right"):
+            if arm not in ctx.state.held:
+                segments.append(_ready(ctx, arm))
+                continue
+            T = ctx.tcp(arm)
+            radial = T[:3, 3] - ctx.world_T_body[:3, 3]
+            radial[2] = 0.0
+            tucked = T.copy()
+            tucked[:3, 3] += -tuck * radial / max(float(np.linalg.norm(radial)), 1e-9)
+            tucked[2, 3] += tuck / 2
+            with_waist, ctx.with_waist = ctx.with_waist, False
+            try:
+                segments.append(move_tcp(ctx, arm, tucked, f"tuck {arm} arm"))
+            except NoSolutionFound:
+                pass
+            finally:
+                ctx.with_waist = with_waist
+        return segments
 
     @staticmethod
     def _turn(ctx: PlanContext, angle: float) -> Segment:
