@@ -85,14 +85,25 @@ def _run(args: argparse.Namespace) -> int:
     from yori.telemetry.writer import RunLog
 
     cell = Cell.from_recipe(args.file)
+    estimate = None
     if not args.skip_check:
-        bad = [s for s in cell.predict() if s.error is not None]
+        predicted = cell.predict()
+        bad = [s for s in predicted if s.error is not None]
         if bad:
             _print_infeasible(bad)
             return EXIT_INFEASIBLE
+        # sequential sum: an upper bound (parallel branches overlap), fine for "remaining"
+        estimate = sum(s.plan.duration for s in predicted if s.plan is not None)
     log_path = args.record or Path("runs") / f"{cell.plan.name}.mcap"
     log_path.parent.mkdir(parents=True, exist_ok=True)
-    progress = None if args.quiet else (lambda line: print(line, flush=True))
+
+    def progress(line: str) -> None:
+        print(line, flush=True)
+
+    if not args.quiet and estimate is not None:
+        print(
+            f"{cell.plan.name}: {sum(1 for _ in cell.plan.skill_calls())} steps, about {estimate:.0f} s planned"
+        )
     with RunLog(log_path, cell.robot.joint_names) as log:
         log.metadata(recipe=str(args.file), backend=args.backend)
         video = VideoRecorder(args.video) if args.video else None
@@ -103,7 +114,8 @@ def _run(args: argparse.Namespace) -> int:
                 log=log,
                 realtime=args.realtime or (args.backend == "bear" and not args.emulate),
                 fast_forward=not args.no_fast_forward,
-                progress=progress,
+                estimate=estimate,
+                progress=None if args.quiet else progress,
             )
         except KeyboardInterrupt:
             print(f"interrupted: robot in damping, log {log_path}", file=sys.stderr)

@@ -68,6 +68,7 @@ class Executor:
         realtime: bool = False,
         fast_forward: bool = True,
         observers: tuple[Callable[[Runtime], None], ...] = (),
+        estimate: float | None = None,
         progress: Callable[[str], None] | None = None,
         max_duration: float = 3600.0,
     ) -> None:
@@ -80,6 +81,8 @@ class Executor:
         self.realtime = realtime
         self.fast_forward = fast_forward
         self.observers = observers
+        self.estimate = estimate
+        """Planned duration of the whole run (s), for the progress display."""
         """Called with the runtime after every simulated tick (video, probes)."""
         self.skipped = 0.0
         """Simulated seconds fast-forwarded through idle waits."""
@@ -112,11 +115,16 @@ class Executor:
                 step_id=fields.get("step"),
                 step_name=fields.get("name"),
                 source=fields.get("where"),
+                arms=tuple(fields.get("arms", ())),
                 message=str(fields.get("message", "")),
             )
         if self.progress is not None and kind in ("step_started", "step_failed", "fault", "retry"):
+            arms = "/".join(fields.get("arms", ())) or "-"
+            left = f" (~{max(self.estimate - t, 0.0):.0f} s left)" if self.estimate else ""
             self.progress(
-                f"[{t:8.2f} s] {kind:14s} {fields.get('step', '')} {fields.get('name', '')} {fields.get('message', '')}".rstrip()
+                f"[{t:8.2f} s] {kind:14s} {fields.get('step', ''):12s} {arms:10s} "
+                f"{fields.get('name', '')} {fields.get('message', '')}".rstrip()
+                + left
             )
 
     def _act(self, rt: Runtime, action: Action) -> None:

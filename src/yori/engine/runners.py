@@ -40,7 +40,11 @@ class Runner(abc.ABC):
             self.started = rt.t
             self.status = Status.RUNNING
             rt.emit(
-                "step_started", step=self.step_id, name=self.node.label, where=str(self.node.pos)
+                "step_started",
+                step=self.step_id,
+                name=self.node.label,
+                where=str(self.node.pos),
+                arms=_arms(self.node),
             )
             self.initialise(rt)
         if self.status is Status.RUNNING:
@@ -344,6 +348,13 @@ def make_runner(
             recovery = make_runner(policy.on_failure, factory, f"{step_id}.on_failure", in_parallel)
         return PolicyRunner(node, step_id, build, recovery)
     return build()
+
+
+def _arms(node: PlanNode) -> tuple[str, ...]:
+    """The arms a node drives (a skill's own, or every arm below a sequence/parallel)."""
+    if isinstance(node, SkillCall):
+        return tuple(node.arms)
+    return tuple(sorted(node.total_claims().arms))
 
 
 def hold_all(rt: Runtime) -> None:

@@ -138,6 +138,7 @@ class Cell:
         realtime: bool = False,
         fast_forward: bool = True,
         observers: tuple[Callable[[Any], None], ...] = (),
+        estimate: float | None = None,
         progress: Callable[[str], None] | None = None,
     ) -> Any:
         """Run the plan; returns :class:`~yori.engine.executor.ExecutionResult`."""
@@ -160,6 +161,7 @@ class Cell:
                 realtime=realtime,
                 fast_forward=fast_forward,
                 observers=observers,
+                estimate=estimate,
                 progress=progress,
             )
             return executor.run()
