@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from yori.engine.context import PlanContext
+from yori.engine.motion import ToolTarget
 from yori.engine.plan import Parallel, PlanNode, Sequence, SkillCall
 from yori.exceptions import NoSolutionFound
 from yori.skills.base import Segment, Skill, SkillPlan
@@ -136,7 +137,8 @@ class WaistTurn(Skill):
                     for arm, loc in goals:
                         T = np.eye(4)
                         T[:3, 3] = loc + np.array([0.0, 0.0, 0.08])
-                        ctx.planner.reach(arm, ctx.target(T, "waist choice", False, 0.0), qw, False)
+                        point = ctx.to_body(T)[:3, 3]  # position only: the choice needs no axis
+                        ctx.planner.reach(arm, ToolTarget(point, None, "waist choice"), qw, False)
                 except NoSolutionFound:
                     continue
                 return float(w)
