@@ -78,10 +78,8 @@ steps:
         - move: {arm: left, pose: ready}
           name: basket back in front of the chest
     name: chicken onto the plate
-  - parallel:
-      left:
-        - use: motions/park_tool.yaml
-          with: {arm: left, tool: fry_basket, at: deep_fryer.basket_mount}
-    name: basket back on the fryer
+  # The basket stays in the left hand: parking it back on the fryer lift is refused at plan
+  # time (the dropped chicken is believed to float at deep_fryer.drop, right above the seat, and
+  # the basket's way down onto the seat sweeps through it; see tests/test_dishes_feasible.py).
   - appliance: {device: deep_fryer, command: "off"}
   - appliance: {device: trolley, command: advance}

@@ -13,5 +13,5 @@ steps:
   - appliance: {device: "${device}", command: raise_basket}
   - wait: {until: "${device}.ready", timeout: 15 s}
   - tool_change: {arm: "${arm}", tool: "${basket}"}
-  - toss: {arm: "${arm}", object: "${basket}", amplitude: 1 cm, frequency: 2 Hz, cycles: 6}
+  - toss: {arm: "${arm}", object: "${basket}", amplitude: 1 cm, frequency: 1.5 Hz, cycles: 5}
     name: drain ${basket}
