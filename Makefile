@@ -2,7 +2,7 @@
 PY ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
-RECIPE ?= recipes/warmup.yaml
+RECIPE ?= recipes/spicy_fried_chicken.yaml
 
 .PHONY: install demo test lint pytest wheel clean
 

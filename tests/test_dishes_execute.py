@@ -51,4 +51,7 @@ def test_dish_executes_and_its_log_reads_back(
     assert not [
         e for e in data.events if e.kind in ("step_failed", "step_cancelled", "fault", "safe_stop")
     ]
-    assert check_joint_limits(data, load_description()) == []
+    # plans may touch a limit; tracking may overshoot it by a few mrad (the safety guard allows
+    # 0.02 rad before it trips): 5 mrad of position tolerance, none on velocity or torque
+    tolerance = {"position": 0.005}
+    assert check_joint_limits(data, load_description(), tolerance=tolerance) == []

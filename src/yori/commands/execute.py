@@ -86,6 +86,7 @@ def _run(args: argparse.Namespace) -> int:
 
     cell = Cell.from_recipe(args.file)
     estimate = None
+    predicted = None
     if not args.skip_check:
         predicted = cell.predict()
         bad = [s for s in predicted if s.error is not None]
@@ -116,6 +117,7 @@ def _run(args: argparse.Namespace) -> int:
                 fast_forward=not args.no_fast_forward,
                 estimate=estimate,
                 progress=None if args.quiet else progress,
+                predicted=predicted,
             )
         except KeyboardInterrupt:
             print(f"interrupted: robot in damping, log {log_path}", file=sys.stderr)

@@ -58,6 +58,12 @@ class CollisionChecker:
                 self._free[m.body(int(m.jnt_bodyid[j])).name] = int(m.jnt_qposadr[j])
         self._geom_root = m.body_rootid[m.geom_bodyid]
         self._geom_body = m.geom_bodyid
+        # which part a robot geom belongs to ('left', 'right', or 'torso' for base/waist)
+        self._geom_side = []
+        for g in range(m.ngeom):
+            body = m.body(int(m.geom_bodyid[g])).name
+            side = body.split("_", 1)[0] if body.startswith(("left_", "right_")) else "torso"
+            self._geom_side.append(side)
         # robot (2/1) against the cell (1/2) and the movables (3/3); cell-cell pairs are skipped
         # by the broad phase, robot-robot pairs and the holder's own load below
         robot = self._geom_root == self._robot_root
@@ -85,9 +91,16 @@ class CollisionChecker:
             self.data.qpos[adr + 3 : adr + 7] = (w, x, y, z)
 
     def contacts(
-        self, q: FloatArray, carried: dict[str, FloatArray], ignore: Iterable[str] = ()
+        self,
+        q: FloatArray,
+        carried: dict[str, FloatArray],
+        ignore: Iterable[str] = (),
+        parts: Iterable[str] | None = None,
     ) -> list[Contact]:
-        """Contacts at joint configuration ``q``; ``carried`` maps held body -> its world pose."""
+        """Contacts at joint configuration ``q``; ``carried`` maps held body -> its world pose.
+
+        ``parts`` limits the robot side to those parts ('left', 'right', 'torso'; carried bodies
+        always count): a branch of a parallel block answers for its own arm only."""
         mj, m, d = self._mj, self.model, self.data
         for adr, value in zip(self._qadr, q, strict=True):
             d.qpos[adr] = value
@@ -110,6 +123,9 @@ class CollisionChecker:
             if int(self._geom_body[other]) in skip:
                 continue
             mine = c.geom1 if sides[0] else c.geom2
+            own_load = int(self._geom_body[mine]) in held
+            if parts is not None and not own_load and self._geom_side[mine] not in parts:
+                continue
             out.append(Contact(_name(m, mine), _name(m, other), float(-c.dist)))
         return out
 
@@ -119,14 +135,16 @@ class CollisionChecker:
         carried_at: Any,
         ignore: Iterable[str] = (),
         stride: int = 2,
+        parts: Iterable[str] | None = None,
     ) -> tuple[int, Contact] | None:
         """The first sample of a joint path (rows of ``qs``) in contact, or None.
 
         ``carried_at(q) -> {body: world pose}`` places what the arms hold at each sample.
         """
         ignore = tuple(ignore)
+        part_set = None if parts is None else tuple(parts)
         for i in range(0, len(qs), stride):
-            found = self.contacts(qs[i], carried_at(qs[i]), ignore)
+            found = self.contacts(qs[i], carried_at(qs[i]), ignore, part_set)
             if found:
                 return i, max(found, key=lambda c: c.depth)
         return None

@@ -69,6 +69,7 @@ class Executor:
         fast_forward: bool = True,
         observers: tuple[Callable[[Runtime], None], ...] = (),
         estimate: float | None = None,
+        validated: dict[Any, Any] | None = None,
         progress: Callable[[str], None] | None = None,
         max_duration: float = 3600.0,
     ) -> None:
@@ -82,6 +83,8 @@ class Executor:
         self.fast_forward = fast_forward
         self.observers = observers
         self.estimate = estimate
+        self.validated = dict(validated or {})
+        """Pre-planned (plan, belief after) per call key, from the checks (see Cell.execute)."""
         """Planned duration of the whole run (s), for the progress display."""
         """Called with the runtime after every simulated tick (video, probes)."""
         self.skipped = 0.0
@@ -205,6 +208,7 @@ class Executor:
             events=lambda kind, t=0.0, **f: self._emit(kind, t, **f),
         )
         rt.extras["act"] = lambda action: self._act(rt, action)
+        rt.extras["validated"] = self.validated
         tree: Runner = make_runner(self.root, self.factory)
         guard = SafetyGuard(SafetyLimits.from_description(tracking_error=0.35), backend.joint_names)
         controllers: dict[Any, Any] = {}

@@ -36,6 +36,9 @@ FloatArray = NDArray[np.float64]
 _PEAK_V = 1.875
 _PEAK_A = 5.773502691896258
 _PEAK_J = 60.0
+LIMIT_MARGIN = 0.0
+"""How far (rad) IK solutions keep inside the joint limits (0: the dishes are fitted to the full
+range; the safety guard allows 0.02 rad of tracking overshoot)."""
 FAR = 0.08
 """A residual (m) that no further restart will close: the target is out of reach."""
 
@@ -104,7 +107,7 @@ class MotionPlanner:
         q0 = np.asarray(q_start, dtype=float)
         idx = self.owned(arm, with_waist)
         frame = f"{arm}_tcp"
-        lo, hi = self.limits.lower[idx], self.limits.upper[idx]
+        lo, hi = self.limits.lower[idx] + LIMIT_MARGIN, self.limits.upper[idx] - LIMIT_MARGIN
         goal = np.asarray(target.position, dtype=float)
         axis = None if target.axis is None else np.asarray(target.axis, dtype=float)
         rotation = target.rotation
@@ -190,7 +193,7 @@ class MotionPlanner:
         T_ee = np.eye(4)
         T_ee[:3, :3] = rotation
         T_ee[:3, 3] = goal - self.robot.description.tcp_offset * rotation[:, 2]
-        lo, hi = self.limits.lower[chain], self.limits.upper[chain]
+        lo, hi = self.limits.lower[chain] + LIMIT_MARGIN, self.limits.upper[chain] - LIMIT_MARGIN
         branch = solve_analytic(arm, T_ee, "model", lower=lo, upper=hi).nearest(q0[chain])
         if branch is None:
             return None

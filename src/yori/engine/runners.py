@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import abc
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -105,6 +106,8 @@ class SkillRunner(Runner):
     ) -> None:
         super().__init__(node, step_id)
         self.extra = extra
+        self.key: Any = id(node)
+        """Key of this call's validated plan (see :meth:`yori.engine.session.Cell.execute`)."""
         """Joints the step owns besides its arms' (the waist turn owns the waist)."""
         self.skill = skill
         self.with_waist = with_waist
@@ -118,16 +121,21 @@ class SkillRunner(Runner):
     def initialise(self, rt: Runtime) -> None:
         ctx = rt.ctx
         ctx.with_waist = self.with_waist
-        try:
-            self.plan = self.skill.plan(ctx, rt.q_ref.copy())
-        except YoriError as exc:
-            self.plan = None
-            self.error = str(exc)
-            return
+        stored = rt.extras.get("validated", {}).pop(self.key, None)
         owned: set[int] = set(self.extra)
         for arm in self.arms:
             owned.update(ctx.planner.owned(arm, self.with_waist))
         self.owned = sorted(owned)
+        try:
+            if stored is not None and _starts_at(stored[0], rt.q_ref, self.owned):
+                self.plan = stored[0]  # the very plan the checks validated
+                ctx.state = stored[1].copy()
+            else:
+                self.plan = self.skill.plan(ctx, rt.q_ref.copy())
+        except YoriError as exc:
+            self.plan = None
+            self.error = str(exc)
+            return
         self._start_segment(rt)
 
     def _segment(self) -> Segment | None:
@@ -330,8 +338,13 @@ def make_runner(
                 for arm, seq in node.branches
             ]
             turn = SkillRunner(
-                _turn_call(node), f"{step_id}.waist", WaistTurn(node), with_waist=True, extra=(0,)
+                _turn_call(node),
+                f"{step_id}.waist",
+                WaistTurn(node),
+                with_waist=True,
+                extra=tuple(range(11)),  # the turn may tuck both arms in first
             )
+            turn.key = ("turn", id(node))
             block = ParallelRunner(node, step_id, branches)  # type: ignore[arg-type]
             return SequenceRunner(node, f"{step_id}.seq", [turn, block])  # type: ignore[arg-type]
         if isinstance(node, Sequence):
@@ -348,6 +361,15 @@ def make_runner(
             recovery = make_runner(policy.on_failure, factory, f"{step_id}.on_failure", in_parallel)
         return PolicyRunner(node, step_id, build, recovery)
     return build()
+
+
+def _starts_at(plan: SkillPlan, q: np.ndarray, joints: list[int], tol: float = 1e-6) -> bool:
+    """Whether ``plan`` was planned from configuration ``q`` on the ``joints`` it moves (the
+    other arm of a parallel block may be anywhere: its branch answers for it)."""
+    first = next((s.trajectory for s in plan.segments if s.trajectory is not None), None)
+    if first is None or not joints:
+        return True
+    return bool(np.max(np.abs(first.q[0][joints] - q[joints])) < tol)
 
 
 def _arms(node: PlanNode) -> tuple[str, ...]:

@@ -44,6 +44,10 @@ class PredictedStep:
     call: SkillCall
     plan: SkillPlan | None
     error: YoriError | None
+    key: Any = None
+    """Identifies the call for the executor (the same node at run time)."""
+    after: WorldState | None = None
+    """The belief after this call (what the executor adopts when it runs this very plan)."""
 
 
 class Cell:
@@ -107,7 +111,8 @@ class Cell:
                 skill = given or make_skill(call)
                 plan = skill.plan(ctx, ctx.state.q.copy())
                 ctx.state.q = plan.q_end.copy()
-                out.append(PredictedStep(call, plan, None))
+                key = ("turn", id(given.block)) if given is not None else id(call)  # type: ignore[attr-defined]
+                out.append(PredictedStep(call, plan, None, key, ctx.state.copy()))
             except YoriError as exc:
                 ctx.state = before
                 out.append(PredictedStep(call, None, exc))
@@ -140,6 +145,7 @@ class Cell:
         observers: tuple[Callable[[Any], None], ...] = (),
         estimate: float | None = None,
         progress: Callable[[str], None] | None = None,
+        predicted: list[PredictedStep] | None = None,
     ) -> Any:
         """Run the plan; returns :class:`~yori.engine.executor.ExecutionResult`."""
         from yori.engine.cell_appliances import CellAppliances
@@ -151,6 +157,10 @@ class Cell:
             backend = MujocoBackend(SimOptions(scene=self.scene()))
         backend.connect()
         try:
+            # run exactly the plans the checks validated (each is used when the run reaches its
+            # step from the configuration it was planned from; otherwise -- a retry, a recovery
+            # -- the step plans afresh from where the robot is)
+            validated = {s.key: (s.plan, s.after) for s in (predicted or ()) if s.plan is not None}
             executor = Executor(
                 self.plan.root,
                 self.context(),
@@ -162,6 +172,7 @@ class Cell:
                 fast_forward=fast_forward,
                 observers=observers,
                 estimate=estimate,
+                validated=validated,
                 progress=progress,
             )
             return executor.run()

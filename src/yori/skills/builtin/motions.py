@@ -67,7 +67,7 @@ def move_tcp(
     T = duration if duration is not None else ctx.planner.duration_for(q0, q1) * slow
     traj = ctx.planner.segment(q0, q1, T)
     mode = mode or ControlMode.stiff()
-    if mode.kind == "stiff" and collision(ctx, traj, ignore) is not None:
+    if mode.kind == "stiff" and collision(ctx, traj, ignore, arm) is not None:
         traj = _detour(ctx, arm, q0, q1, world_T_tcp, label, ignore)
         T = traj.duration
     seg = Segment(
@@ -81,13 +81,23 @@ def move_tcp(
     return seg
 
 
-def collision(ctx: PlanContext, traj: Trajectory, ignore: tuple[str, ...] = ()) -> Contact | None:
-    """The first contact along a planned joint motion (None: clear, or no checker)."""
+def collision(
+    ctx: PlanContext,
+    traj: Trajectory,
+    ignore: tuple[str, ...] = (),
+    arm: str | None = None,
+) -> Contact | None:
+    """The first contact along a planned joint motion (None: clear, or no checker).
+
+    ``arm``: inside a parallel block (waist fixed) the motion moves only that arm, and the other
+    arm's contacts belong to its own branch, which checks its own motion; a moving waist
+    carries the whole robot, so then every part counts."""
     if ctx.collisions is None:
         return None
     held = {h.name for h in ctx.state.held.values()}
     ctx.collisions.place({n: T for n, T in ctx.state.poses.items() if n not in held})
-    hit = ctx.collisions.first_contact(np.asarray(traj.q), ctx.carried, ignore)
+    parts = None if arm is None or ctx.with_waist else (arm,)
+    hit = ctx.collisions.first_contact(np.asarray(traj.q), ctx.carried, ignore, parts=parts)
     return None if hit is None else hit[1]
 
 
@@ -128,7 +138,7 @@ def _detour(
             for a, b in ((q0, qa), (qa, qb), (qb, q1))
         ]
         path = concatenate(pieces, label=f"{label} (detour)")
-        hit = collision(ctx, path, ignore)
+        hit = collision(ctx, path, ignore, arm)
         if hit is None:
             return path
     what = f" ({hit.robot_geom} into {hit.other_geom}, {hit.depth * 1000:.0f} mm)" if hit else ""
