@@ -109,7 +109,9 @@ def _physics(path: str, mtime: float) -> tuple[Diagnostic, ...]:
     backend = probe_backend(cell.scene(), recorder)
     try:
         try:
-            result = cell.execute(backend, log=recorder, realtime=False, progress=None)
+            result = cell.execute(
+                backend, log=recorder, realtime=False, progress=None, predicted=predicted
+            )
         except Exception as exc:
             return (
                 _diag(
