@@ -17,7 +17,6 @@ from typing import Any
 
 import numpy as np
 
-from yori.control.gains import joint_gains
 from yori.control.impedance import ArmImpedance, ImpedanceController
 from yori.control.inverse_dynamics import InverseDynamicsController
 from yori.control.reference import Reference
@@ -380,7 +379,8 @@ class Executor:
         """Damping for ``STOP_TICKS`` ticks, then the backend's own safe stop."""
         self._emit("safe_stop", rt.t, message=reason)
         # light wrists need little damping to stay stable at 1 kHz (see yori.control.gains)
-        kd = joint_gains(self.ctx.planner.robot.description, 5.0, 0.2)
+        description = self.ctx.planner.robot.description
+        kd = SafetyLimits.from_description(description).damping_gain  # the guard's own gains
         command = JointCommand.damping(self.backend.n, kd)
         import signal
         import threading

@@ -342,7 +342,7 @@ def make_runner(
                 f"{step_id}.waist",
                 WaistTurn(node),
                 with_waist=True,
-                extra=tuple(range(11)),  # the turn may tuck both arms in first
+                extra=_all_joints(),  # the turn may tuck both arms in first
             )
             turn.key = ("turn", id(node))
             block = ParallelRunner(node, step_id, branches)  # type: ignore[arg-type]
@@ -361,6 +361,13 @@ def make_runner(
             recovery = make_runner(policy.on_failure, factory, f"{step_id}.on_failure", in_parallel)
         return PolicyRunner(node, step_id, build, recovery)
     return build()
+
+
+def _all_joints() -> tuple[int, ...]:
+    """Indices of every joint of the robot (description order; the description is cached)."""
+    from yori.robot.description import load_description
+
+    return tuple(range(len(load_description().joint_names)))
 
 
 def _starts_at(plan: SkillPlan, q: np.ndarray, joints: list[int], tol: float = 1e-6) -> bool:
