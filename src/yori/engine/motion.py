@@ -16,19 +16,21 @@ velocity, acceleration and jerk limits (peak |dq| = 1.875 dq/T, |ddq| = 5.7735 d
 from __future__ import annotations
 
 import zlib
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 
 import numpy as np
+import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
 from yori.exceptions import NoSolutionFound
-from yori.planning.ik.wdls import WDLSParams, wdls_solve
+from yori.planning.ik.wdls import WDLSParams, WDLSResult, wdls_solve
 from yori.planning.limits import JointLimits
 from yori.planning.min_jerk import min_jerk
 from yori.planning.trajectory import Trajectory
 from yori.robot.model import RobotModel
 
-__all__ = ["MotionPlanner", "Reach", "ToolTarget"]
+__all__ = ["MotionPlanner", "Reach", "ToolTarget", "Unreachable"]
 
 FloatArray = NDArray[np.float64]
 
@@ -41,6 +43,11 @@ LIMIT_MARGIN = 0.0
 range; the safety guard allows 0.02 rad of tracking overshoot)."""
 FAR = 0.08
 """A residual (m) that no further restart will close: the target is out of reach."""
+STALL = 25
+"""A WDLS start whose error fell less than 5 % over this many iterations is abandoned (as the
+IK backends do): on the shipped dishes every start that converges does so without such a
+plateau (at most 27 iterations, or steadily), while a start that fails used to spend all 200
+iterations at its local minimum, 80 % of the planning time."""
 
 
 @dataclass(frozen=True)
@@ -67,6 +74,13 @@ class Reach:
     """Smallest distance (rad) of an owned joint to its limit."""
 
 
+def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
+    """``np.cross`` of two 3-vectors (the same products and differences, a tenth of the cost)."""
+    a0, a1, a2 = a
+    b0, b1, b2 = b
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
 def _rotvec(R: FloatArray) -> FloatArray:
     """Rotation vector (axis * angle) of a rotation matrix (closed form; scipy near pi)."""
     cos = float(np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0))
@@ -79,6 +93,26 @@ def _rotvec(R: FloatArray) -> FloatArray:
         return np.asarray(Rotation.from_matrix(R).as_rotvec())
     angle = float(np.arccos(cos))
     return angle / (2.0 * np.sin(angle)) * skew
+
+
+class Unreachable(NoSolutionFound):
+    """A reach that no start solved. The message names the best residual of the failed starts,
+    computed when first read (most failed reaches are caught and retried with a relaxed target,
+    and nobody reads theirs): finishing the starts abandoned at a stall costs what they saved."""
+
+    def __init__(self, head: str, detail: Callable[[], str]) -> None:
+        super().__init__(head)
+        self._head = head
+        self._detail: Callable[[], str] | None = detail
+
+    def __str__(self) -> str:
+        if self._detail is not None:
+            self.args = (f"{self._head}: {self._detail()}",)
+            self._detail = None
+        return str(self.args[0])
+
+    def __reduce__(self) -> tuple[type, tuple[str]]:  # pickles as the plain error it reads as
+        return NoSolutionFound, (str(self),)
 
 
 class MotionPlanner:
@@ -112,25 +146,25 @@ class MotionPlanner:
         axis = None if target.axis is None else np.asarray(target.axis, dtype=float)
         rotation = target.rotation
 
+        kinematics = self._kinematics(q0, idx, frame)
+        eye3 = np.eye(3)
+
         def residual(x: FloatArray) -> tuple[FloatArray, FloatArray]:
-            q = q0.copy()
-            q[idx] = x
-            T = self.robot.fk(q, frame)
-            J = self.robot.jacobian(q, frame)[:, idx]
-            err_p = goal - T[:3, 3]
+            R, p, J = kinematics(x)
+            err_p = goal - p
             if rotation is not None:
-                R_err = rotation @ T[:3, :3].T
+                R_err = rotation @ R.T
                 angle_axis = _rotvec(R_err)
                 return np.concatenate([err_p, angle_axis]), J
             if axis is None:
                 return err_p, J[:3]
-            z = T[:3, 2]
-            err_r = np.cross(z, axis)
-            P = np.eye(3) - np.outer(z, z)
+            z = R[:, 2]
+            err_r = _cross(z, axis)
+            P = eye3 - np.outer(z, z)
             w = target.axis_weight
             return np.concatenate([err_p, w * err_r]), np.vstack([J[:3], w * (P @ J[3:])])
 
-        params = WDLSParams(max_iterations=200, tolerance=tolerance * 0.01)
+        params = WDLSParams(max_iterations=200, tolerance=tolerance * 0.01, stall_window=STALL)
         # restarts seeded by the target's name: the same plan in every process (hash() is not)
         rng = np.random.default_rng(zlib.crc32(f"{arm}/{target.label}".encode()))
         seeds = [q0[idx]] + [rng.uniform(lo, hi) for _ in range(6)]
@@ -141,17 +175,16 @@ class MotionPlanner:
             if exact is not None:
                 return exact
         soft = axis is not None and rotation is None and target.axis_weight < 1.0
-        for attempt, seed in enumerate(seeds):
-            if best is None and worst is not None and attempt >= 3 and worst.position_error > FAR:
-                break  # every start ends far away: out of reach, do not burn the other restarts
+        position = self._residual_fn(ToolTarget(goal, None, target.label), q0, idx, frame)
+
+        def start(seed: FloatArray, p: WDLSParams) -> tuple[FloatArray, WDLSResult]:
             if soft:  # position first, then the axis in the position task's null space
-                position_only = ToolTarget(goal, None, target.label)
-                result = wdls_solve(
-                    self._residual_fn(position_only, q0, idx, frame), seed, lo, hi, params
-                )
-                x = self._refine_axis(q0, idx, frame, goal, axis, result.q, lo, hi)  # type: ignore[arg-type]
-            else:
-                x = wdls_solve(residual, seed, lo, hi, params).q
+                result = wdls_solve(position, seed, lo, hi, p)
+                return self._refine_axis(q0, idx, frame, goal, axis, result.q, lo, hi), result  # type: ignore[arg-type]
+            result = wdls_solve(residual, seed, lo, hi, p)
+            return result.q, result
+
+        def evaluate(x: FloatArray) -> tuple[Reach, bool]:
             q = q0.copy()
             q[idx] = x
             T = self.robot.fk(q, frame)
@@ -163,25 +196,47 @@ class MotionPlanner:
             else:
                 aerr = 0.0
             margin = float(np.min(np.minimum(x - lo, hi - x)))
-            cand = Reach(q, perr, aerr, margin)
             ok = perr < tolerance and (target.axis_weight < 1.0 or aerr < 10 * tolerance)
+            return Reach(q, perr, aerr, margin), ok
 
-            if ok and (best is None or np.abs(q - q0).sum() < np.abs(best.q - q0).sum()):
+        failed: list[tuple[FloatArray, WDLSResult]] = []
+        for attempt, seed in enumerate(seeds):
+            if best is None and worst is not None and attempt >= 3 and worst.position_error > FAR:
+                break  # every start ends far away: out of reach, do not burn the other restarts
+            x, result = start(seed, params)
+            cand, ok = evaluate(x)
+            if ok and (best is None or np.abs(cand.q - q0).sum() < np.abs(best.q - q0).sum()):
                 best = cand
                 if np.abs(x - q0[idx]).max() < 2.0:
                     break
-            elif worst is None or perr < worst.position_error:
+            elif worst is None or cand.position_error < worst.position_error:
                 worst = cand
-        if best is None:
-            detail = (
-                f"best residual {worst.position_error * 1000:.1f} mm, axis {np.degrees(worst.axis_error):.1f} deg"
-                if worst
-                else "no IK iterate"
+            if not ok:
+                failed.append((x, result))
+        if best is not None:
+            return best
+
+        def detail() -> str:
+            """The best residual of the failed starts, each run on where it stalled for the
+            iterations it had left (the very iterates a start without the stall exit ends at)."""
+            worst: Reach | None = None
+            for x, result in failed:
+                if not result.converged and result.iterations < params.max_iterations:
+                    rest = params.max_iterations - result.iterations
+                    x = start(result.q, replace(params, max_iterations=rest, stall_window=0))[0]
+                cand = evaluate(x)[0]
+                if worst is None or cand.position_error < worst.position_error:
+                    worst = cand
+            if worst is None:
+                return "no IK iterate"
+            return (
+                f"best residual {worst.position_error * 1000:.1f} mm, "
+                f"axis {np.degrees(worst.axis_error):.1f} deg"
             )
-            raise NoSolutionFound(
-                f"{arm} arm cannot reach {target.label or goal.round(3).tolist()}: {detail}"
-            )
-        return best
+
+        raise Unreachable(
+            f"{arm} arm cannot reach {target.label or goal.round(3).tolist()}", detail
+        )
 
     def _analytic(
         self, arm: str, goal: FloatArray, rotation: FloatArray, q0: FloatArray, tolerance: float
@@ -207,13 +262,34 @@ class MotionPlanner:
         margin = float(np.min(np.minimum(branch.q - lo, hi - branch.q)))
         return Reach(q, perr, aerr, margin)
 
-    def _residual_fn(self, target: ToolTarget, q0: FloatArray, idx: list[int], frame: str):  # type: ignore[no-untyped-def]
-        goal = np.asarray(target.position, dtype=float)
+    def _kinematics(
+        self, q0: FloatArray, idx: list[int], frame: str
+    ) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
+        """``x -> (R, p, J)``: rotation, position and the 6 x len(idx) Jacobian of ``frame`` with
+        the ``idx`` joints of ``q0`` set to ``x``. The same numbers as ``RobotModel.fk`` and
+        ``RobotModel.jacobian`` (pinocchio's frame Jacobian runs the forward kinematics the
+        placement then reuses: one pass instead of two, no 4x4 copies)."""
+        model, data = self.robot.model, self.robot.data
+        fid = self.robot.frame_id(frame)
+        world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        jacobian, placement = pin.computeFrameJacobian, pin.updateFramePlacement
 
-        def residual(x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        def kinematics(x: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
             q = q0.copy()
             q[idx] = x
-            return goal - self.robot.fk(q, frame)[:3, 3], self.robot.jacobian(q, frame)[:3, idx]
+            J = jacobian(model, data, q, fid, world)[:, idx]
+            T = np.array(placement(model, data, fid).homogeneous)
+            return T[:3, :3], T[:3, 3], J
+
+        return kinematics
+
+    def _residual_fn(self, target: ToolTarget, q0: FloatArray, idx: list[int], frame: str):  # type: ignore[no-untyped-def]
+        goal = np.asarray(target.position, dtype=float)
+        kinematics = self._kinematics(q0, idx, frame)
+
+        def residual(x: FloatArray) -> tuple[FloatArray, FloatArray]:
+            _R, p, J = kinematics(x)
+            return goal - p, J[:3]
 
         return residual
 
@@ -233,23 +309,24 @@ class MotionPlanner:
         """Task-priority refinement (Siciliano-Slotine): hold the position, turn the tool axis
         towards ``axis`` as far as the position task's null space allows."""
         x = x.copy()
+        kinematics = self._kinematics(q0, idx, frame)
+        eye3, eye_n = np.eye(3), np.eye(len(idx))
+        damp, reg = damping * eye3, 1e-3 * eye3
         for _ in range(iterations):
-            q = q0.copy()
-            q[idx] = x
-            T = self.robot.fk(q, frame)
-            J = self.robot.jacobian(q, frame)[:, idx]
-            z = T[:3, 2]
-            e_p = goal - T[:3, 3]
-            e_r = np.cross(z, axis)
+            R, p, J = kinematics(x)
+            z = R[:, 2]
+            e_p = goal - p
+            e_r = _cross(z, axis)
             Jp = J[:3]
-            Jr = (np.eye(3) - np.outer(z, z)) @ J[3:]
-            Jp_pinv = Jp.T @ np.linalg.inv(Jp @ Jp.T + damping * np.eye(3))
+            Jr = (eye3 - np.outer(z, z)) @ J[3:]
+            Jp_pinv = Jp.T @ np.linalg.inv(Jp @ Jp.T + damp)
             dq1 = Jp_pinv @ e_p
-            N = np.eye(len(idx)) - Jp_pinv @ Jp
+            N = eye_n - Jp_pinv @ Jp
             JrN = Jr @ N
-            dq2 = N @ JrN.T @ np.linalg.solve(JrN @ JrN.T + 1e-3 * np.eye(3), e_r - Jr @ dq1)
+            dq2 = N @ JrN.T @ np.linalg.solve(JrN @ JrN.T + reg, e_r - Jr @ dq1)
             step = dq1 + 0.5 * dq2
-            step *= min(1.0, 0.2 / max(float(np.abs(step).max()), 1e-12))
+            biggest = float(np.abs(step).max())
+            step *= min(1.0, 0.2 / max(biggest, 1e-12))
             x = np.clip(x + step, lo, hi)
             if float(np.abs(step).max()) < 1e-7:
                 break

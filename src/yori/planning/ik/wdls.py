@@ -21,6 +21,7 @@ body-frame axes (the robot model's and :class:`~yori.planning.ik.kinematics.DHKi
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -40,6 +41,8 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+_SOLVE1 = getattr(getattr(np.linalg, "_umath_linalg", None), "solve1", None)
+"""The gufunc behind ``np.linalg.solve(A, vector)`` (None if numpy stops exposing it)."""
 #: q -> (error vector m, Jacobian m x n) of the stacked task; error = what J qdot should produce.
 ResidualFn = Callable[[FloatArray], tuple[FloatArray, FloatArray]]
 
@@ -82,11 +85,20 @@ def joint_limit_weight(
     return 1.0 / ((qq - lo) ** 2 + epsilon) + 1.0 / ((hi - qq) ** 2 + epsilon)
 
 
+def _solve(A: FloatArray, b: FloatArray, damping: float) -> FloatArray:
+    """``np.linalg.solve(A, b)`` for the damped ``A = J W^-1 J^T + damping I``: with damping > 0
+    ``A`` is positive definite, so the gufunc behind ``np.linalg.solve`` is called directly (the
+    same LAPACK routine, the same numbers, without the wrapper's checks: half its cost at 5x5)."""
+    if damping > 0.0 and _SOLVE1 is not None:
+        return _SOLVE1(A, b, signature="dd->d")  # type: ignore[no-any-return]
+    return np.asarray(np.linalg.solve(A, b), dtype=float)
+
+
 def _step(err: FloatArray, J: FloatArray, w_inv: FloatArray, damping: float) -> FloatArray:
     JW = J * w_inv  # J W^-1 (W diagonal)
     A = JW @ J.T
-    A[np.diag_indices_from(A)] += damping
-    return w_inv * (J.T @ np.linalg.solve(A, err))
+    A.flat[:: A.shape[0] + 1] += damping  # the diagonal (cheaper than diag_indices_from)
+    return w_inv * (J.T @ _solve(A, err, damping))
 
 
 def wdls_solve(
@@ -105,32 +117,33 @@ def wdls_solve(
     q = np.clip(np.asarray(q0, dtype=float).copy(), lo, hi)
     w_mid = joint_limit_weight(0.5 * (lo + hi), lo, hi, p.epsilon)
     mid = 0.5 * (lo + hi)
+    eps = p.epsilon
     err_norm = float("inf")
     history: list[float] = []
+    w_ = p.stall_window
     for i in range(p.max_iterations):
         err, J = residual(q)
-        err_norm = float(np.linalg.norm(err))
+        err_norm = math.sqrt(err @ err)  # == np.linalg.norm(err), without its overhead
         if err_norm < p.tolerance:
             return WDLSResult(q=q, converged=True, iterations=i, error_norm=err_norm)
         history.append(err_norm)
-        w_ = p.stall_window
         if w_ and len(history) > w_ and err_norm > 0.95 * history[-1 - w_]:
             return WDLSResult(q=q, converged=False, iterations=i, error_norm=err_norm)
         lam = p.damping + p.adaptive_damping * err_norm * err_norm
-        w = joint_limit_weight(q, lo, hi, p.epsilon)
+        w = 1.0 / ((q - lo) ** 2 + eps) + 1.0 / ((hi - q) ** 2 + eps)  # joint_limit_weight
         dq = _step(err, J, 1.0 / w, lam)
         if p.directional:
             away = np.sign(dq) == np.sign(mid - q)  # moving away from the nearer limit
-            if np.any(away):
+            if away.any():
                 w = np.where(away, np.minimum(w, w_mid), w)
                 dq = _step(err, J, 1.0 / w, lam)
         dq *= p.dt
-        biggest = float(np.max(np.abs(dq))) if dq.size else 0.0
+        biggest = float(np.abs(dq).max()) if dq.size else 0.0
         if biggest > p.max_step:
             dq *= p.max_step / biggest
         q = np.clip(q + dq, lo, hi)
     err, _ = residual(q)
-    err_norm = float(np.linalg.norm(err))
+    err_norm = math.sqrt(err @ err)
     return WDLSResult(
         q=q,
         converged=err_norm < p.tolerance,

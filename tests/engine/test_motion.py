@@ -1,0 +1,74 @@
+"""MotionPlanner.reach: the stall exit of its WDLS starts changes no answer and no message."""
+
+from __future__ import annotations
+
+import pickle
+
+import numpy as np
+import pytest
+
+from yori.engine import motion
+from yori.engine.motion import MotionPlanner, ToolTarget, Unreachable
+from yori.exceptions import NoSolutionFound
+from yori.planning.limits import JointLimits
+from yori.robot.model import RobotModel
+
+
+@pytest.fixture(scope="module")
+def planner() -> MotionPlanner:
+    return MotionPlanner(RobotModel.load(), JointLimits.from_description())
+
+
+def _targets(planner: MotionPlanner, tilt: float) -> list[ToolTarget]:
+    """Tool poses of random right-arm configurations (waist fixed), the axis tilted by ``tilt``
+    rad about body x (0: reachable exactly; 1 rad: the 5-DoF arm cannot honour the axis)."""
+    rng = np.random.default_rng(3)
+    idx = planner.owned("right", False)
+    lo, hi = planner.limits.lower[idx], planner.limits.upper[idx]
+    c, s = np.cos(tilt), np.sin(tilt)
+    tilt_x = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+    out = []
+    for k in range(8):
+        q = np.zeros(11)
+        q[idx] = rng.uniform(0.6 * lo, 0.6 * hi)
+        T = planner.robot.fk(q, "right_tcp")
+        out.append(ToolTarget(T[:3, 3].copy(), tilt_x @ T[:3, 2], f"target {k}"))
+    return out
+
+
+def _answer(planner: MotionPlanner, target: ToolTarget) -> tuple[str, object]:
+    try:
+        return "reached", planner.reach("right", target, np.zeros(11), with_waist=False).q
+    except NoSolutionFound as exc:
+        return "unreachable", str(exc)
+
+
+@pytest.mark.parametrize("tilt", [0.0, 1.0])
+def test_stall_exit_gives_the_answers_and_messages_of_full_starts(
+    planner: MotionPlanner, tilt: float, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    targets = _targets(planner, tilt)
+    fast = [_answer(planner, t) for t in targets]
+    monkeypatch.setattr(motion, "STALL", 0)  # every start runs its 200 iterations
+    full = [_answer(planner, t) for t in targets]
+    kinds = {kind for kind, _ in fast}
+    assert kinds == ({"reached"} if tilt == 0.0 else {"unreachable"})
+    for (kind_a, a), (kind_b, b) in zip(fast, full, strict=True):
+        assert kind_a == kind_b
+        if kind_a == "reached":
+            np.testing.assert_array_equal(a, b)  # bit for bit: the same plan
+        else:
+            assert a == b and "best residual" in str(a)
+
+
+def test_unreachable_message_is_computed_once_when_read(planner: MotionPlanner) -> None:
+    target = _targets(planner, 1.0)[3]
+    with pytest.raises(Unreachable) as info:
+        planner.reach("right", target, np.zeros(11), with_waist=False)
+    exc = info.value
+    assert exc.args == ("right arm cannot reach target 3",)  # nothing computed yet
+    text = str(exc)
+    assert text.startswith("right arm cannot reach target 3: best residual ")
+    assert exc.args == (text,) and str(exc) == text
+    copy = pickle.loads(pickle.dumps(exc))
+    assert type(copy) is NoSolutionFound and str(copy) == text
