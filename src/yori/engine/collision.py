@@ -58,15 +58,20 @@ class CollisionChecker:
                 self._free[m.body(int(m.jnt_bodyid[j])).name] = int(m.jnt_qposadr[j])
         self._geom_root = m.body_rootid[m.geom_bodyid]
         self._geom_body = m.geom_bodyid
+        self._robot_geom = self._geom_root == self._robot_root
+        self._qadr_array = np.array(self._qadr, dtype=int)
+        self._body_id = {m.body(b).name: b for b in range(m.nbody)}
+        self._quat_memo: dict[bytes, FloatArray] = {}
         # which part a robot geom belongs to ('left', 'right', or 'torso' for base/waist)
         self._geom_side = []
         for g in range(m.ngeom):
             body = m.body(int(m.geom_bodyid[g])).name
             side = body.split("_", 1)[0] if body.startswith(("left_", "right_")) else "torso"
             self._geom_side.append(side)
+        self._side_array = np.array(self._geom_side)
         # robot (2/1) against the cell (1/2) and the movables (3/3); cell-cell pairs are skipped
         # by the broad phase, robot-robot pairs and the holder's own load below
-        robot = self._geom_root == self._robot_root
+        robot = self._robot_geom
         movable = np.isin(
             self._geom_body,
             [
@@ -80,15 +85,72 @@ class CollisionChecker:
 
     def place(self, poses: dict[str, FloatArray]) -> None:
         """Put free bodies at world poses (4x4)."""
-        from scipy.spatial.transform import Rotation
+        names = [n for n in poses if n in self._free]
+        quats = self._quats([poses[n] for n in names], memo=True)
+        for name, quat in zip(names, quats, strict=True):
+            adr = self._free[name]
+            self.data.qpos[adr : adr + 3] = poses[name][:3, 3]
+            self.data.qpos[adr + 3 : adr + 7] = quat
 
-        for name, T in poses.items():
+    def _quats(self, poses: list[FloatArray], memo: bool = False) -> list[FloatArray]:
+        """MuJoCo (w, x, y, z) quaternions of the rotations of ``poses``; ``memo`` remembers
+        them by matrix (the cell's parked bodies are placed again for every motion checked)."""
+        if not memo:
+            return _quaternions(poses)
+        keys = [T[:3, :3].tobytes() for T in poses]
+        missing = [i for i, k in enumerate(keys) if k not in self._quat_memo]
+        if len(self._quat_memo) + len(missing) > 4096:
+            self._quat_memo.clear()
+            missing = list(range(len(keys)))
+        for i, quat in zip(missing, _quaternions([poses[i] for i in missing]), strict=True):
+            self._quat_memo[keys[i]] = quat
+        return [self._quat_memo[k] for k in keys]
+
+    def _masks(
+        self, held: Iterable[str], ignore: Iterable[str], parts: Iterable[str] | None
+    ) -> tuple[NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_]]:
+        """Per geom: on the robot's side (robot or carried), to be ignored, counted as ours."""
+        body = self._geom_body
+        held_ids = [self._body_id[n] for n in held if n in self._body_id]
+        skip_ids = [self._body_id[n] for n in ignore if n in self._body_id]
+        load = np.isin(body, held_ids)
+        mine = self._robot_geom | load
+        skip = np.isin(body, skip_ids)
+        counts = load | (True if parts is None else np.isin(self._side_array, list(parts)))
+        return mine, skip, counts
+
+    def _query(
+        self,
+        q: FloatArray,
+        carried: dict[str, FloatArray],
+        quats: list[FloatArray],
+        masks: tuple[NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_]],
+    ) -> list[Contact]:
+        mj, m, d = self._mj, self.model, self.data
+        d.qpos[self._qadr_array] = q
+        for (name, T), quat in zip(carried.items(), quats, strict=True):
             adr = self._free.get(name)
-            if adr is None:
-                continue
-            x, y, z, w = Rotation.from_matrix(T[:3, :3]).as_quat()
-            self.data.qpos[adr : adr + 3] = T[:3, 3]
-            self.data.qpos[adr + 3 : adr + 7] = (w, x, y, z)
+            if adr is not None:
+                d.qpos[adr : adr + 3] = T[:3, 3]
+                d.qpos[adr + 3 : adr + 7] = quat
+        mj.mj_kinematics(m, d)
+        mj.mj_collision(m, d)
+        if d.ncon == 0:
+            return []
+        mine, skip, counts = masks
+        dist = d.contact.dist
+        geom = d.contact.geom
+        g1, g2 = geom[:, 0], geom[:, 1]
+        first_mine = mine[g1]
+        ours = np.where(first_mine, g1, g2)
+        other = np.where(first_mine, g2, g1)
+        # deep enough; one side the robot (or what it holds), the other the cell; not ignored;
+        # and (inside a parallel branch) a part this branch answers for
+        keep = ~(dist > -PENETRATION) & (first_mine != mine[g2]) & ~skip[other] & counts[ours]
+        return [
+            Contact(_name(m, int(ours[k])), _name(m, int(other[k])), float(-dist[k]))
+            for k in np.flatnonzero(keep)
+        ]
 
     def contacts(
         self,
@@ -101,33 +163,8 @@ class CollisionChecker:
 
         ``parts`` limits the robot side to those parts ('left', 'right', 'torso'; carried bodies
         always count): a branch of a parallel block answers for its own arm only."""
-        mj, m, d = self._mj, self.model, self.data
-        for adr, value in zip(self._qadr, q, strict=True):
-            d.qpos[adr] = value
-        self.place(carried)
-        mj.mj_kinematics(m, d)
-        mj.mj_collision(m, d)
-        held = {mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, n) for n in carried}
-        skip = {mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, n) for n in ignore} - {-1}
-        out = []
-        for c in d.contact[: d.ncon]:
-            if c.dist > -PENETRATION:
-                continue
-            sides = []
-            for g in (c.geom1, c.geom2):
-                body = int(self._geom_body[g])
-                sides.append(self._geom_root[g] == self._robot_root or body in held)
-            if sides[0] == sides[1]:  # robot-robot (or held-robot) or cell-cell: not ours
-                continue
-            other = c.geom2 if sides[0] else c.geom1
-            if int(self._geom_body[other]) in skip:
-                continue
-            mine = c.geom1 if sides[0] else c.geom2
-            own_load = int(self._geom_body[mine]) in held
-            if parts is not None and not own_load and self._geom_side[mine] not in parts:
-                continue
-            out.append(Contact(_name(m, mine), _name(m, other), float(-c.dist)))
-        return out
+        masks = self._masks(carried, ignore, parts)
+        return self._query(q, carried, self._quats(list(carried.values())), masks)
 
     def first_contact(
         self,
@@ -141,13 +178,34 @@ class CollisionChecker:
 
         ``carried_at(q) -> {body: world pose}`` places what the arms hold at each sample.
         """
+        rows = range(0, len(qs), stride)
+        carried = [carried_at(qs[i]) for i in rows]
+        # every carried pose of the path in one quaternion conversion
+        flat = self._quats([T for poses in carried for T in poses.values()])
         ignore = tuple(ignore)
-        part_set = None if parts is None else tuple(parts)
-        for i in range(0, len(qs), stride):
-            found = self.contacts(qs[i], carried_at(qs[i]), ignore, part_set)
+        masks: dict[tuple[str, ...], Any] = {}
+        at = 0
+        for i, poses in zip(rows, carried, strict=True):
+            held = tuple(poses)
+            if held not in masks:
+                masks[held] = self._masks(held, ignore, parts)
+            quats = flat[at : at + len(held)]
+            at += len(held)
+            found = self._query(qs[i], poses, quats, masks[held])
             if found:
                 return i, max(found, key=lambda c: c.depth)
         return None
+
+
+def _quaternions(poses: list[FloatArray]) -> list[FloatArray]:
+    """(w, x, y, z) of each pose's rotation: scipy's, in one call for all of them (the same
+    numbers as one call each, at a fraction of the cost)."""
+    if not poses:
+        return []
+    from scipy.spatial.transform import Rotation
+
+    xyzw = Rotation.from_matrix(np.stack([T[:3, :3] for T in poses])).as_quat()
+    return [np.array([w, x, y, z]) for x, y, z, w in xyzw]
 
 
 def _name(model: Any, geom: int) -> str:
