@@ -62,11 +62,11 @@ def kinematic(ctx: CheckContext) -> Iterable[Diagnostic]:
 
 
 def _joint_violations(
-    traj: Trajectory, limits: JointLimits, model: RobotModel
+    traj: Trajectory, limits: JointLimits, tau: FloatArray
 ) -> Iterator[tuple[str, str, float, float, float]]:
-    """(kind, joint, time, value, limit) of every joint over a limit, worst sample per joint."""
+    """(kind, joint, time, value, limit) of every joint over a limit, worst sample per joint
+    (``tau``: the trajectory's RNEA torques with its payload)."""
     lim = limits.subset(traj.joint_names)
-    tau = traj.torques(model)
     values = {
         "velocity": (traj.dq, lim.velocity, "rad/s"),
         "acceleration": (traj.ddq, lim.acceleration, "rad/s^2"),
@@ -101,13 +101,13 @@ class _Timeline:
     tau: list[FloatArray]
     step: list[int]
 
-    def add(self, t0: float, traj: Trajectory, model: RobotModel, step: int) -> None:
+    def add(self, t0: float, traj: Trajectory, tau: FloatArray, step: int) -> None:
+        """``traj`` from ``t0`` s of the dish with its RNEA torques ``tau``."""
         held_still = not np.any(traj.dq) and not np.any(traj.ddq)
         if held_still:  # a hold: one static torque for the whole duration
-            tau = traj.torques(model)[:1]
+            tau = tau[:1]
             times, widths = np.array([0.0]), np.array([traj.duration])
         else:
-            tau = traj.torques(model)
             times = traj.times - traj.times[0]
             widths = np.diff(np.append(times, times[-1]))
         for ti, wi, taui in zip(times, widths, tau, strict=True):
@@ -138,7 +138,34 @@ class _Timeline:
         return rms[best, np.arange(rms.shape[1])], edges[best], steps, w
 
 
-def _thermal(cell: Any, steps: tuple) -> Iterator[Diagnostic]:  # type: ignore[type-arg]
+class _Torques:
+    """RNEA torques of each planned trajectory with its payloads, computed once for both the
+    limit check and the sustained-load timeline (one loaded model per payload combination)."""
+
+    def __init__(self, robot: RobotModel) -> None:
+        self.robot = robot
+        self._models: dict[tuple[tuple[str, float], ...], RobotModel] = {}
+        self._tau: dict[int, tuple[Trajectory, FloatArray]] = {}
+
+    def model(self, payloads: dict[str, float]) -> RobotModel:
+        key = tuple((arm, mass) for arm, mass in payloads.items() if mass > 0)
+        if key not in self._models:
+            model = self.robot
+            for arm, mass in key:
+                model = model.with_payload(arm, mass)
+            self._models[key] = model
+        return self._models[key]
+
+    def of(self, seg: Any) -> FloatArray:
+        """Torques along ``seg.trajectory`` (keyed by the segment object, kept alive here)."""
+        hit = self._tau.get(id(seg))
+        if hit is None:
+            hit = (seg, seg.trajectory.torques(self.model(seg.payloads)))
+            self._tau[id(seg)] = hit
+        return hit[1]
+
+
+def _thermal(cell: Any, steps: tuple, torques: _Torques) -> Iterator[Diagnostic]:  # type: ignore[type-arg]
     """Sustained load over the whole predicted dish against the continuous ratings."""
     line = _Timeline([], [], [], [])
     t0 = 0.0
@@ -147,11 +174,7 @@ def _thermal(cell: Any, steps: tuple) -> Iterator[Diagnostic]:  # type: ignore[t
             continue
         for seg in step.plan.segments:
             if seg.trajectory is not None:
-                model = cell.robot
-                for arm, mass in seg.payloads.items():
-                    if mass > 0:
-                        model = model.with_payload(arm, mass)
-                line.add(t0, seg.trajectory, model, index)
+                line.add(t0, seg.trajectory, torques.of(seg), index)
             t0 += seg.duration
     if not line.t:
         return
@@ -177,21 +200,18 @@ def dynamic(ctx: CheckContext) -> Iterable[Diagnostic]:
     cell, steps = _steps(ctx)
     if cell is None:
         return
+    torques = _Torques(cell.robot)
     for step in steps:
         if step.plan is None:
             continue
         for seg in step.plan.segments:
             if seg.trajectory is None:
                 continue
-            model = cell.robot
-            for arm, mass in seg.payloads.items():
-                if mass > 0:
-                    model = model.with_payload(arm, mass)
             carried = ", ".join(
                 f"{m:g} kg in the {a} arm" for a, m in seg.payloads.items() if m > 0
             )
             for kind, joint, t, value, limit in _joint_violations(
-                seg.trajectory, cell.limits, model
+                seg.trajectory, cell.limits, torques.of(seg)
             ):
                 yield Diagnostic(
                     "D001",
@@ -203,7 +223,7 @@ def dynamic(ctx: CheckContext) -> Iterable[Diagnostic]:
                     via=step.call.via,
                     exit_code=EXIT_INFEASIBLE,
                 )
-    yield from _thermal(cell, steps)
+    yield from _thermal(cell, steps, torques)
 
 
 register_level("kinematic", kinematic, replace=True)

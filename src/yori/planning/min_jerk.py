@@ -75,6 +75,11 @@ def _segments_trajectory(
     t = _knots(float(starts[-1]), dt)
     t = np.unique(np.concatenate([t, starts]))
     seg = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(durations) - 1)
+    hq = None if held_q is None else np.asarray(held_q, dtype=float)
+    if not np.any(coeffs[..., 1:]):  # at rest throughout (a hold): the numbers the sums below
+        q = coeffs[seg, :, 0] + 0.0  # give (c0 + 0 s + ... = c0, derivatives 0), without the
+        zero = np.zeros_like(q)  # (N, n, 6) power table of a minutes-long wait
+        return Trajectory(t, q, zero, zero, zero, tuple(joint_names), hq, label)
     h = durations[seg][:, None]
     s = ((t - starts[seg])[:, None]) / h
     c = coeffs[seg]
@@ -83,7 +88,6 @@ def _segments_trajectory(
     dq = np.sum(c[..., 1:] * pw[..., :5] * np.arange(1, 6), axis=-1) / h
     ddq = np.sum(c[..., 2:] * pw[..., :4] * np.array([2, 6, 12, 20]), axis=-1) / h**2
     jerk = np.sum(c[..., 3:] * pw[..., :3] * np.array([6, 24, 60]), axis=-1) / h**3
-    hq = None if held_q is None else np.asarray(held_q, dtype=float)
     return Trajectory(t, q, dq, ddq, jerk, tuple(joint_names), hq, label)
 
 

@@ -57,6 +57,12 @@ def quintic_hermite_coefficients(
     return np.stack([q0, hv0, ha0 / 2, c3, c4, c5], axis=-1)
 
 
+def _same_rows(a: FloatArray) -> bool:
+    """Whether every row of ``a`` is bit for bit its first (then RNEA's answer is too)."""
+    bits = np.ascontiguousarray(a).view(np.int64)
+    return bool(np.all(bits == bits[:1]))
+
+
 def _frozen(x: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray:
     a = np.array(x, dtype=float)
     if a.shape != shape:
@@ -206,6 +212,8 @@ class Trajectory:
         ddq = np.zeros_like(full)
         dq[:, idx] = self.dq
         ddq[:, idx] = self.ddq
+        if all(_same_rows(x) for x in (full, dq, ddq)):  # a hold: one state, one torque
+            return np.tile(model.rnea(full[0], dq[0], ddq[0])[idx], (full.shape[0], 1))
         tau = np.array([model.rnea(full[i], dq[i], ddq[i]) for i in range(full.shape[0])])
         return tau[:, idx]
 
