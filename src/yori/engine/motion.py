@@ -74,6 +74,25 @@ class Reach:
     """Smallest distance (rad) of an owned joint to its limit."""
 
 
+_LINALG = getattr(np.linalg, "_umath_linalg", None)
+
+
+def _inv(A: FloatArray) -> FloatArray:
+    """``np.linalg.inv`` of a positive-definite float64 matrix: the gufunc it calls (the same
+    numbers) without the wrapper's checks."""
+    if _LINALG is None:
+        return np.asarray(np.linalg.inv(A), dtype=float)
+    return _LINALG.inv(A, signature="d->d")  # type: ignore[no-any-return]
+
+
+def _solve(A: FloatArray, b: FloatArray) -> FloatArray:
+    """``np.linalg.solve(A, b)`` for a positive-definite float64 ``A`` and a vector ``b`` (as
+    :func:`_inv`)."""
+    if _LINALG is None:
+        return np.asarray(np.linalg.solve(A, b), dtype=float)
+    return _LINALG.solve1(A, b, signature="dd->d")  # type: ignore[no-any-return]
+
+
 def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
     """``np.cross`` of two 3-vectors (the same products and differences, a tenth of the cost)."""
     a0, a1, a2 = a
@@ -160,9 +179,9 @@ class MotionPlanner:
                 return err_p, J[:3]
             z = R[:, 2]
             err_r = _cross(z, axis)
-            P = eye3 - np.outer(z, z)
+            P = eye3 - z[:, None] * z  # np.outer(z, z)
             w = target.axis_weight
-            return np.concatenate([err_p, w * err_r]), np.vstack([J[:3], w * (P @ J[3:])])
+            return np.concatenate([err_p, w * err_r]), np.concatenate([J[:3], w * (P @ J[3:])])
 
         params = WDLSParams(max_iterations=200, tolerance=tolerance * 0.01, stall_window=STALL)
         # restarts seeded by the target's name: the same plan in every process (hash() is not)
@@ -274,11 +293,13 @@ class MotionPlanner:
         world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
         jacobian, placement = pin.computeFrameJacobian, pin.updateFramePlacement
 
+        cols = np.asarray(idx, dtype=np.intp)
+
         def kinematics(x: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
             q = q0.copy()
-            q[idx] = x
-            J = jacobian(model, data, q, fid, world)[:, idx]
-            T = np.array(placement(model, data, fid).homogeneous)
+            q[cols] = x
+            J = jacobian(model, data, q, fid, world)[:, cols]
+            T = np.asarray(placement(model, data, fid).homogeneous)  # a fresh array already
             return T[:3, :3], T[:3, 3], J
 
         return kinematics
@@ -318,17 +339,18 @@ class MotionPlanner:
             e_p = goal - p
             e_r = _cross(z, axis)
             Jp = J[:3]
-            Jr = (eye3 - np.outer(z, z)) @ J[3:]
-            Jp_pinv = Jp.T @ np.linalg.inv(Jp @ Jp.T + damp)
+            Jr = (eye3 - z[:, None] * z) @ J[3:]  # z[:, None] * z is np.outer(z, z)
+            Jp_pinv = Jp.T @ _inv(Jp @ Jp.T + damp)
             dq1 = Jp_pinv @ e_p
             N = eye_n - Jp_pinv @ Jp
             JrN = Jr @ N
-            dq2 = N @ JrN.T @ np.linalg.solve(JrN @ JrN.T + reg, e_r - Jr @ dq1)
+            dq2 = N @ JrN.T @ _solve(JrN @ JrN.T + reg, e_r - Jr @ dq1)
             step = dq1 + 0.5 * dq2
             biggest = float(np.abs(step).max())
-            step *= min(1.0, 0.2 / max(biggest, 1e-12))
-            x = np.clip(x + step, lo, hi)
-            if float(np.abs(step).max()) < 1e-7:
+            scale = min(1.0, 0.2 / max(biggest, 1e-12))
+            step *= scale
+            x = np.minimum(np.maximum(x + step, lo), hi)  # np.clip, without its wrapper
+            if biggest * scale < 1e-7:  # == max |step| after scaling (rounding is monotonic)
                 break
         return x
 

@@ -141,7 +141,7 @@ def wdls_solve(
         biggest = float(np.abs(dq).max()) if dq.size else 0.0
         if biggest > p.max_step:
             dq *= p.max_step / biggest
-        q = np.clip(q + dq, lo, hi)
+        q = np.minimum(np.maximum(q + dq, lo), hi)  # np.clip, without its wrapper
     err, _ = residual(q)
     err_norm = math.sqrt(err @ err)
     return WDLSResult(
