@@ -83,6 +83,10 @@ class CollisionChecker:
         m.geom_contype[:] = np.where(robot, 2, np.where(movable, 3, 1))
         m.geom_conaffinity[:] = np.where(robot, 1, np.where(movable, 3, 2))
 
+    def reset(self) -> None:
+        """Back to the scene's initial state (every body where the scene file puts it)."""
+        self._mj.mj_resetData(self.model, self.data)
+
     def place(self, poses: dict[str, FloatArray]) -> None:
         """Put free bodies at world poses (4x4)."""
         names = [n for n in poses if n in self._free]

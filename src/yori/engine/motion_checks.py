@@ -13,7 +13,6 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
-from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -26,6 +25,7 @@ from yori.schemas.diagnostics import Diagnostic
 FloatArray = np.ndarray
 
 if TYPE_CHECKING:
+    from yori.engine.plan import Plan
     from yori.planning.limits import JointLimits
     from yori.planning.trajectory import Trajectory
     from yori.robot.model import RobotModel
@@ -33,19 +33,39 @@ if TYPE_CHECKING:
 __all__ = ["dynamic", "kinematic"]
 
 
-@lru_cache(maxsize=8)
-def _predicted(path: str, mtime: float) -> tuple:  # type: ignore[type-arg]
-    from yori.engine.session import Cell
+class _Predictions:
+    """Each recipe's cell and predicted steps, planned once per file version (the kinematic and
+    the dynamic level, and a later validation of the same file, share them); the 8 latest."""
 
-    cell = Cell.from_recipe(path)
-    return cell, tuple(cell.predict())
+    def __init__(self, size: int = 8) -> None:
+        self.size = size
+        self._cache: dict[tuple[str, float], tuple[Any, tuple[Any, ...]]] = {}
+
+    def __call__(self, path: str, mtime: float, plan: Plan | None = None) -> tuple:  # type: ignore[type-arg]
+        """``(cell, steps)`` of ``path``; ``plan``: the recipe as the ladder compiled it
+        (default: compile it again)."""
+        key = (path, mtime)
+        if key not in self._cache:
+            from yori.engine.session import Cell
+
+            cell = Cell.from_recipe(path) if plan is None else Cell.from_plan(plan, path)
+            if len(self._cache) >= self.size:
+                self._cache.pop(next(iter(self._cache)))
+            self._cache[key] = (cell, tuple(cell.predict()))
+        return self._cache[key]
+
+    def cache_clear(self) -> None:
+        self._cache.clear()
+
+
+_predicted = _Predictions()
 
 
 def _steps(ctx: CheckContext) -> tuple:  # type: ignore[type-arg]
     if ctx.plan.kind != "recipe":
         return None, ()
     p = Path(ctx.path)
-    return _predicted(str(p), p.stat().st_mtime)
+    return _predicted(str(p), p.stat().st_mtime, ctx.plan)
 
 
 def kinematic(ctx: CheckContext) -> Iterable[Diagnostic]:

@@ -65,13 +65,17 @@ class Cell:
     @classmethod
     def from_recipe(cls, path: str | Path) -> Cell:
         from yori.engine.compile import compile_or_raise
-        from yori.kitchen import load_layout
+
+        return cls.from_plan(compile_or_raise(Path(path)), path)
+
+    @classmethod
+    def from_plan(cls, plan: Plan, path: str | Path) -> Cell:
+        """The cell of an already compiled recipe ``plan`` (read from ``path``)."""
         from yori.schemas.search_path import SearchPath
 
         recipe = Path(path)
-        plan = compile_or_raise(recipe)
         kitchen = SearchPath.for_file(recipe).resolve(plan.kitchen or "kitchens/yori_cell.yaml")
-        return cls(plan, load_layout(kitchen), recipe)
+        return cls(plan, _layout(Path(kitchen)), recipe)
 
     # belief ----------------------------------------------------------------------------------
     def initial_state(self) -> WorldState:
@@ -89,11 +93,10 @@ class Cell:
     def collisions(self) -> Any:
         """The plan-time collision checker of this kitchen (built once; None without MuJoCo)."""
         if self._collisions is None:
-            from yori.engine.collision import CollisionChecker
             from yori.exceptions import MissingExtraError
 
             try:
-                self._collisions = CollisionChecker(self.scene(), self.robot.joint_names)
+                self._collisions = _checker(self.scene(), self.robot.joint_names)
             except MissingExtraError:
                 return None
         return self._collisions
@@ -178,6 +181,40 @@ class Cell:
             return executor.run()
         finally:
             backend.close()
+
+
+_LAYOUTS: dict[tuple[str, int], Any] = {}
+_CHECKERS: dict[tuple[str, int, tuple[str, ...]], Any] = {}
+
+
+def _layout(path: Path) -> Any:
+    """The kitchen layout at ``path``, parsed once per process and file version (layouts are
+    immutable): validating several recipes of one kitchen reads it once."""
+    from yori.kitchen import load_layout
+
+    key = (str(path.resolve()), path.stat().st_mtime_ns)
+    if key not in _LAYOUTS:
+        if len(_LAYOUTS) >= 8:
+            _LAYOUTS.clear()
+        _LAYOUTS[key] = load_layout(path)
+    return _LAYOUTS[key]
+
+
+def _checker(scene: Path, joints: tuple[str, ...]) -> Any:
+    """A collision checker of ``scene``, loaded once per process and file version and shared by
+    the cells of that kitchen: each cell gets it reset to the scene's initial state, exactly as
+    a fresh one (loading the MuJoCo model is most of its cost)."""
+    from yori.engine.collision import CollisionChecker
+
+    key = (str(scene.resolve()), scene.stat().st_mtime_ns, tuple(joints))
+    checker = _CHECKERS.get(key)
+    if checker is None:
+        if len(_CHECKERS) >= 4:
+            _CHECKERS.clear()
+        checker = _CHECKERS[key] = CollisionChecker(scene, joints)
+    else:
+        checker.reset()
+    return checker
 
 
 def _calls(node: PlanNode, in_parallel: bool) -> Iterator[tuple[SkillCall, bool, Skill | None]]:

@@ -24,7 +24,6 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import minimize
 
 from yori.exceptions import InvalidInputError
 from yori.planning.limits import JointLimits
@@ -255,6 +254,8 @@ def optimal_fractions(wp: FloatArray) -> FloatArray:
     def cost(z: FloatArray) -> float:
         f = np.exp(z) / np.sum(np.exp(z))
         return through_vias_coefficients(wp, f)[1]
+
+    from scipy.optimize import minimize  # only here: importing it costs ~0.3 s
 
     res = minimize(cost, np.log(f0), method="Nelder-Mead", options={"xatol": 1e-6, "fatol": 1e-9})
     z = res.x
