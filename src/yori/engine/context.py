@@ -34,6 +34,15 @@ APPROACH_CLEARANCE = 0.10
 """Pre-grasp / retreat distance along the approach direction, m."""
 LIFT = 0.06
 """Lift after a grasp and descent before a release, m."""
+RECENTRE_STEPS = 3
+RECENTRE_TOLERANCE = 0.005
+"""How far (m) a held load's centre may end from where it was asked for (relaxed poses)."""
+CONTAINERS = frozenset({"fry_basket", "induction_pan", "pot", "plate", "tray"})
+"""Tool/object types food can rest in (or on): food let go above one goes with it."""
+VESSEL_FLOOR = 0.005
+"""Height of a vessel's inner floor above its body origin (its bottom), m."""
+CATCH_HEIGHT = 0.5
+"""Food let go at most this far (m) above a container's bottom falls into it."""
 
 
 def tool_rotation(approach: FloatArray) -> FloatArray:
@@ -66,6 +75,9 @@ class WorldState:
     held: dict[str, Held] = field(default_factory=dict)
     tool: dict[str, str] = field(default_factory=dict)
     """Tool mounted on each arm's tool changer (absent = bare flange)."""
+    inside: dict[str, tuple[str, FloatArray]] = field(default_factory=dict)
+    """Food resting in (or on) a container: object -> (container, container_T_object). It
+    moves with the container, and its mass counts in the load of the arm that holds it."""
 
     def copy(self) -> WorldState:
         return copy.deepcopy(self)
@@ -75,6 +87,10 @@ class WorldState:
             if held.name == name:
                 return arm
         return None
+
+    def contents(self, container: str) -> list[str]:
+        """What rests in ``container`` (directly)."""
+        return [name for name, (c, _) in self.inside.items() if c == container]
 
 
 @dataclass
@@ -116,6 +132,9 @@ class PlanContext:
         arm = self.state.holder_of(name)
         if arm is not None:
             return self.tcp(arm) @ self.state.held[arm].tcp_T_object
+        if name in self.state.inside:
+            container, container_T_object = self.state.inside[name]
+            return self.pose(container) @ container_T_object
         return self.state.poses[name]
 
     def tcp(self, arm: str, q: FloatArray | None = None) -> FloatArray:
@@ -124,8 +143,111 @@ class PlanContext:
         return self.world_T_body @ self.robot.fk(qq, f"{arm}_tcp")
 
     def carried(self, q: FloatArray) -> dict[str, FloatArray]:
-        """World poses of what the arms hold, with the arms at ``q``."""
-        return {h.name: self.tcp(arm, q) @ h.tcp_T_object for arm, h in self.state.held.items()}
+        """World poses of what the arms hold (and what rests in it), with the arms at ``q``."""
+        out = {}
+        for arm, h in self.state.held.items():
+            T = self.tcp(arm, q) @ h.tcp_T_object
+            out[h.name] = T
+            for name in self.state.contents(h.name):
+                out[name] = T @ self.state.inside[name][1]
+        return out
+
+    def load(self, arm: str) -> float:
+        """Mass (kg) ``arm`` carries: what it holds plus what rests in it."""
+        held = self.state.held.get(arm)
+        if held is None:
+            return 0.0
+        return held.mass + sum(self._mass(n) for n in self.state.contents(held.name))
+
+    def load_centre(self, arm: str) -> tuple[float, FloatArray]:
+        """Mass (kg) and centre of mass (``arm``'s tool-point frame) of what it carries, from
+        the tool/object geometry the simulation is built from (mass split by volume) and what
+        rests in it."""
+        held = self.state.held.get(arm)
+        if held is None:
+            return 0.0, np.zeros(3)
+        parts = [(held.mass, held.tcp_T_object @ self._com(held.name))]
+        for name in self.state.contents(held.name):
+            rel = self.state.inside[name][1]
+            parts.append((self._mass(name), held.tcp_T_object @ rel @ self._com(name)))
+        mass = sum(m for m, _ in parts)
+        if mass <= 0.0:
+            return 0.0, np.zeros(3)
+        centre = sum(m * c[:3] for m, c in parts) / mass
+        return float(mass), np.asarray(centre, dtype=float)
+
+    def _com(self, name: str) -> FloatArray:
+        """Centre of mass of a tool/object in its body frame (homogeneous 4-vector)."""
+        from yori.kitchen.geometry import body_prims
+
+        spec = self.layout.tools().get(name) or self.layout.objects().get(name)
+        if spec is None:
+            return np.array([0.0, 0.0, 0.0, 1.0])
+        T0 = self.layout.body_pose(name)
+        approach = T0[:3, :3].T @ self.layout.frame(f"{name}.grasp").approach
+        prims = [p for p in body_prims(spec, approach) if p.collide]
+        total = sum(p.volume for p in prims)
+        if total <= 0.0:
+            return np.array([0.0, 0.0, float(spec.size[2]) / 2.0, 1.0])
+        centres = [
+            (np.add(p.fromto[:3], p.fromto[3:]) / 2.0)
+            if p.fromto is not None
+            else np.asarray(p.pos)
+            for p in prims
+        ]
+        c = sum(p.volume * np.asarray(x, dtype=float) for p, x in zip(prims, centres, strict=True))
+        return np.array([*(np.asarray(c) / total), 1.0])
+
+    def _mass(self, name: str) -> float:
+        spec = self.layout.tools().get(name) or self.layout.objects().get(name)
+        return float(spec.mass) if spec is not None else 0.0
+
+    def settle(self, name: str, world_T: FloatArray) -> None:
+        """Belief update for food let go at ``world_T``: it comes to rest in the container
+        below it (on its floor, or on top of a plate or tray), or stays where it was let go."""
+        self.state.inside.pop(name, None)
+        self.state.poses[name] = world_T
+        spec = self.layout.objects().get(name)
+        if spec is None or spec.type != "food":
+            return
+        for other in self.state.poses:
+            found = self._container(other)
+            if other == name or found is None:
+                continue
+            size, floor = found
+            T_c = self.pose(other)
+            p = np.linalg.solve(T_c, world_T)[:3, 3]
+            if (
+                abs(p[0]) <= size[0] / 2
+                and abs(p[1]) <= size[1] / 2
+                and -0.02 <= p[2] <= CATCH_HEIGHT
+            ):
+                rel = np.asarray(np.linalg.solve(T_c, world_T), dtype=float)
+                yaw = np.arctan2(rel[1, 0], rel[0, 0])
+                rel[:3, :3] = [
+                    [np.cos(yaw), -np.sin(yaw), 0.0],
+                    [np.sin(yaw), np.cos(yaw), 0.0],
+                    [0.0, 0.0, 1.0],
+                ]
+                rel[2, 3] = floor
+                self.state.inside[name] = (other, rel)
+                self.state.poses[name] = T_c @ rel
+                return
+
+    def _container(self, name: str) -> tuple[tuple[float, float, float], float] | None:
+        """(size, floor height) of a container tool/object; None for anything else."""
+        spec = self.layout.tools().get(name) or self.layout.objects().get(name)
+        if spec is None or spec.type not in CONTAINERS:
+            return None
+        size = (float(spec.size[0]), float(spec.size[1]), float(spec.size[2]))
+        return size, size[2] if spec.type in ("plate", "tray") else VESSEL_FLOOR
+
+    def empty_into(self, container: str, target: str) -> None:
+        """Belief update for pouring ``container`` out over ``target`` (a container or a frame)."""
+        for name in self.state.contents(container):
+            T = self.location(target).copy() if target in self.state.poses else self.frame(target)
+            T[:3, 3] += [0.0, 0.0, 0.02]
+            self.settle(name, T)
 
     def location(self, name: str) -> FloatArray:
         """World pose of a tool/object (believed) or of a kitchen frame."""
@@ -179,13 +301,20 @@ class PlanContext:
         return ToolTarget(T[:3, 3].copy(), T[:3, 2].copy(), label, rotation, axis_weight)
 
     def reach(
-        self, arm: str, world_T_tcp: FloatArray, label: str, q_from: FloatArray
+        self,
+        arm: str,
+        world_T_tcp: FloatArray,
+        label: str,
+        q_from: FloatArray,
+        recentre: bool = False,
     ) -> FloatArray:
         """IK for a world tool-point pose, relaxing orientation only as far as needed.
 
         Full pose first (6 constraints: needs the waist), then position + tool axis (what a 5-DoF
         arm can honour when the axis lies in its plane), then the position exactly with the tool
         axis turned as close to the requested one as the arm allows (task priority).
+        ``recentre``: a relaxed pose puts the held load's centre (not the tool point) where the
+        full pose would have (see :meth:`_recentre`): pouring over a plate, say.
         """
         from yori.exceptions import NoSolutionFound
 
@@ -196,12 +325,45 @@ class PlanContext:
         for full, weight in attempts:
             try:
                 target = self.target(world_T_tcp, label, full, weight)
-                return self.planner.reach(arm, target, q_from, self.with_waist).q
+                q = self.planner.reach(arm, target, q_from, self.with_waist).q
+                if full or not recentre:
+                    return q
+                return self._recentre(arm, world_T_tcp, label, q, weight)
             except NoSolutionFound as exc:
                 error = exc
         if error is None:  # pragma: no cover - attempts is never empty
             raise NoSolutionFound(f"{arm} arm: no IK attempt for {label}")
         raise error
+
+    def _recentre(
+        self, arm: str, world_T_tcp: FloatArray, label: str, q: FloatArray, weight: float
+    ) -> FloatArray:
+        """With the orientation relaxed, the tool point is where asked but a held load (0.2 m
+        out for a basket) swings with the orientation the arm could take: move the tool point
+        so the load's centre is where the full pose would have put it (a few fixed-point steps)."""
+        from yori.exceptions import NoSolutionFound
+
+        held = self.state.held.get(arm)
+        if held is None:
+            return q
+        spec = self.layout.tools().get(held.name) or self.layout.objects().get(held.name)
+        height = float(spec.size[2]) if spec is not None else 0.0
+        centre = held.tcp_T_object @ np.array([0.0, 0.0, height / 2.0, 1.0])
+        goal = (world_T_tcp @ centre)[:3]
+        best = q
+        for _ in range(RECENTRE_STEPS):
+            T = self.tcp(arm, best)
+            miss = goal - (T @ centre)[:3]
+            if float(np.linalg.norm(miss)) < RECENTRE_TOLERANCE:
+                break
+            aim = world_T_tcp.copy()
+            aim[:3, 3] = T[:3, 3] + miss
+            try:
+                target = self.target(aim, label, False, weight)
+                best = self.planner.reach(arm, target, best, self.with_waist).q
+            except NoSolutionFound:
+                break
+        return best
 
 
 @dataclass

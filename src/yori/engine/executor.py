@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from yori.control.gains import joint_gains
 from yori.control.impedance import ArmImpedance, ImpedanceController
 from yori.control.inverse_dynamics import InverseDynamicsController
 from yori.control.reference import Reference
@@ -94,6 +95,11 @@ class Executor:
         self._models: dict[tuple[Any, ...], RobotModel] = {}
         desc = ctx.planner.robot.description
         self._arm_joints = {arm: list(desc.chain_indices(arm))[1:] for arm in ("left", "right")}
+        # stiff gains (acceleration units, scaled by the mass matrix): the light wrists get a
+        # higher bandwidth, else their tiny inertia leaves a held load's modelling error (a
+        # 0.2 N m gravity-torque error: 2 cm of a basket's centre of mass) as 0.3 rad of roll
+        self._kp = joint_gains(desc, 900.0, 3600.0)
+        self._kd = joint_gains(desc, 60.0, 120.0)
 
     # ---------------------------------------------------------------------------------------
     def _model(self, payloads: dict[str, tuple[float, tuple[float, float, float]]]) -> RobotModel:
@@ -140,7 +146,11 @@ class Executor:
         elif action.kind == "detach":
             if sim is not None:
                 sim.detach(action.arm)
-            rt.extras.setdefault("payload", {}).pop(action.arm, None)
+            loads = rt.extras.setdefault("payload", {})
+            loads.pop(action.arm, None)
+            held = self.ctx.state.held
+            for arm in [a for a in loads if a in held]:  # let go into a held container
+                loads[arm] = self._payload(held[arm].name)
         elif action.kind == "throw":
             if sim is None:
                 rt.extras["fault"] = (
@@ -168,7 +178,9 @@ class Executor:
         ref = Reference(rt.t, rt.q_ref, rt.dq_ref, rt.ddq_ref)
         stiff = controllers.get(("id", pkey))
         if stiff is None:
-            stiff = controllers[("id", pkey)] = InverseDynamicsController(model)
+            stiff = controllers[("id", pkey)] = InverseDynamicsController(
+                model, kp=self._kp, kd=self._kd
+            )
         tau = stiff.compute(rt.state, ref).tau_ff
         compliant = {arm: m for arm, m in rt.modes.items() if m.kind == "compliant"}
         if not compliant:
@@ -329,16 +341,15 @@ class Executor:
         """Mass and centre (in the holding arm's tool frame) of a just-latched tool/object."""
         layout = self.ctx.layout
         spec = layout.tools().get(name) or layout.objects().get(name)
-        for held in self.ctx.state.held.values():
-            if held.name == name:
-                height = float(spec.size[2]) if spec is not None else 0.0
-                centre = held.tcp_T_object @ np.array([0.0, 0.0, height / 2.0, 1.0])
+        for arm, held in self.ctx.state.held.items():
+            if held.name == name:  # with what rests in it (food in a basket)
+                mass, centre = self.ctx.load_centre(arm)
                 c = (
                     round(float(centre[0]), 4),
                     round(float(centre[1]), 4),
                     round(float(centre[2]), 4),
                 )
-                return held.mass, c
+                return mass, c
         return (float(spec.mass) if spec is not None else 0.0), (0.0, 0.0, 0.0)
 
     def _fault(self, t: float, fault: BackendFault) -> None:

@@ -247,7 +247,10 @@ class _Run:
                 continue
             body = self.bodies[name]
             target = params.at if skill == "release" else params.to
-            if target is None:  # released in place: it must stay where it was let go
+            settled = self._settled(name) if skill == "release" else None
+            if settled is not None:  # fell into a container: it ends where the belief has it
+                expected, label = settled
+            elif target is None:  # released in place: it must stay where it was let go
                 expected, label = s.xpos_end[body], "where it was released"
             elif target in self.bodies:  # onto a tool or object: on top of it
                 spec = self.cell.layout.tools().get(target) or self.cell.layout.objects().get(
@@ -261,6 +264,15 @@ class _Run:
             observed = self.final[body] if done_with else s.xpos_end[body]
             out.append(ObjectCheck(p.call, name, label, np.asarray(expected), np.asarray(observed)))
         return out
+
+    def _settled(self, name: str) -> tuple[np.ndarray, str] | None:
+        """Final believed position (and its label) of food that came to rest in a container
+        (body origins, as the simulation's body positions are)."""
+        ends = [p.after for p in self.predicted if getattr(p, "after", None) is not None]
+        if not ends or name not in ends[-1].inside:
+            return None
+        container = ends[-1].inside[name][0]
+        return self.cell.context(ends[-1]).pose(name)[:3, 3], f"in {container}"
 
     def _tracking(self) -> list[Diagnostic]:
         out = []

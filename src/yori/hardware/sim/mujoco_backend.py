@@ -80,6 +80,8 @@ class MujocoBackend(Backend):
         self._stale_ticks = 0
         self._wrenches: list[_Wrench] = []
         self._held: dict[str, str] = {}
+        self._sleep_policy: dict[int, int] = {}
+        """Sleep policy of each held body's kinematic tree before it was welded."""
         self._faults: list[BackendFault] = []
 
     # lifecycle ---------------------------------------------------------------------------
@@ -285,6 +287,11 @@ class MujocoBackend(Backend):
         scene.model.eq_data[eq, 10] = 1.0
         data.eq_active[eq] = 1
         self._held[arm] = body_name
+        # a welded body moving with a still arm would fall asleep and stay asleep (floating)
+        # once let go: it never sleeps while held
+        tree = int(scene.model.body_treeid[obj_id])
+        self._sleep_policy.setdefault(tree, int(scene.model.tree_sleep_policy[tree]))
+        scene.model.tree_sleep_policy[tree] = mujoco.mjtSleepPolicy.mjSLEEP_NEVER
 
     def detach(self, arm: str) -> None:
         """Let go of what ``arm`` holds (it falls under gravity). No-op if nothing is held."""
@@ -292,6 +299,10 @@ class MujocoBackend(Backend):
         obj = self._held.pop(arm, None)
         if obj is not None:
             data.eq_active[scene.hold_eq[(arm, obj)]] = 0
+            tree = int(scene.model.body_treeid[self.body_id(obj)])
+            policy = self._sleep_policy.pop(tree, None)
+            if policy is not None:  # falling now: it may sleep again once it rests
+                scene.model.tree_sleep_policy[tree] = policy
 
     # external forces ---------------------------------------------------------------------
     def apply_wrench(

@@ -45,7 +45,7 @@ def offset(
 
 
 def payloads(ctx: PlanContext) -> Mapping[str, float]:
-    return {arm: held.mass for arm, held in ctx.state.held.items()}
+    return {arm: ctx.load(arm) for arm in ctx.state.held}
 
 
 def move_tcp(
@@ -57,13 +57,16 @@ def move_tcp(
     duration: float | None = None,
     slow: float = 1.0,
     ignore: tuple[str, ...] = (),
+    recentre: bool = False,
 ) -> Segment:
     """A min-jerk segment taking ``arm``'s tool point to a world pose; updates ``ctx.state.q``.
+
+    ``recentre``: see :meth:`PlanContext.reach` (the held load's centre is what must be there).
 
     A stiff segment is collision-checked (``ignore``: bodies it is meant to come close to, e.g.
     the handle it is about to grasp) and detours over the top when the direct motion hits."""
     q0 = ctx.state.q
-    q1 = ctx.reach(arm, world_T_tcp, label, q0)
+    q1 = ctx.reach(arm, world_T_tcp, label, q0, recentre)
     T = duration if duration is not None else ctx.planner.duration_for(q0, q1) * slow
     traj = ctx.planner.segment(q0, q1, T)
     mode = mode or ControlMode.stiff()
@@ -94,8 +97,8 @@ def collision(
     carries the whole robot, so then every part counts."""
     if ctx.collisions is None:
         return None
-    held = {h.name for h in ctx.state.held.values()}
-    ctx.collisions.place({n: T for n, T in ctx.state.poses.items() if n not in held})
+    moving = set(ctx.carried(ctx.state.q))
+    ctx.collisions.place({n: ctx.pose(n) for n in ctx.state.poses if n not in moving})
     parts = None if arm is None or ctx.with_waist else (arm,)
     hit = ctx.collisions.first_contact(np.asarray(traj.q), ctx.carried, ignore, parts=parts)
     return None if hit is None else hit[1]
@@ -162,14 +165,16 @@ def attach(ctx: PlanContext, arm: str, name: str) -> Action:
     tcp_T_obj = np.asarray(np.linalg.solve(T_tcp, ctx.pose(name)), dtype=float)
     spec = ctx.layout.tools().get(name) or ctx.layout.objects().get(name)
     mass = float(spec.mass) if spec is not None else 0.0
+    ctx.state.inside.pop(name, None)  # taken out of the container it rested in
     ctx.state.held[arm] = Held(name, tcp_T_obj, mass)
     return Action("attach", arm=arm, target=name)
 
 
 def detach(ctx: PlanContext, arm: str) -> Action:
-    """Belief update + action: ``arm`` lets go; the object stays where the tool point put it."""
+    """Belief update + action: ``arm`` lets go; the object stays where the tool point put it
+    (food falls into the container below it, see :meth:`PlanContext.settle`)."""
     held = ctx.state.held.pop(arm)
-    ctx.state.poses[held.name] = ctx.tcp(arm) @ held.tcp_T_object
+    ctx.settle(held.name, ctx.tcp(arm) @ held.tcp_T_object)
     return Action("detach", arm=arm, target=held.name)
 
 

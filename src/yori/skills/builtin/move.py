@@ -21,6 +21,8 @@ LOW_TCP = 1.05
 """Below this height (world z, m; the modules' tops are at 0.74-0.92 m) a move to a named pose
 first rises by :data:`RISE` so the joint-space swing does not cut through a module."""
 RISE = 0.12
+BACK_OFFS = ((RISE, 0.0), (0.0, 0.15), (0.08, 0.15), (2 * RISE, 0.0))
+"""(up, in towards the waist axis) moves, m, tried in turn when a swing to a named pose hits."""
 NEAR = 0.2
 """Bodies resting this close (m) to a ``move: {to: frame}`` target may be touched on arrival."""
 
@@ -58,13 +60,23 @@ class Move(Skill):
             )
             seg = move_tcp(ctx, p.arm, T, f"move to {p.to}", mode, p.duration, ignore=near)
             return SkillPlan((seg,), ctx.state.q.copy())
-        segments = []
-        if ctx.tcp(p.arm)[2, 3] < LOW_TCP:  # down among the modules: rise before swinging
-            try:
-                up = offset(ctx.tcp(p.arm), np.array([0.0, 0.0, RISE]))
-                segments.append(move_tcp(ctx, p.arm, up, "rise", mode))
-            except NoSolutionFound:
-                pass
+        start = ctx.state.q.copy()
+        low = ctx.tcp(p.arm)[2, 3] < LOW_TCP  # down among the modules: rise before swinging
+        # when the swing hits (e.g. a basket just emptied over a plate): up first, or back in
+        for up, back in ((RISE, 0.0),) if low else ((0.0, 0.0), *BACK_OFFS):
+            ctx.state.q = start.copy()
+            segments = _back_off(ctx, p.arm, mode, up, back) if up or back else []
+            seg, q1 = self._swing(ctx, mode)
+            if collision(ctx, seg.trajectory) is None:  # type: ignore[arg-type]
+                break
+        segments.append(require_clear(ctx, seg, f"{p.arm} arm"))
+        ctx.state.q = q1
+        return SkillPlan(tuple(segments), ctx.state.q.copy())
+
+    def _swing(self, ctx: PlanContext, mode: ControlMode) -> tuple[Segment, np.ndarray]:
+        """The joint motion to the named pose from the believed configuration (via the ready
+        pose when the direct one collides); the belief is left unchanged."""
+        p = self.params
         q0 = ctx.state.q.copy()
         q1 = q0.copy()
         idx = list(ctx.robot.description.chain_indices(p.arm))[1:]
@@ -89,6 +101,19 @@ class Move(Skill):
             ]
             path = concatenate(parts, label=f"move to {p.pose} via ready")
             seg = replace(seg, label=path.label, duration=path.duration, trajectory=path)
-        segments.append(require_clear(ctx, seg, f"{p.arm} arm"))
-        ctx.state.q = q1
-        return SkillPlan(tuple(segments), q1)
+        return seg, q1
+
+
+def _back_off(
+    ctx: PlanContext, arm: str, mode: ControlMode, up: float, back: float
+) -> list[Segment]:
+    """The tool point ``up`` m higher and ``back`` m nearer the waist axis, orientation kept
+    (empty when the arm cannot)."""
+    T = ctx.tcp(arm)
+    radial = T[:3, 3] - ctx.world_T_body[:3, 3]
+    radial[2] = 0.0
+    delta = np.array([0.0, 0.0, up]) - back * radial / max(float(np.linalg.norm(radial)), 1e-9)
+    try:
+        return [move_tcp(ctx, arm, offset(T, delta), "rise" if not back else "back off", mode)]
+    except NoSolutionFound:
+        return []

@@ -31,8 +31,8 @@ def first_location(node: PlanNode, ctx: PlanContext) -> np.ndarray | None:
             name = getattr(node.params, field, None)
             if not isinstance(name, str) or name == "none":
                 continue
-            if name in ctx.state.poses:
-                return ctx.state.poses[name][:3, 3]
+            if name in ctx.state.poses:  # believed: where it rests, or in the hand
+                return ctx.pose(name)[:3, 3]
             if name in ctx.layout.frames():
                 return ctx.frame(name)[:3, 3]
             if name in ctx.layout.appliances():
