@@ -21,7 +21,9 @@ def planner() -> MotionPlanner:
 
 def _targets(planner: MotionPlanner, tilt: float) -> list[ToolTarget]:
     """Tool poses of random right-arm configurations (waist fixed), the axis tilted by ``tilt``
-    rad about body x (0: reachable exactly; 1 rad: the 5-DoF arm cannot honour the axis)."""
+    rad about body x (0: reachable exactly; 4 mrad: within the 10 mrad axis tolerance but not
+    exactly, so WDLS stalls short of its own tolerance yet the answer counts; 1 rad: the 5-DoF
+    arm cannot honour the axis)."""
     rng = np.random.default_rng(3)
     idx = planner.owned("right", False)
     lo, hi = planner.limits.lower[idx], planner.limits.upper[idx]
@@ -43,7 +45,7 @@ def _answer(planner: MotionPlanner, target: ToolTarget) -> tuple[str, object]:
         return "unreachable", str(exc)
 
 
-@pytest.mark.parametrize("tilt", [0.0, 1.0])
+@pytest.mark.parametrize("tilt", [0.0, 0.004, 1.0])
 def test_stall_exit_gives_the_answers_and_messages_of_full_starts(
     planner: MotionPlanner, tilt: float, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -52,7 +54,8 @@ def test_stall_exit_gives_the_answers_and_messages_of_full_starts(
     monkeypatch.setattr(motion, "STALL", 0)  # every start runs its 200 iterations
     full = [_answer(planner, t) for t in targets]
     kinds = {kind for kind, _ in fast}
-    assert kinds == ({"reached"} if tilt == 0.0 else {"unreachable"})
+    expected = {0.0: {"reached"}, 0.004: {"reached", "unreachable"}, 1.0: {"unreachable"}}
+    assert kinds == expected[tilt]
     for (kind_a, a), (kind_b, b) in zip(fast, full, strict=True):
         assert kind_a == kind_b
         if kind_a == "reached":

@@ -218,12 +218,23 @@ class MotionPlanner:
             ok = perr < tolerance and (target.axis_weight < 1.0 or aerr < 10 * tolerance)
             return Reach(q, perr, aerr, margin), ok
 
+        def finish(x: FloatArray, result: WDLSResult) -> FloatArray:
+            """Where a start ends without the stall exit: run on from where it stalled for the
+            iterations it had left (the very iterates of an uninterrupted start)."""
+            if result.converged or result.iterations >= params.max_iterations:
+                return x
+            rest = replace(params, max_iterations=params.max_iterations - result.iterations)
+            return start(result.q, replace(rest, stall_window=0))[0]
+
         failed: list[tuple[FloatArray, WDLSResult]] = []
         for attempt, seed in enumerate(seeds):
             if best is None and worst is not None and attempt >= 3 and worst.position_error > FAR:
                 break  # every start ends far away: out of reach, do not burn the other restarts
             x, result = start(seed, params)
             cand, ok = evaluate(x)
+            if ok and not result.converged:  # good enough where it stalled: use where it ends
+                x = finish(x, result)
+                cand, ok = evaluate(x)
             if ok and (best is None or np.abs(cand.q - q0).sum() < np.abs(best.q - q0).sum()):
                 best = cand
                 if np.abs(x - q0[idx]).max() < 2.0:
@@ -240,10 +251,7 @@ class MotionPlanner:
             iterations it had left (the very iterates a start without the stall exit ends at)."""
             worst: Reach | None = None
             for x, result in failed:
-                if not result.converged and result.iterations < params.max_iterations:
-                    rest = params.max_iterations - result.iterations
-                    x = start(result.q, replace(params, max_iterations=rest, stall_window=0))[0]
-                cand = evaluate(x)[0]
+                cand = evaluate(finish(x, result))[0]
                 if worst is None or cand.position_error < worst.position_error:
                     worst = cand
             if worst is None:

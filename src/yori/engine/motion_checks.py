@@ -87,24 +87,27 @@ def _joint_violations(
     """(kind, joint, time, value, limit) of every joint over a limit, worst sample per joint
     (``tau``: the trajectory's RNEA torques with its payload)."""
     lim = limits.subset(traj.joint_names)
+    # a hold's knots are all its first (bit for bit): the worst sample is the first one
+    n = 1 if traj.is_hold and np.array_equal(tau[-1], tau[0]) else len(traj.times)
+    times = traj.times[:n]
     values = {
-        "velocity": (traj.dq, lim.velocity, "rad/s"),
-        "acceleration": (traj.ddq, lim.acceleration, "rad/s^2"),
-        "jerk": (traj.jerk, lim.jerk, "rad/s^3"),
-        "torque": (tau, lim.torque, "N m"),
+        "velocity": (traj.dq[:n], lim.velocity, "rad/s"),
+        "acceleration": (traj.ddq[:n], lim.acceleration, "rad/s^2"),
+        "jerk": (traj.jerk[:n], lim.jerk, "rad/s^3"),
+        "torque": (tau[:n], lim.torque, "N m"),
     }
 
     for j, name in enumerate(traj.joint_names):
-        q = traj.q[:, j]
+        q = traj.q[:n, j]
         below, above = lim.lower[j] - q, q - lim.upper[j]
         worst = int(np.argmax(np.maximum(below, above)))
         if max(below[worst], above[worst]) > 1e-6:
             bound = lim.lower[j] if below[worst] > 0 else lim.upper[j]
-            yield "position", name, float(traj.times[worst]), float(q[worst]), float(bound)
+            yield "position", name, float(times[worst]), float(q[worst]), float(bound)
         for kind, (val, bound_arr, _unit) in values.items():
             k = int(np.argmax(np.abs(val[:, j])))
             if abs(val[k, j]) > bound_arr[j] * (1 + 1e-6):
-                yield kind, name, float(traj.times[k]), float(val[k, j]), float(bound_arr[j])
+                yield kind, name, float(times[k]), float(val[k, j]), float(bound_arr[j])
 
 
 THERMAL_WINDOW = 15.0

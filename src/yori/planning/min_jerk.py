@@ -75,10 +75,10 @@ def _segments_trajectory(
     t = np.unique(np.concatenate([t, starts]))
     seg = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(durations) - 1)
     hq = None if held_q is None else np.asarray(held_q, dtype=float)
-    if not np.any(coeffs[..., 1:]):  # at rest throughout (a hold): the numbers the sums below
-        q = coeffs[seg, :, 0] + 0.0  # give (c0 + 0 s + ... = c0, derivatives 0), without the
-        zero = np.zeros_like(q)  # (N, n, 6) power table of a minutes-long wait
-        return Trajectory(t, q, zero, zero, zero, tuple(joint_names), hq, label)
+    if len(durations) == 1 and not np.any(coeffs[..., 1:]):  # at rest throughout (a hold):
+        q = np.tile(coeffs[0, :, 0] + 0.0, (t.size, 1))  # the numbers the sums below give
+        zero = np.zeros_like(q)  # (c0 + 0 s + ... = c0, derivatives 0) without the (N, n, 6)
+        return Trajectory(t, q, zero, zero, zero, tuple(joint_names), hq, label)  # power table
     h = durations[seg][:, None]
     s = ((t - starts[seg])[:, None]) / h
     c = coeffs[seg]

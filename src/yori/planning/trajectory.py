@@ -58,9 +58,9 @@ def quintic_hermite_coefficients(
 
 
 def _same_rows(a: FloatArray) -> bool:
-    """Whether every row of ``a`` is bit for bit its first (then RNEA's answer is too)."""
+    """Whether every row of ``a`` is bit for bit its first (the last row is tried first)."""
     bits = np.ascontiguousarray(a).view(np.int64)
-    return bool(np.all(bits == bits[:1]))
+    return bool(np.array_equal(bits[-1], bits[0]) and np.all(bits == bits[:1]))
 
 
 def _frozen(x: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray:
@@ -140,6 +140,12 @@ class Trajectory:
     def duration(self) -> float:
         return float(self.times[-1] - self.times[0])
 
+    @cached_property
+    def is_hold(self) -> bool:
+        """Whether every knot is the first one bit for bit (q, dq, ddq and jerk): a hold, whose
+        per-knot answers (torques, limits) are those of its first knot."""
+        return all(_same_rows(a) for a in (self.q, self.dq, self.ddq, self.jerk))
+
     def jerk_integral(self) -> float:
         """Integral over time of the squared jerk norm, trapezoidal on the knots (rad^2/s^5)."""
         return float(np.trapezoid(np.sum(self.jerk**2, axis=1), self.times))
@@ -207,13 +213,17 @@ class Trajectory:
 
     def torques(self, model: RobotModel) -> FloatArray:
         """(N, n) RNEA torques at the knots (held joints still, payload as loaded in ``model``)."""
+        if self.is_hold:  # one state throughout: one RNEA, the first knot's (as below)
+            idx = [model.joint_names.index(j) for j in self.joint_names]
+            q = np.zeros(model.nq) if self.held_q is None else np.array(self.held_q)
+            dq, ddq = np.zeros(model.nq), np.zeros(model.nq)
+            q[idx], dq[idx], ddq[idx] = self.q[0], self.dq[0], self.ddq[0]
+            return np.tile(model.rnea(q, dq, ddq)[idx], (self.times.size, 1))
         full, idx = self.full_q(model)
         dq = np.zeros_like(full)
         ddq = np.zeros_like(full)
         dq[:, idx] = self.dq
         ddq[:, idx] = self.ddq
-        if all(_same_rows(x) for x in (full, dq, ddq)):  # a hold: one state, one torque
-            return np.tile(model.rnea(full[0], dq[0], ddq[0])[idx], (full.shape[0], 1))
         tau = np.array([model.rnea(full[i], dq[i], ddq[i]) for i in range(full.shape[0])])
         return tau[:, idx]
 
