@@ -76,3 +76,58 @@ def test_kinematic_and_dynamic_levels_plan_the_recipe_once(
     validate_files([WARMUP], level="kinematic")
     assert len(calls) == 2
     motion_checks._predicted.cache_clear()
+
+
+def _reference_contacts(
+    checker: CollisionChecker, q: np.ndarray, carried: dict[str, np.ndarray]
+) -> set[tuple[str, str, float]]:
+    """Every pair generated (no collision filter), then the documented rule: deeper than the
+    threshold, exactly one side the robot or what it carries."""
+    import mujoco
+
+    from yori.engine.collision import PENETRATION, _name
+
+    m, d = checker.model, checker.data
+    m.geom_contype[:] = 1
+    m.geom_conaffinity[:] = 1
+    checker._applied = None  # the next query re-applies its own filter
+    d.qpos[checker._qadr_array] = q
+    checker.place(carried)
+    mujoco.mj_kinematics(m, d)
+    mujoco.mj_collision(m, d)
+    held = {checker._body_id[n] for n in carried}
+    out = set()
+    for c in d.contact[: d.ncon]:
+        sides = [
+            bool(checker._robot_geom[g]) or int(m.geom_bodyid[g]) in held
+            for g in (c.geom1, c.geom2)
+        ]
+        if c.dist > -PENETRATION or sides[0] == sides[1]:
+            continue
+        mine, other = (c.geom1, c.geom2) if sides[0] else (c.geom2, c.geom1)
+        out.add((_name(m, mine), _name(m, other), float(-c.dist)))
+    return out
+
+
+def test_collision_filter_drops_no_contact_that_counts() -> None:
+    cell = Cell.from_recipe(WARMUP)
+    checker = CollisionChecker(cell.scene(), cell.robot.joint_names)
+    state = cell.initial_state()
+    tool = next(iter(cell.layout.tools()))
+    rng = np.random.default_rng(11)
+    lo, hi = cell.limits.lower, cell.limits.upper
+    found = 0
+    for k in range(60):
+        q = rng.uniform(lo, hi)
+        # every other query carries the tool at the right tool point, as a held body
+        carried = {}
+        if k % 2:
+            T = np.eye(4)
+            T[:3, 3] = cell.context().tcp("right", q)[:3, 3]
+            carried = {tool: T}
+        checker.place({n: p for n, p in state.poses.items() if n not in carried})
+        got = {(c.robot_geom, c.other_geom, c.depth) for c in checker.contacts(q, carried)}
+        checker.place({n: p for n, p in state.poses.items() if n not in carried})
+        assert got == _reference_contacts(checker, q, carried)
+        found += len(got)
+    assert found > 0

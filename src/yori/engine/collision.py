@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -35,6 +35,16 @@ class Contact:
     robot_geom: str
     other_geom: str
     depth: float
+
+
+class _Masks(NamedTuple):
+    """Per-geom masks of one query (see CollisionChecker._masks)."""
+
+    mine: NDArray[np.bool_]
+    skip: NDArray[np.bool_]
+    counts: NDArray[np.bool_]
+    contype: NDArray[np.int32]
+    conaffinity: NDArray[np.int32]
 
 
 class CollisionChecker:
@@ -69,19 +79,14 @@ class CollisionChecker:
             side = body.split("_", 1)[0] if body.startswith(("left_", "right_")) else "torso"
             self._geom_side.append(side)
         self._side_array = np.array(self._geom_side)
-        # robot (2/1) against the cell (1/2) and the movables (3/3); cell-cell pairs are skipped
-        # by the broad phase, robot-robot pairs and the holder's own load below
+        # collision filter (contype/conaffinity): the robot (2/1) against the cell and the
+        # movables it does not hold (1/2), and what it holds (2/0) against those too; so the
+        # broad phase skips every pair that cannot count (cell-cell, robot-robot, robot-load,
+        # and the resting contacts of parked bodies), see _filter
         robot = self._robot_geom
-        movable = np.isin(
-            self._geom_body,
-            [
-                int(m.jnt_bodyid[j])
-                for j in range(m.njnt)
-                if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE
-            ],
-        )
-        m.geom_contype[:] = np.where(robot, 2, np.where(movable, 3, 1))
-        m.geom_conaffinity[:] = np.where(robot, 1, np.where(movable, 3, 2))
+        self._contype = np.where(robot, 2, 1).astype(m.geom_contype.dtype)
+        self._conaffinity = np.where(robot, 1, 2).astype(m.geom_conaffinity.dtype)
+        self._applied: Any = None
 
     def reset(self) -> None:
         """Back to the scene's initial state (every body where the scene file puts it)."""
@@ -112,8 +117,9 @@ class CollisionChecker:
 
     def _masks(
         self, held: Iterable[str], ignore: Iterable[str], parts: Iterable[str] | None
-    ) -> tuple[NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_]]:
-        """Per geom: on the robot's side (robot or carried), to be ignored, counted as ours."""
+    ) -> _Masks:
+        """Per geom: on the robot's side (robot or carried), to be ignored, counted as ours;
+        and the collision filter for this load."""
         body = self._geom_body
         held_ids = [self._body_id[n] for n in held if n in self._body_id]
         skip_ids = [self._body_id[n] for n in ignore if n in self._body_id]
@@ -121,14 +127,24 @@ class CollisionChecker:
         mine = self._robot_geom | load
         skip = np.isin(body, skip_ids)
         counts = load | (True if parts is None else np.isin(self._side_array, list(parts)))
-        return mine, skip, counts
+        contype = np.where(load, 2, self._contype).astype(self._contype.dtype)
+        conaffinity = np.where(load, 0, self._conaffinity).astype(self._conaffinity.dtype)
+        return _Masks(mine, skip, counts, contype, conaffinity)
+
+    def _filter(self, masks: _Masks) -> None:
+        """Apply ``masks``' collision filter (only pairs with exactly one side the robot or its
+        load are generated: the contacts kept below are the same, the others never computed)."""
+        if self._applied is not masks:
+            self.model.geom_contype[:] = masks.contype
+            self.model.geom_conaffinity[:] = masks.conaffinity
+            self._applied = masks
 
     def _query(
         self,
         q: FloatArray,
         carried: dict[str, FloatArray],
         quats: list[FloatArray],
-        masks: tuple[NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_]],
+        masks: _Masks,
     ) -> list[Contact]:
         mj, m, d = self._mj, self.model, self.data
         d.qpos[self._qadr_array] = q
@@ -137,11 +153,12 @@ class CollisionChecker:
             if adr is not None:
                 d.qpos[adr : adr + 3] = T[:3, 3]
                 d.qpos[adr + 3 : adr + 7] = quat
+        self._filter(masks)
         mj.mj_kinematics(m, d)
         mj.mj_collision(m, d)
         if d.ncon == 0:
             return []
-        mine, skip, counts = masks
+        mine, skip, counts = masks.mine, masks.skip, masks.counts
         dist = d.contact.dist
         geom = d.contact.geom
         g1, g2 = geom[:, 0], geom[:, 1]
@@ -187,7 +204,7 @@ class CollisionChecker:
         # every carried pose of the path in one quaternion conversion
         flat = self._quats([T for poses in carried for T in poses.values()])
         ignore = tuple(ignore)
-        masks: dict[tuple[str, ...], Any] = {}
+        masks: dict[tuple[str, ...], _Masks] = {}
         at = 0
         for i, poses in zip(rows, carried, strict=True):
             held = tuple(poses)
