@@ -1,6 +1,34 @@
 # yaml-language-server: $schema=../src/yori/schemas/json/recipe.schema.json
 # Brownie (seed Fig. 3.1): batter sweetened under the dispenser and mixed in the rotating
-# mixer's detachable pot, poured into the tray, baked in the convection oven.
+# mixer's detachable pot, poured into the tray, baked in the convection oven, served on the
+# trolley.
+#
+# Re-fitted to plan-time collision checking (the spicy fried chicken's pattern): each place an
+# arm works at is a `parallel` block, so the waist turns once before it and stays put inside.
+# What changed in the choreography, and why:
+# - The LEFT arm does all the pot work. The right arm cannot reach the dispenser outlet (it is
+#   on the robot's left) nor pour over the tray on the trolley behind the robot (the waist
+#   stops at 150 deg; the left arm reaches the tray from there, the right one cannot).
+# - The pot is carried level, low and near the chest between places (waypoints
+#   rotating_pot.pot_carry, spice_dispenser.pot_clear, trolley.pot_return) instead of
+#   through `pose: ready`: the ready pose tilts a held pot by 30 deg and holds it 0.88 m out,
+#   where a waist turn sweeps it through the dispenser head, the pasta cooker or the oven.
+#   pot_clear sits to the dispenser's left so the turn back to the mixer stops the pot short
+#   of the salamander.
+# - Under the dispenser the pot goes in level from spice_dispenser.pot_approach to
+#   spice_dispenser.pot_outlet, 4 cm lower than `outlet` (the pot is 16 cm tall: at `outlet`
+#   its rim would touch the nozzles).
+# - The pot pours from trolley.tray_pour, high above the tray: a direct move from the chest
+#   sweeps the pot through the box standing beside the tray. After pouring the pot goes back to
+#   the mixer (the tray is the right arm's next).
+# - The RIGHT arm carries the tray: trolley.tray_carry (in front of the processor) brings it,
+#   after the waist turn, right before the oven, and it is pushed in under the salamander from
+#   oven.tray_front. The left arm's empty move to rotating_pot.hand_rest at the start of the
+#   oven blocks only fixes the waist angle (-80 deg, between mixer and oven): from the oven's
+#   own bearing the right arm cannot push the tray in without its path arcing into the cavity
+#   top, and at -90 deg its forearm grazes the cavity's side wall. Taken out, the tray goes
+#   to oven.tray_out (the same place relative to the chest as tray_carry) before the turn back
+#   to the trolley: from tray_front the turn needs a tuck that shakes the wrist roll 0.3 rad.
 yori: 1
 kind: recipe
 name: brownie
@@ -13,36 +41,76 @@ params:
   mix_speed: 120 rpm
 steps:
   - appliance: {device: oven, command: heat, setpoint: "${oven_temp}"}
-  - tool_change: {arm: right, tool: pot}
   - parallel:
-      right:
-        - transport: {arm: right, object: pot, to: spice_dispenser.outlet}
-        - dispense: {spice: sugar, amount: 40 g, arm: right, container: pot}
+      left:
+        - tool_change: {arm: left, tool: pot}
+          name: take the pot off the mixer
+        - transport: {arm: left, object: pot, to: rotating_pot.pot_carry}
+          name: pot level in front of the mixer (clear of the modules for the turn)
+    name: fetch the pot
+
+  # Sugar from the dispenser, then back onto the mixer and spin.
+  - parallel:
+      left:
+        - transport: {arm: left, object: pot, to: spice_dispenser.pot_approach}
+        - dispense: {spice: sugar, amount: 40 g, arm: left, container: pot,
+                     at: spice_dispenser.pot_outlet}
           timeout: 60 s
+        - transport: {arm: left, object: pot, to: spice_dispenser.pot_clear}
+          name: pot out from under the head (clear of the salamander for the turn)
     name: sweeten the batter under the dispenser
-  - use: motions/park_tool.yaml
-    with: {arm: right, tool: pot, at: rotating_pot.mount}
+  - parallel:
+      left:
+        - use: motions/park_tool.yaml
+          with: {arm: left, tool: pot, at: rotating_pot.mount}
+        - move: {arm: left, pose: ready}
+    name: pot onto the mixer
   - appliance: {device: rotating_pot, command: spin, speed: "${mix_speed}", duration: "${mix_time}"}
   - wait: {until: rotating_pot.spin_done, timeout: 10 min}
-  - tool_change: {arm: right, tool: pot}
+
+  # Batter into the tray on the trolley.
   - parallel:
-      right:
-        - transport: {arm: right, object: pot, to: processor.chamber}
-          name: pot over to the trolley side
-        - pour: {arm: right, object: pot, into: brownie_tray, angle: 130 deg, duration: 8 s}
+      left:
+        - tool_change: {arm: left, tool: pot}
+        - transport: {arm: left, object: pot, to: rotating_pot.pot_carry}
+    name: fetch the mixed batter
+  - parallel:
+      left:
+        - transport: {arm: left, object: pot, to: trolley.tray_pour}
+          name: pot high above the tray (clear of the box beside it)
+        - pour: {arm: left, object: pot, into: brownie_tray, angle: 130 deg, duration: 8 s}
+        - transport: {arm: left, object: pot, to: trolley.pot_return}
+          name: pot in front of the trolley (clear of the modules for the turn)
     name: batter into the tray
-  - use: motions/park_tool.yaml
-    with: {arm: right, tool: pot, at: rotating_pot.mount}
+  - parallel:
+      left:
+        - use: motions/park_tool.yaml
+          with: {arm: left, tool: pot, at: rotating_pot.mount}
+        - move: {arm: left, pose: ready}
+    name: pot back onto the mixer
 
   # Into the oven: door open, tray on the cavity floor, door closed, bake.
   - wait: {until: oven.at_temperature, timeout: 20 min}
   - appliance: {device: oven, command: open_door}
   - wait: {until: oven.door_open, timeout: 20 s}
-  - use: motions/pick.yaml
-    with: {arm: right, object: brownie_tray, at: trolley.tray}
-  - use: motions/place.yaml
-    with: {arm: right, object: brownie_tray, at: oven.tray_slot}
-  - move: {arm: right, pose: ready}
+  - parallel:
+      right:
+        - grasp: {arm: right, object: brownie_tray, at: trolley.tray}
+        - transport: {arm: right, object: brownie_tray, to: trolley.tray_carry}
+          name: tray low in front of the chest (clear of the modules for the turn)
+    name: pick up the tray
+  - parallel:
+      left:
+        - move: {arm: left, to: rotating_pot.hand_rest}
+          name: empty arm beside the mixer (the waist faces mixer and oven)
+      right:
+        - transport: {arm: right, object: brownie_tray, to: oven.tray_slot, via: [oven.tray_front]}
+          name: tray in under the salamander
+        - release: {arm: right, object: brownie_tray}
+        - move: {arm: right, to: oven.tray_front}
+          name: gripper out of the cavity
+        - move: {arm: right, pose: ready}
+    name: tray into the oven
   - appliance: {device: oven, command: close_door}
   - appliance: {device: oven, command: start_timer, duration: "${bake_time}"}
   - wait: {until: oven.timer_done, timeout: 40 min}
@@ -50,12 +118,28 @@ steps:
   # Out of the oven onto the trolley.
   - appliance: {device: oven, command: open_door}
   - wait: {until: oven.door_open, timeout: 20 s}
-  - use: motions/pick.yaml
-    with: {arm: right, object: brownie_tray, at: oven.tray_slot}
-    retry: 1
-  - use: motions/place.yaml
-    with: {arm: right, object: brownie_tray, at: trolley.tray}
+  - parallel:
+      left:
+        - move: {arm: left, to: rotating_pot.hand_rest}
+          name: empty arm beside the mixer (the waist faces mixer and oven)
+      right:
+        - move: {arm: right, to: oven.tray_front}
+          name: gripper before the cavity
+        - grasp: {arm: right, object: brownie_tray, at: oven.tray_slot}
+          retry: 1
+        - transport: {arm: right, object: brownie_tray, to: oven.tray_front}
+          name: tray out in front of the oven
+        - transport: {arm: right, object: brownie_tray, to: oven.tray_out}
+          name: tray low in front of the chest (clear of the modules for the turn)
+    name: tray out of the oven
+  - parallel:
+      right:
+        - use: motions/place.yaml
+          with: {arm: right, object: brownie_tray, at: trolley.tray}
+        - move: {arm: right, pose: ready}
+    name: serve the brownie on the trolley
   - appliance: {device: oven, command: close_door}
   - appliance: {device: oven, command: "off"}
+  - move: {arm: left, pose: home}
   - move: {arm: right, pose: home}
   - appliance: {device: trolley, command: advance}

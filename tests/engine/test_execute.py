@@ -51,9 +51,10 @@ def test_warmup_executes_and_its_log_reads_back(
 def test_infeasible_dish_is_refused_before_anything_moves(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """Steak Frites is not yet feasible in the default cell: execute must refuse, not start."""
-    log = tmp_path / "steak.mcap"
-    code = main(["execute", str(ROOT / "recipes" / "steak_frites.yaml"), "--record", str(log)])
+    """A dish with an unreachable target: execute must refuse it before moving, not start."""
+    log = tmp_path / "unreachable.mcap"
+    recipe = ROOT / "tests" / "engine" / "recipes" / "unreachable_frame.yaml"
+    code = main(["execute", str(recipe), "--record", str(log)])
     err = capsys.readouterr().err
     assert code == EXIT_INFEASIBLE
     assert "error[K001]" in err and "cannot reach" in err and "nothing moved" in err

@@ -23,6 +23,7 @@ from yori.engine.motion import MotionPlanner, ToolTarget
 from yori.exceptions import UnknownNameError
 
 if TYPE_CHECKING:
+    from yori.engine.loads import MassProperties
     from yori.hardware.backend import Backend, JointState
     from yori.kitchen.layout import KitchenLayout
     from yori.skills.base import ControlMode
@@ -40,6 +41,13 @@ RECENTRE_TOLERANCE = 0.005
 CONTAINERS = frozenset({"fry_basket", "induction_pan", "pot", "plate", "tray"})
 """Tool/object types food can rest in (or on): food let go above one goes with it."""
 VESSEL_FLOOR = 0.005
+FLAT_CONTAINERS = frozenset({"plate", "tray", "induction_pan"})
+"""Containers food rests *on* (their top face; the pan is a flat disc in the scene) rather than in."""
+SPILL_ANGLE = np.radians(55.0)
+"""Tilt of a container's up axis from vertical past which what rests in it slides out: the
+food's friction (0.45-0.7: it slides past 24-35 deg) and then clears the rim of a 0.1 m deep
+basket (in the simulated cell a 57 deg tip empties the fry basket, 50 deg leaves the penne in
+the pasta basket)."""
 """Height of a vessel's inner floor above its body origin (its bottom), m."""
 CATCH_HEIGHT = 0.5
 """Food let go at most this far (m) above a container's bottom falls into it."""
@@ -159,44 +167,20 @@ class PlanContext:
             return 0.0
         return held.mass + sum(self._mass(n) for n in self.state.contents(held.name))
 
-    def load_centre(self, arm: str) -> tuple[float, FloatArray]:
-        """Mass (kg) and centre of mass (``arm``'s tool-point frame) of what it carries, from
-        the tool/object geometry the simulation is built from (mass split by volume) and what
-        rests in it."""
+    def load_properties(self, arm: str) -> MassProperties:
+        """Mass properties, in ``arm``'s tool-point frame, of what it carries (what it holds and
+        what rests in it), from the geometry the simulation is built from."""
+        from yori.engine.loads import MassProperties, body_mass_properties, combine
+
         held = self.state.held.get(arm)
         if held is None:
-            return 0.0, np.zeros(3)
-        parts = [(held.mass, held.tcp_T_object @ self._com(held.name))]
+            return MassProperties(0.0, np.zeros(3), np.zeros((3, 3)))
+        parts = [body_mass_properties(self.layout, held.name, held.mass).moved(held.tcp_T_object)]
         for name in self.state.contents(held.name):
             rel = self.state.inside[name][1]
-            parts.append((self._mass(name), held.tcp_T_object @ rel @ self._com(name)))
-        mass = sum(m for m, _ in parts)
-        if mass <= 0.0:
-            return 0.0, np.zeros(3)
-        centre = sum(m * c[:3] for m, c in parts) / mass
-        return float(mass), np.asarray(centre, dtype=float)
-
-    def _com(self, name: str) -> FloatArray:
-        """Centre of mass of a tool/object in its body frame (homogeneous 4-vector)."""
-        from yori.kitchen.geometry import body_prims
-
-        spec = self.layout.tools().get(name) or self.layout.objects().get(name)
-        if spec is None:
-            return np.array([0.0, 0.0, 0.0, 1.0])
-        T0 = self.layout.body_pose(name)
-        approach = T0[:3, :3].T @ self.layout.frame(f"{name}.grasp").approach
-        prims = [p for p in body_prims(spec, approach) if p.collide]
-        total = sum(p.volume for p in prims)
-        if total <= 0.0:
-            return np.array([0.0, 0.0, float(spec.size[2]) / 2.0, 1.0])
-        centres = [
-            (np.add(p.fromto[:3], p.fromto[3:]) / 2.0)
-            if p.fromto is not None
-            else np.asarray(p.pos)
-            for p in prims
-        ]
-        c = sum(p.volume * np.asarray(x, dtype=float) for p, x in zip(prims, centres, strict=True))
-        return np.array([*(np.asarray(c) / total), 1.0])
+            food = body_mass_properties(self.layout, name, self._mass(name))
+            parts.append(food.moved(held.tcp_T_object @ rel))
+        return combine(parts)
 
     def _mass(self, name: str) -> float:
         spec = self.layout.tools().get(name) or self.layout.objects().get(name)
@@ -240,14 +224,35 @@ class PlanContext:
         if spec is None or spec.type not in CONTAINERS:
             return None
         size = (float(spec.size[0]), float(spec.size[1]), float(spec.size[2]))
-        return size, size[2] if spec.type in ("plate", "tray") else VESSEL_FLOOR
+        return size, size[2] if spec.type in FLAT_CONTAINERS else VESSEL_FLOOR
 
-    def empty_into(self, container: str, target: str) -> None:
-        """Belief update for pouring ``container`` out over ``target`` (a container or a frame)."""
-        for name in self.state.contents(container):
-            T = self.location(target).copy() if target in self.state.poses else self.frame(target)
-            T[:3, 3] += [0.0, 0.0, 0.02]
+    def spill_point(self, container: str, tilted: FloatArray) -> FloatArray:
+        """World point of ``container``'s rim that is lowest at world pose ``tilted``: where
+        what it holds leaves it when it is tipped."""
+        spec = self.layout.tools().get(container) or self.layout.objects().get(container)
+        if spec is None:
+            return np.asarray(tilted[:3, 3], dtype=float)
+        sx, sy, sz = (float(v) / f for v, f in zip(spec.size, (2.0, 2.0, 1.0), strict=True))
+        rim = np.array([[x, y, sz, 1.0] for x in (-sx, 0.0, sx) for y in (-sy, 0.0, sy)])
+        world = (tilted @ rim.T).T[:, :3]
+        return np.asarray(world[int(np.argmin(world[:, 2]))], dtype=float)
+
+    def empty_into(self, container: str, target: str, tilted: FloatArray) -> list[str]:
+        """Belief update for pouring ``container`` out over ``target`` (a container or a
+        frame) with the container at world pose ``tilted`` at full tilt: what rests in it
+        slides out only if its opening faces down past :data:`SPILL_ANGLE`, and lands below
+        its centre (in ``target`` when that is over it). Returns what was poured out."""
+        if float(tilted[2, 2]) > np.cos(SPILL_ANGLE):
+            return []  # not tipped far enough: the food stays in
+        poured = self.state.contents(container)
+        T = self.location(target).copy()
+        T[:3, 3] += [0.0, 0.0, 0.02]
+        lip = self.spill_point(container, tilted)[:2]
+        if self._container(target) is None or float(np.linalg.norm(lip - T[:2, 3])) > 0.1:
+            T[:2, 3] = lip  # misses the target: falls from where the rim points
+        for name in poured:
             self.settle(name, T)
+        return poured
 
     def location(self, name: str) -> FloatArray:
         """World pose of a tool/object (believed) or of a kitchen frame."""

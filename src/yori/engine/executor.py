@@ -23,6 +23,8 @@ from yori.control.inverse_dynamics import InverseDynamicsController
 from yori.control.reference import Reference
 from yori.control.safety import SafetyGuard, SafetyLimits
 from yori.engine.context import PlanContext, Runtime
+from yori.engine.handover import Handover
+from yori.engine.loads import Payload, loaded_model, payload
 from yori.engine.runners import Runner, hold_all, make_runner
 from yori.hardware.backend import Backend, BackendFault, JointCommand
 from yori.robot.model import RobotModel
@@ -48,6 +50,7 @@ class ExecutionResult:
     reason: str = ""
     fault: Any = None
     max_tracking_error: float = 0.0
+    """Largest joint tracking error (rad) under stiff control (compliant arms excluded)."""
     wall_time: float = 0.0
     fast_forwarded: float = 0.0
     """Simulated seconds of idle waits skipped without stepping the physics."""
@@ -99,18 +102,15 @@ class Executor:
         # higher bandwidth, else their tiny inertia leaves a held load's modelling error (a
         # 0.2 N m gravity-torque error: 2 cm of a basket's centre of mass) as 0.3 rad of roll
         self._kp = joint_gains(desc, 900.0, 3600.0)
+        self._handover = Handover(self._arm_joints)
         self._kd = joint_gains(desc, 60.0, 120.0)
 
     # ---------------------------------------------------------------------------------------
-    def _model(self, payloads: dict[str, tuple[float, tuple[float, float, float]]]) -> RobotModel:
-        """The robot model with what each arm carries: mass at its centre, in the tool frame."""
+    def _model(self, payloads: dict[str, Payload]) -> RobotModel:
+        """The robot model with what each arm carries (mass, centre and inertia, tool frame)."""
         key = tuple(sorted(payloads.items()))
         if key not in self._models:
-            model = self.ctx.planner.robot
-            for arm, (mass, offset) in key:
-                if mass > 0:
-                    model = model.with_payload(arm, mass, offset)
-            self._models[key] = model
+            self._models[key] = loaded_model(self.ctx.planner.robot, dict(key))
         return self._models[key]
 
     def _emit(self, kind: str, t: float = 0.0, **fields: Any) -> None:
@@ -175,7 +175,8 @@ class Executor:
         payloads = rt.extras.get("payload", {})
         pkey = tuple(sorted(payloads.items()))
         model = self._model(payloads)
-        ref = Reference(rt.t, rt.q_ref, rt.dq_ref, rt.ddq_ref)
+        ref = self._handover.reference(rt)
+        rt.extras["tracked"] = ref.q
         stiff = controllers.get(("id", pkey))
         if stiff is None:
             stiff = controllers[("id", pkey)] = InverseDynamicsController(
@@ -253,7 +254,7 @@ class Executor:
                     if not backend_faults:  # the guard's own finding (limits, tracking, stale)
                         self._fault(rt.t, BackendFault(f.joint, f.reason, str(f.code)))
                     break
-                max_err = max(max_err, float(np.max(np.abs(rt.q_ref - rt.state.q))))
+                max_err = max(max_err, self._stiff_error(rt))
                 backend.write_command(command)
                 if self.log is not None:
                     self.log.joint_state(replace(rt.state, t=rt.t))
@@ -306,6 +307,15 @@ class Executor:
             self.skipped,
         )
 
+    def _stiff_error(self, rt: Runtime) -> float:
+        """Largest |q_ref - q| over the joints under stiff control (a compliant arm gives way
+        by design: tossing, pressing, absorbing a catch)."""
+        err = np.abs(rt.extras.get("tracked", rt.q_ref) - rt.state.q)
+        for arm, mode in rt.modes.items():
+            if mode.kind == "compliant":
+                err[self._arm_joints[arm]] = 0.0
+        return float(np.max(err))
+
     def _fast_forward(self, rt: Runtime, tree: Runner, k: int) -> int:
         """Skip ahead through a wait in simulation while nothing can move.
 
@@ -337,20 +347,13 @@ class Executor:
         self.skipped += (k - start) * dt
         return k
 
-    def _payload(self, name: str) -> tuple[float, tuple[float, float, float]]:
-        """Mass and centre (in the holding arm's tool frame) of a just-latched tool/object."""
-        layout = self.ctx.layout
-        spec = layout.tools().get(name) or layout.objects().get(name)
+    def _payload(self, name: str) -> Payload:
+        """What the arm that just latched ``name`` carries (with what rests in it)."""
         for arm, held in self.ctx.state.held.items():
-            if held.name == name:  # with what rests in it (food in a basket)
-                mass, centre = self.ctx.load_centre(arm)
-                c = (
-                    round(float(centre[0]), 4),
-                    round(float(centre[1]), 4),
-                    round(float(centre[2]), 4),
-                )
-                return mass, c
-        return (float(spec.mass) if spec is not None else 0.0), (0.0, 0.0, 0.0)
+            if held.name == name:
+                return payload(self.ctx.load_properties(arm))
+        spec = self.ctx.layout.tools().get(name) or self.ctx.layout.objects().get(name)
+        return (float(spec.mass) if spec is not None else 0.0), (0.0, 0.0, 0.0), (0.0,) * 6
 
     def _fault(self, t: float, fault: BackendFault) -> None:
         """Record a fault: in memory, and on the log's /faults channel plus a fault event."""

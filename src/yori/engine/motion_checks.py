@@ -167,16 +167,18 @@ class _Torques:
 
     def __init__(self, robot: RobotModel) -> None:
         self.robot = robot
-        self._models: dict[tuple[tuple[str, float], ...], RobotModel] = {}
+        self._models: dict[tuple[tuple[str, Any], ...], RobotModel] = {}
         self._tau: dict[int, tuple[Trajectory, FloatArray]] = {}
 
-    def model(self, payloads: dict[str, float]) -> RobotModel:
-        key = tuple((arm, mass) for arm, mass in payloads.items() if mass > 0)
+    def model(self, payloads: Any) -> RobotModel:
+        """The robot carrying a segment's loads as the executor models them (full mass
+        properties where the segment has them, see :class:`yori.engine.loads.Loads`)."""
+        from yori.engine.loads import loaded_model, loads_of
+
+        loads = loads_of(payloads)
+        key = tuple(sorted(loads.items()))
         if key not in self._models:
-            model = self.robot
-            for arm, mass in key:
-                model = model.with_payload(arm, mass)
-            self._models[key] = model
+            self._models[key] = loaded_model(self.robot, dict(key))
         return self._models[key]
 
     def of(self, seg: Any) -> FloatArray:

@@ -6,8 +6,9 @@ backend counts contacts every control tick. Findings, each at the step's ``file:
 
 * ``P001`` a step failed in the simulation (its reason); ``P002`` the run faulted (safety guard,
   appliance bus) while the step ran -- later checks are skipped when the run did not complete;
-* ``P003`` an object did not end where the recipe says: for ``release`` (``at`` frame, or where
-  it was let go) and ``transport`` (``to``), the simulated body position vs the target, more than
+* ``P003`` an object did not end where the recipe says: for ``release`` (``at`` frame, where
+  it was let go, or -- food let go above a container -- where the container finally has it)
+  and ``transport`` (the planned pose at ``to``), the simulated body position vs the target, more than
   :data:`OBJECT_TOLERANCE` apart -- a released object is judged after the run (plus
   :data:`SETTLE_S` of settling) unless a later step touches it, a transported one at its step end;
 * ``P004`` unplanned contact: a robot geom (contype 2) touching a static cell geom, or a movable
@@ -258,6 +259,12 @@ class _Run:
                 )
                 top = np.array([0.0, 0.0, float(spec.size[2]) if spec is not None else 0.0])
                 expected, label = s.xpos_end[self.bodies[target]] + top, f"on {target}"
+            elif skill == "transport" and getattr(p, "after", None) is not None:
+                # carried to a frame: where the plan has it there (with the waist fixed a 5-DoF
+                # arm puts the load's centre on the frame, its orientation as it can; the
+                # kinematic level answers for the plan, this level for the motion)
+                planned = self.cell.context(p.after).pose(name)[:3, 3]
+                expected, label = planned, f"{target} (as planned)"
             else:
                 expected, label = self.cell.layout.frame(target).matrix()[:3, 3], target
             done_with = skill == "release" and later.get(name, i) == i

@@ -12,7 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from yori.kitchen.specs import RESTING_KINDS, ModuleSpec, ObjectSpec, ToolSpec
+from yori.kitchen.specs import FrameKind, ModuleSpec, ObjectSpec, ToolSpec
 
 __all__ = [
     "INTERFACE_LENGTH",
@@ -27,6 +27,8 @@ THIN = 0.005  # basket / pot wall thickness, m
 INTERFACE_LENGTH = 0.06  # tool-changer post from the grasp point toward the flange, m
 POST = 0.018  # half side of the tool-changer post, m
 
+STEP_KINDS = (FrameKind.SLOT, FrameKind.MOUNT, FrameKind.TOOL)
+"""Frame kinds whose height sets a stepped module's rear step (not ``work`` waypoints)."""
 
 class Prim(NamedTuple):
     """One primitive: ``size`` is MuJoCo's (half extents for boxes, radius + half height)."""
@@ -115,14 +117,15 @@ def _open_front(prefix: str, d: float, w: float, z0: float, z1: float, mat: str)
 
 
 def module_prims(m: ModuleSpec) -> list[Prim]:
-    """Primitives of module ``m`` in its module frame."""
+    """Primitives of module ``m`` in its module frame (a stepped module's rear step is as
+    high as the frames things rest on there; waypoints in the air do not shape it)."""
     d, w, h = m.size
     cabinet = _box("cabinet", (0.0, -w / 2, 0.0), (d, w / 2, h), "cabinet")
     kind = m.type
     if kind in ("storage_shelf", "tool_rack", "dish_trolley"):
         split = m.step_depth or d / 2.0
         back = [
-            f.position[2] for f in m.frames if f.kind in RESTING_KINDS and f.position[0] > split
+            f.position[2] for f in m.frames if f.kind in STEP_KINDS and f.position[0] > split
         ]
         upper = m.step_height or (max(back) if back else h + 0.2)
         front = _box("cabinet", (0.0, -w / 2, 0.0), (split, w / 2, h), "cabinet")

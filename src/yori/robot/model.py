@@ -64,15 +64,22 @@ class RobotModel:
         return robot
 
     def with_payload(
-        self, arm: str, mass: float, offset: ArrayLike = (0.0, 0.0, 0.0)
+        self,
+        arm: str,
+        mass: float,
+        offset: ArrayLike = (0.0, 0.0, 0.0),
+        inertia: ArrayLike | None = None,
     ) -> RobotModel:
-        """A copy with a point mass of ``mass`` kg at ``arm``'s tool point (+ ``offset`` in it)."""
+        """A copy with a payload of ``mass`` kg at ``arm``'s tool point (+ ``offset`` in it):
+        a point mass, or a body with ``inertia`` (3x3 about its centre, tool-point axes)."""
         if arm not in ARMS:
             raise UnknownNameError("arm", arm, ARMS)
         model = self.model.copy()
         frame = model.frames[self._frame_ids[f"{arm}_tcp"]]
         placement = frame.placement * pin.SE3(np.eye(3), np.asarray(offset, dtype=float))
-        point = pin.Inertia(float(mass), placement.translation, np.zeros((3, 3)))
+        rotational = np.zeros((3, 3)) if inertia is None else np.asarray(inertia, dtype=float)
+        R = frame.placement.rotation  # tool-point axes -> the parent joint's
+        point = pin.Inertia(float(mass), placement.translation, R @ rotational @ R.T)
         model.inertias[frame.parentJoint] = model.inertias[frame.parentJoint] + point
         payloads = dict(self.payloads)
         payloads[arm] = payloads.get(arm, 0.0) + float(mass)

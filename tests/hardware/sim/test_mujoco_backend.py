@@ -188,6 +188,25 @@ def test_attach_holds_and_detach_drops(tmp_path: Path) -> None:
         assert sim.object_pose("box")[2, 3] < z_held - 0.15
 
 
+def test_a_body_held_still_falls_when_let_go(tmp_path: Path) -> None:
+    """MuJoCo's sleeping would put a body welded to a still arm to sleep, and a sleeping body
+    stays in mid-air once the weld is off: held bodies never sleep, so it drops."""
+    model = RobotModel.load(payloads={"left": 0.5})
+    probe = MujocoBackend()
+    probe.connect()
+    tcp = probe.site_pose("left_tcp")[:3, 3]
+    pos = f"{tcp[0]} {tcp[1]} {tcp[2] - 0.04}"
+    with MujocoBackend(SimOptions(scene=_box_scene(tmp_path, pos), sleep=True)) as sim:
+        sim.attach("left", "box")
+        for _ in range(1500):  # 1.5 s dead still (gravity compensation; friction holds it)
+            sim.write_command(JointCommand.torque(model.gravity(sim.read_state().q)))
+        z_held = sim.object_pose("box")[2, 3]
+        sim.detach("left")
+        for _ in range(200):
+            sim.write_command(JointCommand.torque(model.gravity(sim.read_state().q)))
+        assert sim.object_pose("box")[2, 3] < z_held - 0.15
+
+
 def test_unheld_object_falls(tmp_path: Path) -> None:
     with MujocoBackend(SimOptions(scene=_box_scene(tmp_path, "1.0 0 1.0"))) as sim:
         for _ in range(300):

@@ -22,6 +22,9 @@ modules:
     frames:
       - {name: pan_mount, kind: mount, position: [0.20, 0.0, 0.82], description: "induction zone centre, pan bottom"}
       - {name: sweep_start, kind: work, position: [0.20, 0.06, 0.88], description: "squeegee start over the pan"}
+      - {name: steak_spot, kind: drop, position: [0.08, 0.0, 0.91], description: "where food is let go over the pan on its mount: 12 cm in from the pan centre (robot side, over the rim by the handle), just above the pan top and handle, leaving the fryer-side half free for a squeegee stroke"}
+      - {name: squeegee_wait, kind: work, position: [0.20, -0.05, 1.15], description: "the squeegee arm waits here, high over the pan, before a sweep (its way down to the pan then stays clear of the arm holding the pan)"}
+      - {name: sweep_end, kind: work, position: [0.20, 0.15, 0.88], description: "a sweep in the pan strokes toward here (the pan's fryer-side rim)"}
   - name: deep_fryer
     type: deep_fryer
     bus_id: 6
@@ -31,6 +34,7 @@ modules:
       - {name: basket_mount, kind: mount, position: [0.22, 0.0, 0.78], description: "basket seat on the vat floor"}
       - {name: drop, kind: drop, position: [0.22, 0.0, 1.10], description: "release point above the vat"}
       - {name: lift_out, kind: work, position: [-0.06, 0.06, 0.90], description: "basket waypoint in front of the vat, under the drop point's height"}
+      - {name: basket_carry, kind: work, position: [0.0, 0.0, 1.05], description: "held basket above the vat's front edge: a waist turn from here carries it over the shelf and rack to the trolley"}
   - name: pasta_cooker
     type: pasta_cooker
     bus_id: 7
@@ -47,6 +51,14 @@ modules:
     frames:
       - {name: outlet, kind: outlet, position: [0.20, 0.0, 1.12], description: "hold the container centre here (nozzles 0.16 m above)"}
       - {name: tray, kind: slot, position: [0.20, 0.0, 0.80], description: "drip tray under the outlet"}
+      - {name: pan_face, kind: work, position: [0.0, -0.20, 1.15], description: "empty-arm waypoint at the dispenser's fryer-side front corner: a block starting here turns the waist to 60 deg, from where the left arm takes the pan off the cooktop and holds it under the nozzles"}
+      - {name: pan_outlet, kind: outlet, position: [0.20, 0.04, 1.05], description: "hold a pan here (its bottom; lower than outlet: the pan's 0.30 m handle keeps the arm stretched); the left arm at waist 60 deg holds it ~8 cm toward the fryer side, its centre under nozzle_0"}
+      - {name: pan_side, kind: work, position: [0.211, 0.123, 1.06], approach: [0.175, 0.985, 0.0], description: "waypoint for a held pan leaving the outlet toward the shelf side (past the head); approach sets the pan's yaw"}
+      - {name: pan_carry, kind: work, position: [0.336, 0.306, 1.156], approach: [-0.213, 0.977, 0.0], description: "held pan, stretched out and high beside the dispenser: the waist turn to the trolley sweeps it over the shelf, rack and trolley box"}
+      - {name: squeegee_face, kind: work, position: [-0.235, -0.063, 1.05], description: "right-arm waypoint close in front of the chest at the dispenser's bearing: a block whose right branch starts here keeps the waist at 60 deg (with the left arm at pan_face), and a squeegee held here clears the modules in a waist turn"}
+      - {name: pot_approach, kind: work, position: [-0.06, 0.08, 1.00], description: "waypoint in front of the dispenser for a held pot (its rim clear of the head), before pot_outlet"}
+      - {name: pot_outlet, kind: outlet, position: [0.20, 0.0, 1.08], description: "hold a tall container (the pot) here: its rim 4 cm under the nozzles"}
+      - {name: pot_clear, kind: work, position: [-0.06, 0.20, 1.04], description: "where a held pot leaves the dispenser from: a waist turn to the mixer keeps it clear of the salamander"}
   - name: rotating_pot
     type: rotating_pot
     bus_id: 2
@@ -55,6 +67,8 @@ modules:
     frames:
       - {name: mount, kind: mount, position: [0.22, 0.0, 0.80], description: "top of the rotating plate, pot bottom"}
       - {name: drop, kind: drop, position: [0.22, 0.0, 1.12], description: "release point above the pot"}
+      - {name: hand_rest, kind: work, position: [-0.06, 0.25, 1.10], description: "where an empty left hand waits beside the mixer while the right arm works at the oven (the waist then faces between mixer and oven)"}
+      - {name: pot_carry, kind: work, position: [0.02, 0.10, 1.04], description: "waypoint in front of the mixer for the held pot: from here a waist turn carries it clear of the modules"}
   - name: shelf
     type: storage_shelf
     bus_id: 1
@@ -72,6 +86,8 @@ modules:
     size: [0.45, 0.40, 0.78]
     frames:
       - {name: tray_slot, kind: slot, position: [0.22, 0.0, 0.80], tilt: 1.5708, description: "cavity floor, tray pushed in from the front"}
+      - {name: tray_front, kind: work, position: [-0.10, 0.0, 0.86], description: "waypoint in front of the cavity opening, under the salamander, for the tray going in or out"}
+      - {name: tray_out, kind: work, position: [-0.135, 0.20, 0.92], description: "waypoint in front of the oven's mixer-side corner for the tray taken out: a waist turn to the trolley carries it clear of the modules"}
   - name: salamander
     type: salamander_broiler
     bus_id: 5
@@ -108,14 +124,23 @@ modules:
       - {name: plate_2, kind: slot, position: [0.11, -0.10, 0.86]}
       - {name: tray, kind: slot, position: [0.345, 0.10, 1.0]}
       - {name: box, kind: slot, position: [0.345, -0.10, 1.0]}
+      - {name: tray_carry, kind: work, position: [-0.14, 0.22, 0.92], description: "waypoint in front of the processor side for the held tray: a waist turn to the oven brings it before the cavity"}
+      - {name: tray_pour, kind: work, position: [0.345, 0.10, 1.25], description: "waypoint for a held pot high above the tray (clear of the box beside it), before it pours into the tray"}
+      - {name: pot_return, kind: work, position: [-0.105, -0.232, 1.04], description: "waypoint in front of the trolley for the held pot after it poured: a waist turn back to the mixer carries it clear of the modules"}
       - {name: pour_approach, kind: work, position: [-0.05, -0.15, 1.0], description: "waypoint in front of the trolley for a held container before it pours onto a plate"}
+      - {name: basket_return, kind: work, position: [0.10, -0.20, 1.00], description: "held basket above the trolley's rack-side edge after it poured: a waist turn from here carries it back over the rack, shelf and dispenser to the fryer"}
+      - {name: pan_side, kind: work, position: [0.146, -0.398, 1.116], approach: [0.573, 0.82, 0.0], description: "held pan beside the trolley (rack side) after the turn, before it pours onto plate_2 (clear of the box)"}
+      - {name: pan_pour, kind: work, position: [0.11, -0.10, 0.84], approach: [0.273, 0.962, 0.0], description: "pour target of a held pan over plate_2: the pour holds the pan bottom POUR_HEIGHT (0.18 m) above it, 1.02 m, as high as the left arm holds the pan there; approach sets the pan's yaw the arm can hold"}
 tools:
   # The baskets live on their appliances' lifts (a tool is parked back at its `at:` frame).
   - {name: fry_basket, type: fry_basket, mass: 0.6, size: [0.16, 0.17, 0.10], at: deep_fryer.basket_mount,
      material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.20, 0.0, 0.17]}}
   - {name: pasta_basket, type: fry_basket, mass: 0.6, size: [0.16, 0.17, 0.10], at: pasta_cooker.basket_mount,
      material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.20, 0.0, 0.17]}}
-  - {name: induction_pan, type: induction_pan, mass: 1.2, size: [0.26, 0.26, 0.05], at: cooktop.pan_mount,
+  # The pan is light (aluminium-clad, 0.8 kg): held 0.3 m out on its handle with a steak in it,
+  # the pan arm's Koala wrist pitch must stay under its 4.2 N m continuous rating for the 15 s+
+  # of a sweep and a pour (a 1.2 kg pan needs 5.3 N m RMS there: D002).
+  - {name: induction_pan, type: induction_pan, mass: 0.8, size: [0.26, 0.26, 0.05], at: cooktop.pan_mount,
      material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.30, 0.0, 0.06], tilt: 0.7854}}
   - {name: pot, type: pot, mass: 1.0, size: [0.22, 0.22, 0.16], at: rotating_pot.mount,
      material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.19, 0.0, 0.14]}}

@@ -47,6 +47,8 @@
       <geom name="cooktop/zone" class="kitchen_visual" type="cylinder" pos="0.2 0 0.8205" size="0.12 0.0005" material="glass" />
       <site name="cooktop__pan_mount" pos="0.2 0 0.82" quat="0 0.8660254038 0 0.5" />
       <site name="cooktop__sweep_start" pos="0.2 0.06 0.88" quat="0.0170158284 -0.8655237633 -0.0294722793 -0.4997103777" />
+      <site name="cooktop__steak_spot" pos="0.11 0 0.9" quat="0 0.8660254038 0 0.5" />
+      <site name="cooktop__sweep_end" pos="0.2 0.15 0.88" quat="0.042157864 -0.8629415644 -0.0730195624 -0.4982195445" />
     </body>
     <body name="deep_fryer" pos="0.550132 0.399694 0" quat="0.9510565163 0 0 0.3090169944" childclass="kitchen">
       <geom name="deep_fryer/cabinet" class="kitchen" type="box" pos="0.225 0 0.3825" size="0.225 0.2 0.3825" material="cabinet" />
@@ -60,6 +62,7 @@
       <site name="deep_fryer__basket_mount" pos="0.22 0 0.78" quat="0 -0.8660254038 0 -0.5" />
       <site name="deep_fryer__drop" pos="0.22 0 1.1" quat="0 -0.8660254038 0 -0.5" />
       <site name="deep_fryer__lift_out" pos="-0.06 0.06 0.9" quat="0.0241090918 -0.8650180663 -0.0417581719 -0.4994184135" />
+      <site name="deep_fryer__basket_carry" pos="0 0 1.05" quat="0 -0.8660254038 0 -0.5" />
     </body>
     <body name="pasta_cooker" pos="0.550132 -0.399694 0" quat="0.9510565163 0 0 -0.3090169944" childclass="kitchen">
       <geom name="pasta_cooker/cabinet" class="kitchen" type="box" pos="0.225 0 0.3825" size="0.225 0.2 0.3825" material="cabinet" />
@@ -83,6 +86,13 @@
       <geom name="spice_dispenser/drip_tray" class="kitchen_visual" type="box" pos="0.2 0 0.8015" size="0.1 0.1 0.0015" material="steel" />
       <site name="spice_dispenser__outlet" pos="0.2 0 1.12" quat="0 0.8660254038 0 0.5" />
       <site name="spice_dispenser__tray" pos="0.2 0 0.8" quat="0 0.8660254038 0 0.5" />
+      <site name="spice_dispenser__pan_face" pos="0 -0.2 1.15" quat="0.0712692943 0.8571826311 -0.1234420387 0.4948946228" />
+      <site name="spice_dispenser__pan_outlet" pos="0.2 0.04 1.05" quat="0.0113548436 -0.8658020574 -0.0196671661 -0.4998710509" />
+      <site name="spice_dispenser__pan_side" pos="0.211 0.123 1.06" quat="0.7043759014 -0.7043759014 0.0620853411 -0.0620853411" />
+      <site name="spice_dispenser__pan_carry" pos="0.336 0.306 1.156" quat="0.7030380201 -0.7030380201 -0.0757465662 0.0757465662" />
+      <site name="spice_dispenser__pot_approach" pos="-0.06 0.08 1" quat="0.0320588002 -0.8642434263 -0.0555274708 -0.4989711748" />
+      <site name="spice_dispenser__pot_outlet" pos="0.2 0 1.08" quat="0 0.8660254038 0 0.5" />
+      <site name="spice_dispenser__pot_clear" pos="-0.06 0.2 1.04" quat="0.0776944192 -0.855506126 -0.1345706816 -0.4939266922" />
     </body>
     <body name="rotating_pot" pos="0.210132 -0.646718 0" quat="0.8090169944 0 0 -0.5877852523" childclass="kitchen">
       <geom name="rotating_pot/cabinet" class="kitchen" type="box" pos="0.225 0 0.37" size="0.225 0.2 0.37" material="cabinet" />
@@ -90,6 +100,8 @@
       <geom name="rotating_pot/column" class="kitchen" type="box" pos="0.42 0 1.015" size="0.03 0.08 0.275" material="panel" />
       <site name="rotating_pot__mount" pos="0.22 0 0.8" quat="0 0.8660254038 0 0.5" />
       <site name="rotating_pot__drop" pos="0.22 0 1.12" quat="0 0.8660254038 0 0.5" />
+      <site name="rotating_pot__hand_rest" pos="-0.06 0.25 1.1" quat="0.0952355816 -0.8501708958 -0.164952866 -0.4908463955" />
+      <site name="rotating_pot__pot_carry" pos="0.02 0.1 1.04" quat="0.03544451 -0.8638466647 -0.0613916922 -0.4987421044" />
     </body>
     <body name="shelf" pos="-0.210132 0.646718 0" quat="0.5877852523 0 0 0.8090169944" childclass="kitchen">
       <geom name="shelf/cabinet" class="kitchen" type="box" pos="0.1125 0 0.43" size="0.1125 0.2 0.43" material="cabinet" />
@@ -107,6 +119,8 @@
       <geom name="oven/cavity_side_right" class="kitchen" type="box" pos="0.225 -0.1925 0.94" size="0.225 0.0075 0.16" material="steel" />
       <geom name="oven/cavity_back" class="kitchen" type="box" pos="0.4425 0 0.94" size="0.0075 0.2 0.16" material="steel" />
       <site name="oven__tray_slot" pos="0.22 0 0.8" quat="0.7071080799 0 0.7071054825 0" />
+      <site name="oven__tray_front" pos="-0.1 0 0.86" quat="0 -0.8660254038 0 -0.5" />
+      <site name="oven__tray_out" pos="-0.135 0.2 0.92" quat="0.0874760747 -0.8526686396 -0.1515130059 -0.4922884686" />
     </body>
     <body name="salamander" pos="-0.210132 -0.646718 1.1" quat="0.5877852523 0 0 -0.8090169944" childclass="kitchen">
       <geom name="salamander/grill" class="kitchen" type="box" pos="0.225 0 0.01" size="0.225 0.2 0.01" material="steel" />
@@ -140,7 +154,13 @@
       <site name="trolley__plate_2" pos="0.11 -0.1 0.86" quat="0.0314573666 0.8643097259 -0.0544857572 0.4990094529" />
       <site name="trolley__tray" pos="0.345 0.1 1" quat="0.024303719 -0.865001727 -0.0420952762 -0.4994089799" />
       <site name="trolley__box" pos="0.345 -0.1 1" quat="0.024303719 0.865001727 -0.0420952762 0.4994089799" />
+      <site name="trolley__tray_carry" pos="-0.14 0.22 0.92" quat="0.0961168821 -0.8498733052 -0.1664793233 -0.4906745815" />
+      <site name="trolley__tray_pour" pos="0.345 0.1 1.25" quat="0.024303719 -0.865001727 -0.0420952762 -0.4994089799" />
+      <site name="trolley__pot_return" pos="-0.105 -0.232 1.04" quat="0.0952888695 0.8501529827 -0.1650451634 0.4908360534" />
       <site name="trolley__pour_approach" pos="-0.05 -0.15 1" quat="0.0583028573 0.860117626 -0.100983511 0.4965891429" />
+      <site name="trolley__basket_return" pos="0.1 -0.2 1" quat="0.0625860747 0.8592141466 -0.1084022612 0.4960675188" />
+      <site name="trolley__pan_side" pos="0.146 -0.398 1.116" quat="0.6744815182 -0.6744815182 0.2123079878 -0.2123079878" />
+      <site name="trolley__pan_pour" pos="0.11 -0.1 0.84" quat="0.7003593698 -0.7003593698 0.0974512862 -0.0974512862" />
     </body>
     <body name="fry_basket" pos="0.728115 0.529007 0.782" quat="0.9510565163 0 0 0.3090169944" childclass="kitchen_movable">
       <freejoint name="fry_basket__joint" />
@@ -168,10 +188,10 @@
     </body>
     <body name="induction_pan" pos="0.88 0 0.822" quat="1 0 0 0" childclass="kitchen_movable">
       <freejoint name="induction_pan__joint" />
-      <geom name="induction_pan/body" class="kitchen_movable" type="cylinder" pos="0 0 0.025" size="0.13 0.025" material="induction_pan_mat" mass="1.13333255" friction="0.4 0.005 0.0001" />
-      <geom name="induction_pan/riser" class="kitchen_movable" type="box" pos="-0.136 0 0.054" size="0.006 0.008 0.014" material="induction_pan_mat" mass="0.00229514453" friction="0.4 0.005 0.0001" />
-      <geom name="induction_pan/handle" class="kitchen_movable" type="box" pos="-0.215 0 0.06" size="0.085 0.012 0.008" material="induction_pan_mat" mass="0.0278696122" friction="0.4 0.005 0.0001" />
-      <geom name="induction_pan/interface" class="kitchen_movable" type="capsule" size="0.018" material="induction_pan_mat" fromto="-0.3 0 0.06 -0.342426 0 0.102426" mass="0.0365026966" friction="0.4 0.005 0.0001" />
+      <geom name="induction_pan/body" class="kitchen_movable" type="cylinder" pos="0 0 0.025" size="0.13 0.025" material="induction_pan_mat" mass="0.755555031" friction="0.4 0.005 0.0001" />
+      <geom name="induction_pan/riser" class="kitchen_movable" type="box" pos="-0.136 0 0.054" size="0.006 0.008 0.014" material="induction_pan_mat" mass="0.00153009635" friction="0.4 0.005 0.0001" />
+      <geom name="induction_pan/handle" class="kitchen_movable" type="box" pos="-0.215 0 0.06" size="0.085 0.012 0.008" material="induction_pan_mat" mass="0.0185797414" friction="0.4 0.005 0.0001" />
+      <geom name="induction_pan/interface" class="kitchen_movable" type="capsule" size="0.018" material="induction_pan_mat" fromto="-0.3 0 0.06 -0.342426 0 0.102426" mass="0.024335131" friction="0.4 0.005 0.0001" />
       <site name="induction_pan__grasp" pos="-0.3 0 0.06" quat="0 0.9238791811 0 0.3826842808" />
     </body>
     <body name="pot" pos="0.278115 -0.855951 0.802" quat="0.8090169944 0 0 -0.5877852523" childclass="kitchen_movable">

@@ -45,7 +45,10 @@ def offset(
 
 
 def payloads(ctx: PlanContext) -> Mapping[str, float]:
-    return {arm: ctx.load(arm) for arm in ctx.state.held}
+    """What each arm carries now (kg, with each load's full mass properties attached)."""
+    from yori.engine.loads import Loads, payload
+
+    return Loads({arm: payload(ctx.load_properties(arm)) for arm in ctx.state.held})
 
 
 def move_tcp(

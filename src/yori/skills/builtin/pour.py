@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from yori.engine.context import PlanContext
+from yori.engine.context import SPILL_ANGLE, PlanContext
 from yori.exceptions import NoSolutionFound
 from yori.skills.base import ControlMode, Segment, Skill, SkillPlan
 from yori.skills.builtin.motions import collision, move_tcp, offset, payloads
@@ -15,9 +15,13 @@ __all__ = ["Pour"]
 POUR_HEIGHT = 0.18
 RISE = 0.08
 """How far (m) the emptied container rises off the target before it retreats."""
-POUR_AIM_STEPS = 3
+SPILL_SAMPLES = 25
+"""Samples of the tipping motion searched for the moment the food starts to slide out."""
+POUR_AIM_STEPS = 4
+POUR_AIM_GAIN = 0.6
+"""Fraction of the rim's miss corrected per aiming step (damped: the arm's orientation moves too)."""
 POUR_AIM_TOLERANCE = 0.02
-"""How far (m) the tilted container's centre may be from over the target."""
+"""How far (m) the tipped container's lowest rim point may be from over the target."""
 """How far (m) above its target the container's bottom is held while it pours."""
 
 
@@ -28,34 +32,19 @@ class Pour(Skill):
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
         ctx.state.q = q_start.copy()
-        T_above = ctx.place_pose(p.arm, p.into, lift=POUR_HEIGHT)
+        # the roll swings the load about the tool axis: aim so that the tipped container's
+        # lowest rim point (where the food leaves it) is over the target -- damped fixed-point
+        # steps, tipping whichever way brings the rim nearer
+        best: tuple[float, Segment, np.ndarray, np.ndarray] | None = None
+        for sign in (1.0, -1.0):
+            found = self._aim(ctx, q_start, sign)
+            if found is not None and (best is None or found[0] < best[0] - POUR_AIM_TOLERANCE):
+                best = found
+        if best is None:  # the plain approach above the target, to name the problem
+            move_tcp(ctx, p.arm, ctx.place_pose(p.arm, p.into, lift=POUR_HEIGHT), f"above {p.into}")
+            raise NoSolutionFound(f"{p.arm} arm: cannot tip the load above {p.into}")
+        _, above, q_up, q_tilt = best
         roll = ctx.robot.description.joint_index(f"{p.arm}_wrist_roll")
-        desc = ctx.robot.description.joint(f"{p.arm}_wrist_roll")
-        _, centre = ctx.load_centre(p.arm)  # in the tool-point frame
-        target_xy = ctx.location(p.into)[:2, 3]
-        best: tuple[Segment, np.ndarray, np.ndarray] | None = None
-        # the roll swings the load about the tool axis: aim so that the *tilted* load's centre
-        # (where the food falls from) is over the target, a couple of fixed-point steps
-        for _ in range(POUR_AIM_STEPS):
-            ctx.state.q = q_start.copy()
-            try:
-                seg = move_tcp(ctx, p.arm, T_above, f"above {p.into}", recentre=True)
-            except NoSolutionFound:
-                if best is None:
-                    raise
-                break  # keep the last aim the arm reached
-            q_aim = ctx.state.q.copy()
-            q_tip = q_aim.copy()
-            q_tip[roll] = float(np.clip(q_aim[roll] + p.angle, desc.lower, desc.upper))
-            best = (seg, q_aim, q_tip)
-            miss = target_xy - (ctx.tcp(p.arm, q_tip) @ np.append(centre, 1.0))[:2]
-            if float(np.linalg.norm(miss)) < POUR_AIM_TOLERANCE:
-                break
-            T_above = T_above.copy()
-            T_above[:2, 3] += miss
-        if best is None:  # pragma: no cover - POUR_AIM_STEPS >= 1
-            raise NoSolutionFound(f"{p.arm} arm: no aim above {p.into}")
-        above, q_up, q_tilt = best
         ctx.state.q = q_up.copy()
         third = p.duration / 3.0
         mode: dict[str, ControlMode] = {p.arm: ControlMode.stiff()}
@@ -73,7 +62,9 @@ class Pour(Skill):
             payloads=payloads(ctx),
         )
         ctx.state.q = q_up
-        ctx.empty_into(ctx.state.held[p.arm].name, p.into)  # what it held is now there
+        held = ctx.state.held[p.arm]
+        tilted = _spilling(ctx, p.arm, q_up, q_tilt)
+        ctx.empty_into(held.name, p.into, tilted)  # what slid out is now there
         segments = [above, tilt, pour, back]
         # back to where it came from (the way in is known to be clear of the cell; what was
         # poured now lies below, so the retreat is checked again), unless that hits
@@ -81,6 +72,40 @@ class Pour(Skill):
         return SkillPlan(
             tuple(segments), ctx.state.q.copy(), {"tilt_rad": float(q_tilt[roll] - q_up[roll])}
         )
+
+    def _aim(
+        self, ctx: PlanContext, q_start: np.ndarray, sign: float
+    ) -> tuple[float, Segment, np.ndarray, np.ndarray] | None:
+        """(rim miss, approach, aimed and tipped configurations) tipping by ``sign * angle``;
+        None when the arm cannot reach even the first aim."""
+        p = self.params
+        roll = ctx.robot.description.joint_index(f"{p.arm}_wrist_roll")
+        desc = ctx.robot.description.joint(f"{p.arm}_wrist_roll")
+        target_xy = ctx.location(p.into)[:2, 3]
+        T_above = ctx.place_pose(p.arm, p.into, lift=POUR_HEIGHT)
+        best: tuple[float, Segment, np.ndarray, np.ndarray] | None = None
+        for _ in range(POUR_AIM_STEPS):
+            ctx.state.q = q_start.copy()
+            try:
+                seg = move_tcp(ctx, p.arm, T_above, f"above {p.into}", recentre=True)
+            except NoSolutionFound:
+                break  # keep the best aim the arm reached
+            q_aim = ctx.state.q.copy()
+            q_tip = q_aim.copy()
+            q_tip[roll] = float(np.clip(q_aim[roll] + sign * p.angle, desc.lower, desc.upper))
+            tipped = _spilling(ctx, p.arm, q_aim, q_tip)
+            miss = target_xy - ctx.spill_point(ctx.state.held[p.arm].name, tipped)[:2]
+            error = float(np.linalg.norm(miss))
+            if float(tipped[2, 2]) > np.cos(SPILL_ANGLE):
+                error += 1.0  # would not empty it: only if nothing better
+            if best is None or error < best[0]:
+                best = (error, seg, q_aim, q_tip)
+            if error < POUR_AIM_TOLERANCE:
+                break
+            T_above = T_above.copy()
+            T_above[:2, 3] += POUR_AIM_GAIN * miss
+        ctx.state.q = q_start.copy()
+        return best
 
 
 def _retreat(
@@ -108,3 +133,16 @@ def _retreat(
         return []
     ctx.state.q = q_start.copy()
     return [rise, Segment("retreat", duration, back, mode, payloads=payloads(ctx))]
+
+
+def _spilling(ctx: PlanContext, arm: str, q_up: np.ndarray, q_tip: np.ndarray) -> np.ndarray:
+    """World pose of the held container when, tipping from ``q_up`` to ``q_tip``, its opening
+    first passes :data:`SPILL_ANGLE` (food slides out then, over the rim lowest at that
+    moment); the fully tipped pose if it never does."""
+    held = ctx.state.held[arm]
+    T = ctx.tcp(arm, q_tip) @ held.tcp_T_object
+    for s in np.linspace(0.0, 1.0, SPILL_SAMPLES):
+        T = ctx.tcp(arm, q_up + s * (q_tip - q_up)) @ held.tcp_T_object
+        if float(T[2, 2]) <= np.cos(SPILL_ANGLE):
+            return T
+    return T

@@ -37,12 +37,20 @@ class Transport(Skill):
         for lift in (CLEARANCE, CLEARANCE / 2):  # approach from above where the arm reaches
             try:
                 above = ctx.place_pose(p.arm, p.to, lift=lift)
-                segments.append(move_tcp(ctx, p.arm, above, f"above {p.to}", mode))
+                segments.append(move_tcp(ctx, p.arm, above, f"above {p.to}", mode, recentre=True))
                 break
             except NoSolutionFound:
                 continue
         segments.append(
-            move_tcp(ctx, p.arm, ctx.place_pose(p.arm, p.to), f"onto {p.to}", mode, slow=1.5)
+            move_tcp(
+                ctx,
+                p.arm,
+                ctx.place_pose(p.arm, p.to),
+                f"onto {p.to}",
+                mode,
+                slow=1.5,
+                recentre=True,
+            )
         )
         if p.duration is not None:
             total = sum(s.duration for s in segments)
