@@ -2,7 +2,7 @@
 PY ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
-RECIPE ?= recipes/spicy_fried_chicken.yaml
+RECIPE ?= recipes/brownie.yaml
 
 .PHONY: install demo test lint pytest wheel clean
 

@@ -1,8 +1,47 @@
 # yaml-language-server: $schema=../src/yori/schemas/json/recipe.schema.json
 # Steak Frites (seed chapter 3, Fig. 3.7): fries into the fry basket, basket into the deep
 # fryer, steak seared on the induction pan while the fries cook, fries seasoned under the spice
-# dispenser with a compliant toss, the dual-arm squeegee sweep of the steak onto the plate,
-# and the dish trolley presenting the plate.
+# dispenser with a compliant toss, the dual-arm squeegee sweep of the steak in the pan (pan arm
+# stiff, squeegee arm compliant), plating on the dish trolley, and the trolley presenting it.
+#
+# Who works where: the left arm does the cooking (shelf, fryer, dispenser and the pan are on its
+# side); the right arm wears the squeegee for the sweep. Each place an arm works at is a
+# `parallel` block: the waist turns once to face it and stays put while the arm works there
+# (the pattern of spicy_fried_chicken.yaml).
+#
+# Choreography changed from the seed's version, to fit plan-time collision checking:
+# - The steak is picked with the bare gripper and let go over the pan on the cooktop (the tool
+#   changer latches one body per arm: tongs-then-grasp is not modelled). Food let go above a
+#   container rests in it (and moves with it).
+# - The fries (one rigid paper tray in the model) are poured symbolically over the basket on the
+#   fryer lift and let go into it (the chicken's drop), so they go into the oil with the basket;
+#   the tray is not put back on the shelf (it would take the fries with it). The pour takes 3 s
+#   (2 s jerks the wrist roll past its limit).
+# - The basket waits for the fries on the fryer lift (seed: the left arm wears it first).
+# - The sweep is done in the pan, not across the ring onto the plate: the plates live on the
+#   trolley, behind the robot, out of the squeegee arm's reach while the pan arm holds the pan.
+#   The steak is let go at cooktop.steak_spot (10.5 cm in from the pan centre) and the right arm
+#   strokes the squeegee (compliant, 6 N, 3 x 10 cm) over the free half of the pan toward
+#   cooktop.sweep_end: in the MuJoCo scene the pan is a solid cylinder, so the steak lies 4.5 cm
+#   above where the belief puts it, and a squeegee landing on it jams the held pan (left wrist
+#   pitch 10.75 N m > 10.5 in the first physics run); see /work/notes/blockers.md.
+#   The squeegee arm waits at ready while the left arm takes the pan, then goes to
+#   cooktop.squeegee_wait (high over the pan) through spice_dispenser.squeegee_face (a first place
+#   at the dispenser's bearing, so the block's waist stays at 60 deg): straight from ready its
+#   forearm sweeps through the held pan (plan-time checks do not test one arm against the other
+#   arm's load). After the sweep the pan waits 1.5 s for the squeegee to lift off.
+#   The left arm takes the pan at the pasta dish's 60 deg waist angle (spice_dispenser.pan_face),
+#   then carries it through the pasta dish's waypoints (spice_dispenser.pan_outlet, pan_side,
+#   pan_carry; trolley.pan_side, pan_pour) and slides the steak out over plate_2.
+# - Both fries and steak go onto plate_2 (the left arm's side of the trolley), not plate_1.
+# - The basket turns to the trolley from deep_fryer.basket_carry and back from
+#   trolley.basket_return (frames added for this dish: from the ready pose the held basket
+#   sweeps into the dispenser head / the rack's squeegee during the turn), and is parked back on
+#   the fryer lift before the left arm takes the pan (parked on the rack it is in the held
+#   pan's way to the trolley).
+# - The pan stays in the left hand at the end (as in the pasta dish: parking it back on the
+#   cooktop is another 90 deg waist turn with the pan, not needed for the dish); the squeegee
+#   goes back to the rack.
 yori: 1
 kind: recipe
 name: steak_frites
@@ -15,7 +54,7 @@ params:
   sear_time: 150 s
   salt: 3 g
   pepper: 1 g
-  plate: plate_1
+  plate: plate_2
 steps:
   # 1. Preheat: the appliances work while the arms get ready.
   - appliance: {device: deep_fryer, command: heat, setpoint: "${fry_temp}"}
@@ -24,75 +63,148 @@ steps:
     name: preheat pan
   - appliance: {device: trolley, command: home}
 
-  # 2. Left arm wears the fry basket while the right arm picks the fries tray.
+  # 2. The fries (a paper tray) from the shelf into the basket on the fryer's lift.
   - parallel:
       left:
-        - use: motions/wear_tool.yaml
-          with: {arm: left, tool: fry_basket}
-      right:
         - use: motions/pick.yaml
-          with: {arm: right, object: fries, at: shelf.slot_1}
-    name: fetch basket and fries
-
-  # 3. Fries into the basket; the empty tray goes back to the shelf.
-  - pour: {arm: right, object: fries, into: fry_basket, angle: 135 deg, duration: 2 s}
-  - release: {arm: right, object: fries, at: shelf.slot_1}
-
-  # 4. Basket into the hot oil (lowered by the fryer's lift, timer started).
-  - wait: {until: deep_fryer.at_temperature, timeout: 900 s}
-  - use: motions/basket_in.yaml
-    with: {arm: left, basket: fry_basket, device: deep_fryer, time: "${fry_time}"}
-    name: basket into the fryer
-
-  # 5. While the fries cook: steak onto the pan with the tongs, seared, tongs back.
-  - parallel:
-      right:
-        - wait: {until: cooktop.at_temperature, timeout: 600 s}
-        - use: motions/pick_with_tool.yaml
-          with: {arm: right, tool: tongs, object: steak, at: shelf.slot_2}
-        - use: motions/place.yaml
-          with: {arm: right, object: steak, at: cooktop.pan_mount}
-        - appliance: {device: cooktop, command: start_timer, duration: "${sear_time}"}
-        - wait: {until: cooktop.timer_done, timeout: 300 s}
-        - tool_change: {arm: right, tool: none}
-      left:
+          with: {arm: left, object: fries, at: shelf.slot_1}
         - move: {arm: left, pose: ready}
+          name: fries in front of the chest (clear of the modules for the turn)
+    name: fetch the fries
+  - wait: {until: deep_fryer.at_temperature, timeout: 900 s}
+  - parallel:
+      left:
+        - transport: {arm: left, object: fries, to: deep_fryer.drop}
+        - pour: {arm: left, object: fries, into: fry_basket, angle: 135 deg, duration: 3 s}
+        - release: {arm: left, object: fries}
+          name: let the tray of fries go into the basket
+        - move: {arm: left, pose: ready}
+    name: fries into the fry basket
+  - use: motions/lower_basket.yaml
+    with: {device: deep_fryer, time: "${fry_time}"}
+    name: basket into the oil
+
+  # 3. While the fries cook: the steak onto the hot pan, seared.
+  - parallel:
+      left:
+        - use: motions/pick.yaml
+          with: {arm: left, object: steak, at: shelf.slot_2}
+        - move: {arm: left, pose: ready}
+          name: steak in front of the chest (clear of the modules for the turn)
+    name: fetch the steak
+  - wait: {until: cooktop.at_temperature, timeout: 600 s}
+  - parallel:
+      left:
+        - transport: {arm: left, object: steak, to: cooktop.steak_spot}
+        - release: {arm: left, object: steak}
+          name: let the steak go into the pan
+        - move: {arm: left, pose: ready}
+    name: steak onto the pan
+  - appliance: {device: cooktop, command: start_timer, duration: "${sear_time}"}
     name: sear the steak
 
-  # 6. Fries out, seasoned under the dispenser, tossed compliantly (left arm soft).
-  - use: motions/basket_out.yaml
-    with: {arm: left, basket: fry_basket, device: deep_fryer, timeout: 600 s}
-  - use: motions/season_toss.yaml
-    with: {arm: left, container: fry_basket, spice: salt, amount: "${salt}"}
-    name: salt and toss the fries
-    retry: 1
-    on_failure:
-      - move: {arm: left, pose: ready}
-  - dispense: {spice: black_pepper, amount: "${pepper}", arm: left, container: fry_basket,
-               at: spice_dispenser.outlet}
-
-  # 7. Plating: fries onto the plate on the trolley, basket back to the rack.
-  - wait: {until: trolley.plate_present, timeout: 30 s}
-  - pour: {arm: left, object: fry_basket, into: "${plate}", angle: 120 deg, duration: 3 s}
-  - use: motions/park_tool.yaml
-    with: {arm: left, tool: fry_basket, at: tool_rack.fry_basket}
-
-  # 8. The dual-arm sweep: pan stiff in the left arm, squeegee compliant in the right.
-  - appliance: {device: cooktop, command: "off"}
-  - use: motions/squeegee_sweep.yaml
-    with: {into: "${plate}", strokes: 3, press: 6 N}
-    name: sweep the steak onto the plate
-    timeout: 60 s
-
-  # 9. Tools away, appliances off, the trolley presents the dish.
+  # 4. Fries out, seasoned under the dispenser, tossed compliantly (left arm soft).
   - parallel:
       left:
-        - use: motions/park_tool.yaml
-          with: {arm: left, tool: induction_pan, at: cooktop.pan_mount}
-        - move: {arm: left, pose: home}
+        - move: {arm: left, to: spice_dispenser.outlet}
+          name: empty arm by the dispenser (the waist faces fryer and dispenser)
+        - use: motions/basket_out.yaml
+          with: {arm: left, basket: fry_basket, device: deep_fryer, timeout: 600 s}
+        - transport: {arm: left, object: fry_basket, to: deep_fryer.lift_out}
+          name: basket out in front of the vat
+        - use: motions/season_toss.yaml
+          with: {arm: left, container: fry_basket, spice: salt, amount: "${salt}"}
+          name: salt and toss the fries
+          retry: 1
+        - dispense: {spice: black_pepper, amount: "${pepper}", arm: left, container: fry_basket,
+                     at: spice_dispenser.outlet}
+        - transport: {arm: left, object: fry_basket, to: deep_fryer.lift_out}
+          name: basket down and out from under the dispenser head
+    name: fries out, season and toss
+  - parallel:
+      left:
+        - transport: {arm: left, object: fry_basket, to: deep_fryer.lift_out}
+        - transport: {arm: left, object: fry_basket, to: deep_fryer.basket_carry}
+          name: basket up above the vat edge (clear of the modules for the turn)
+    name: basket clear of the dispenser
+
+  # 5. Fries onto the plate on the trolley, basket back on the fryer lift.
+  - wait: {until: trolley.plate_present, timeout: 30 s}
+  - parallel:
+      left:
+        - transport: {arm: left, object: fry_basket, to: trolley.pour_approach}
+        - pour: {arm: left, object: fry_basket, into: "${plate}", angle: 120 deg}
+        - transport: {arm: left, object: fry_basket, to: trolley.basket_return}
+          name: empty basket above the trolley edge (clear of the modules for the turn back)
+    name: fries onto the plate
+  - parallel:
+      left:
+        - use: motions/seat_basket.yaml
+          with: {arm: left, basket: fry_basket, device: deep_fryer}
+        - move: {arm: left, pose: ready}
+    name: basket back on the fryer lift
+
+  # 6. The right arm fetches the squeegee from the rack.
+  - parallel:
+      right:
+        - tool_change: {arm: right, tool: squeegee}
+        - move: {arm: right, pose: ready}
+    name: fetch the squeegee
+
+  # 7. The dual-arm sweep in the pan: pan stiff in the left arm, squeegee compliant in the right.
+  #    The right branch names no place, so the left arm's first stop alone sets the waist (60 deg).
+  - wait: {until: cooktop.timer_done, timeout: 300 s}
+  - appliance: {device: cooktop, command: "off"}
+  - parallel:
+      left:
+        - move: {arm: left, to: spice_dispenser.pan_face}
+          name: empty arm by the dispenser (the waist faces cooktop and dispenser)
+        - tool_change: {arm: left, tool: induction_pan}
+      right:
+        - wait: {duration: 3.6 s}
+          name: squeegee still (at ready) while the left arm takes the pan
+        - move: {arm: right, to: spice_dispenser.squeegee_face}
+          name: squeegee close in front of the chest (keeps the waist at 60 deg)
+        - move: {arm: right, to: cooktop.squeegee_wait}
+          name: squeegee high over the pan
+    name: take the pan
+  - sweep: {pan_arm: left, squeegee_arm: right, pan: induction_pan, squeegee: squeegee,
+            into: cooktop.sweep_end, strokes: 3, stroke_length: 10 cm, press_force: 2 N}
+    name: sweep the steak in the pan
+    timeout: 60 s
+  - parallel:
+      left:
+        - wait: {duration: 1.5 s}
+          name: pan held still while the squeegee leaves
+        - transport: {arm: left, object: induction_pan, to: spice_dispenser.pan_outlet}
+          name: pan in front of the dispenser
+        - transport: {arm: left, object: induction_pan, to: spice_dispenser.pan_carry,
+                      via: [spice_dispenser.pan_side]}
+      right:
+        - move: {arm: right, pose: ready}
+          name: squeegee up off the pan
+        - wait: {duration: 6 s}
+          name: squeegee still while the pan passes
+        - move: {arm: right, to: spice_dispenser.squeegee_face}
+          name: squeegee close in front of the chest (clear of the modules for the turn)
+    name: pan out high beside the dispenser
+
+  # 8. The steak slid from the pan onto the plate on the trolley, the squeegee back on the rack.
+  - parallel:
+      left:
+        - transport: {arm: left, object: induction_pan, to: trolley.pan_side}
+        - pour: {arm: left, object: induction_pan, into: trolley.pan_pour, angle: 100 deg,
+                 duration: 3 s}
+          name: steak onto the plate
+        - transport: {arm: left, object: induction_pan, to: trolley.pan_side}
+    name: steak onto the plate
+  - parallel:
       right:
         - use: motions/park_tool.yaml
           with: {arm: right, tool: squeegee, at: tool_rack.squeegee}
-        - move: {arm: right, pose: home}
+        - move: {arm: right, pose: ready}
+    name: squeegee back on the rack
+
+  # 9. Appliances off, the trolley presents the dish.
   - appliance: {device: deep_fryer, command: "off"}
   - appliance: {device: trolley, command: advance}

@@ -1,13 +1,45 @@
 # yaml-language-server: $schema=../src/yori/schemas/json/recipe.schema.json
 # Tomato Penne Pasta (seed Fig. 3.1): penne boiled in the pasta cooker's basket, the tomato
-# sauce seasoned and mixed in the rotating pot, warmed in the induction pan, the pasta tossed
-# through it in the pan and poured onto the plate.
+# sauce mixed in the rotating pot and poured into the induction pan, the drained pasta poured
+# into the sauce, seasoned with oregano and salt from the dispenser while the pan is tossed,
+# and poured onto a plate on the trolley.
 #
-# Where the arms work: the left arm handles the penne (the shelf is on its side) and the pan;
-# the right arm the rotating pot and the pasta basket (the pot and the pasta cooker are on its
+# Who works where: the left arm handles the penne (the shelf is on its side) and the pan; the
+# right arm the pot and the pasta basket (the pot, the pasta cooker and the cooktop are on its
 # side). Each place an arm works at is a `parallel` block: the waist turns once to face it and
-# stays put while the arm works there.
-
+# stays put while the arm works there (the pattern of spicy_fried_chicken.yaml).
+#
+# Choreography changed from the seed's version, to fit plan-time collision checking:
+# - The oregano and salt go into the sauce in the pot under the dispenser (the LEFT arm carries
+#   the pot there through the brownie's frames rotating_pot.pot_carry, spice_dispenser.
+#   pot_approach/pot_outlet/pot_clear), the pot goes back on the mixer and spins to mix them in,
+#   then the right arm pours the sauce into the pan. Seasoning the pan under the dispenser (the
+#   earlier fit) held the 1.2 kg pan on its 0.30 m handle long enough to exceed the left wrist
+#   pitch's 15 s continuous rating (D002) once the held pan's true mass properties were modelled.
+# - The cup of penne is tipped over the basket and let go there (the penne is one body in the
+#   model: letting it go over the basket is what puts it in the basket; putting the cup back on
+#   the shelf would take the penne with it).
+# - Pot and basket each do their pour from one waist angle (set by an empty-arm stop at
+#   pasta_cooker.drop, between the mixer and the cooktop; the cooker is next to the cooktop), so
+#   neither turns with the waist while held. The basket pour's tilt passes the 55 deg spill
+#   angle (the plan's belief puts the penne in the pan).
+# - The pan is tossed right after it is lifted off the cooktop (the seed's "toss the pasta in the
+#   pan"; 1.4 Hz: 1.5 Hz exceeds the elbow jerk limit at this pose), raised straight up off the
+#   induction zone (cooktop.pan_lift: crossing to the dispenser lower, the pan body hit the fry
+#   basket's handle on the deep fryer) and carried out under the dispenser head (via
+#   spice_dispenser.pan_outlet, pan_side) to pan_carry, high beside the dispenser: the waist turn
+#   to the trolley sweeps it over the shelf, rack and trolley box. The held pan (0.30 m handle)
+#   can only be ~0.85 m+ from the shoulder (elbow fold limit).
+# - The right arm is stowed after parking the basket: left over the cooktop/fryer (or at
+#   `ready`) it is in the way of the pan's handle on the way from the cooktop to the dispenser.
+# - It pours onto plate_2 (the left arm's side of the trolley) instead of plate_1.
+# - The pan stays in the left hand at the end (not parked back on the cooktop): the way back
+#   is another 90 deg waist turn with the pan, not needed for the dish.
+# OPEN (see /work/notes/blockers.md): the plating pour plans but cannot be done physically: the
+# wrist roll tips the pan about the tool axis (45 deg down the handle), which swings the pan
+# down a cone: tipped 100 deg its lowest point is 0.30 m below the upright pan's, 8-10 cm inside
+# the trolley's cabinet (the pour's tilt is not collision-checked at plan time), and the left arm
+# at the waist's 150 deg stop cannot hold the upright pan high enough over plate_2 for it to clear.
 yori: 1
 kind: recipe
 name: tomato_penne_pasta
@@ -19,74 +51,110 @@ params:
   mix_speed: 40 rpm
 steps:
   - appliance: {device: pasta_cooker, command: heat, setpoint: 100 degC}
+  - appliance: {device: cooktop, command: hold, setpoint: "${sauce_temp}"}
   - appliance: {device: trolley, command: home}
 
-  # Penne into the basket on the pasta cooker's lift, the cup back on the shelf.
-  - use: motions/pick.yaml
-    with: {arm: left, object: penne, at: shelf.slot_4}
+  # Penne into the basket on the pasta cooker's lift.
+  - parallel:
+      left:
+        - use: motions/pick.yaml
+          with: {arm: left, object: penne, at: shelf.slot_4}
+        - move: {arm: left, pose: ready}
+          name: penne in front of the chest (clear of the modules for the turn)
     name: fetch the penne
   - parallel:
       left:
         - transport: {arm: left, object: penne, to: pasta_cooker.drop}
         - pour: {arm: left, object: penne, into: pasta_basket, angle: 140 deg}
+        - release: {arm: left, object: penne}
+          name: let the cup of penne go into the basket
+        - move: {arm: left, pose: ready}
     name: penne into the pasta basket
-  - release: {arm: left, object: penne, at: shelf.slot_4}
-    name: cup back on the shelf
   - wait: {until: pasta_cooker.boiling, timeout: 1200 s}
   - use: motions/lower_basket.yaml
     with: {device: pasta_cooker, time: "${boil_time}"}
     name: basket into the water
 
-  # Sauce while the pasta boils: the pot goes under the dispenser, then spins to mix.
-  - tool_change: {arm: right, tool: pot}
+  # Sauce while the pasta boils: the left arm takes the sauce pot to the dispenser (oregano,
+  # salt), sets it back on the mixer, the pot spins to mix it, and the right arm pours it into
+  # the pan (the pot, the pasta cooker and the cooktop are on its side).
   - parallel:
-      right:
-        - transport: {arm: right, object: pot, to: spice_dispenser.outlet}
-        - dispense: {spice: oregano, amount: 1 g, arm: right, container: pot}
-        - dispense: {spice: salt, amount: 2 g, arm: right, container: pot}
+      left:
+        - tool_change: {arm: left, tool: pot}
+          name: take the sauce pot off the mixer
+        - transport: {arm: left, object: pot, to: rotating_pot.pot_carry}
+          name: pot level in front of the mixer (clear of the modules for the turn)
+    name: fetch the sauce pot
+  - parallel:
+      left:
+        - transport: {arm: left, object: pot, to: spice_dispenser.pot_approach}
+        - dispense: {spice: oregano, amount: 1 g, arm: left, container: pot,
+                     at: spice_dispenser.pot_outlet}
+          timeout: 30 s
+        - dispense: {spice: salt, amount: 2 g, arm: left, container: pot,
+                     at: spice_dispenser.pot_outlet}
+          timeout: 30 s
+        - transport: {arm: left, object: pot, to: spice_dispenser.pot_clear}
+          name: pot out from under the head (clear of the salamander for the turn)
     name: season the sauce under the dispenser
-  - use: motions/park_tool.yaml
-    with: {arm: right, tool: pot, at: rotating_pot.mount}
+  - parallel:
+      left:
+        - use: motions/park_tool.yaml
+          with: {arm: left, tool: pot, at: rotating_pot.mount}
+        - move: {arm: left, pose: ready}
+    name: sauce pot back onto the mixer
   - appliance: {device: rotating_pot, command: spin, speed: "${mix_speed}", duration: 60 s}
   - wait: {until: rotating_pot.spin_done, timeout: 120 s}
+  - parallel:
+      right:
+        - move: {arm: right, to: pasta_cooker.drop}
+          name: empty arm by the pasta cooker (the waist faces the pot and the cooktop)
+        - tool_change: {arm: right, tool: pot}
+        - pour: {arm: right, object: pot, into: induction_pan, angle: 110 deg, duration: 4 s}
+        - use: motions/park_tool.yaml
+          with: {arm: right, tool: pot, at: rotating_pot.mount}
+    name: sauce into the pan
 
-  # Warm the sauce in the pan.
-  - appliance: {device: cooktop, command: hold, setpoint: "${sauce_temp}"}
-  - tool_change: {arm: right, tool: pot}
-  - pour: {arm: right, object: pot, into: induction_pan, angle: 110 deg, duration: 4 s}
-  - use: motions/park_tool.yaml
-    with: {arm: right, tool: pot, at: rotating_pot.mount}
-
-  # Pasta out, drained, into the sauce; tossed in the pan; plated.
+  # Pasta out, drained, into the sauce.
   - parallel:
       right:
         - use: motions/basket_out.yaml
           with: {arm: right, basket: pasta_basket, device: pasta_cooker, timeout: 900 s}
-    name: pasta out
-  - parallel:
-      right:
         - pour: {arm: right, object: pasta_basket, into: induction_pan, angle: 130 deg}
         - use: motions/park_tool.yaml
           with: {arm: right, tool: pasta_basket, at: pasta_cooker.basket_mount}
+        - move: {arm: right, pose: stow}
+          name: right arm stowed (out of the way of the pan's way from the cooktop to the dispenser)
     name: pasta into the sauce
+
+  # The left arm takes the pan (sauce + pasta) off the cooktop, tosses it and lifts it out
+  # beside the dispenser, high, for the turn to the trolley.
   - parallel:
       left:
+        - move: {arm: left, to: spice_dispenser.pan_face}
+          name: empty arm by the dispenser (the waist faces cooktop and dispenser)
         - tool_change: {arm: left, tool: induction_pan}
-        - toss: {arm: left, object: induction_pan, amplitude: 3 cm, frequency: 1.5 Hz, cycles: 4,
+        - toss: {arm: left, object: induction_pan, amplitude: 2 cm, frequency: 1.4 Hz, cycles: 4,
                  stiffness: soft}
+          name: toss the pasta through the sauce (compliant)
+        - transport: {arm: left, object: induction_pan, to: spice_dispenser.pan_carry,
+                      via: [cooktop.pan_lift, spice_dispenser.pan_outlet, spice_dispenser.pan_side]}
+          name: pan out beside the dispenser, high (clear of the shelf and rack for the turn)
     name: toss the pasta in the pan
+
+  # Plating: the pan swings over the shelf and rack to the trolley and pours onto plate_2.
   - wait: {until: trolley.plate_present, timeout: 30 s}
   - parallel:
       left:
-        - transport: {arm: left, object: induction_pan, to: tool_rack.fry_basket}
-          name: pan over to the trolley side (by the rack)
-        - pour: {arm: left, object: induction_pan, into: plate_1, angle: 100 deg, duration: 3 s}
+        - transport: {arm: left, object: induction_pan, to: trolley.pan_side}
+          name: pan beside the trolley (clear of the box)
+        - pour: {arm: left, object: induction_pan, into: trolley.pan_pour, angle: 100 deg,
+                 duration: 3 s}
+          name: pasta onto plate_2
+        - transport: {arm: left, object: induction_pan, to: trolley.pan_side}
+          name: empty pan back beside the trolley
     name: pasta onto the plate
-  - parallel:
-      left:
-        - use: motions/park_tool.yaml
-          with: {arm: left, tool: induction_pan, at: cooktop.pan_mount}
-    name: pan back on the cooktop
+  # The pan stays in the left hand (see the header).
   - appliance: {device: cooktop, command: "off"}
   - appliance: {device: pasta_cooker, command: "off"}
   - appliance: {device: trolley, command: advance}

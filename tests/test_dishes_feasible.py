@@ -17,36 +17,23 @@ from yori.engine.session import Cell
 
 RECIPES = Path(__file__).resolve().parents[1] / "recipes"
 
-STEAK_FRITES_BLOCKED = (
-    "not yet re-fitted to plan-time collision checking: the fries pick misses shelf.slot_1 "
-    "(right arm), the steak needs the tongs + a grasp (a worn tool cannot latch food), waist turns "
-    "with the basket/pan held sweep through modules (K001 at the kinematic level)"
-)
-TOMATO_PENNE_BLOCKED = (
-    "not yet re-fitted to plan-time collision checking: waist turns with the cup, pot, basket or "
-    "pan held sweep through modules; the right arm's pot cannot reach the spice dispenser on the "
-    "left side; the pan cannot be brought over a plate at the trolley (K001, kinematic level)"
-)
-BROWNIE_BLOCKED = (
-    "not yet re-fitted to plan-time collision checking: waist turns with the pot held sweep "
-    "through the pasta cooker and oven; the right arm cannot reach the spice dispenser outlet or "
-    "the tray on the trolley (K001, kinematic level)"
+PAN_POUR_BLOCKED = (
+    "the plating pour of the held induction pan onto plate_2 is refused at the kinematic level: "
+    "the pan is gripped with the wrist-roll axis 45 deg down its handle, so tipping it swings "
+    "the pan down a cone and its rim hits the trolley's rear step (K001 'tipping it hits "
+    "trolley/upper'); with the waist at its 150 deg stop the left arm cannot hold the pan higher "
+    "there. Needs a level pan grasp (grasp.tilt 0) and the pan choreography re-fitted to it"
 )
 
 DISHES = [
     pytest.param(
-        "steak_frites.yaml",
-        marks=pytest.mark.xfail(strict=True, reason=STEAK_FRITES_BLOCKED),
+        "steak_frites.yaml", marks=pytest.mark.xfail(strict=True, reason=PAN_POUR_BLOCKED)
     ),
     pytest.param(
-        "tomato_penne_pasta.yaml",
-        marks=pytest.mark.xfail(strict=True, reason=TOMATO_PENNE_BLOCKED),
+        "tomato_penne_pasta.yaml", marks=pytest.mark.xfail(strict=True, reason=PAN_POUR_BLOCKED)
     ),
     "spicy_fried_chicken.yaml",
-    pytest.param(
-        "brownie.yaml",
-        marks=pytest.mark.xfail(strict=True, reason=BROWNIE_BLOCKED),
-    ),
+    "brownie.yaml",
 ]
 
 
@@ -58,7 +45,7 @@ def test_dish_passes_static_kinematic_dynamic(dish: str) -> None:
     (file_report,) = report.files
     assert file_report.levels_run == ("static", "kinematic", "dynamic")
     assert not file_report.errors, "\n".join(
-        f"{d.code} {d.pos}: {d.message}" for d in file_report.errors
+        f"{d.code} {d.position}: {d.message}" for d in file_report.errors
     )
 
     steps = Cell.from_recipe(path).predict()

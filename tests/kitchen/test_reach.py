@@ -88,9 +88,16 @@ def _ik_margin(layout: KitchenLayout, frame: Frame, backoff: float) -> tuple[str
 
 
 def test_every_frame_reachable_by_ik_with_margin(layout: KitchenLayout) -> None:
+    """Every frame a tool arrives at with its orientation (slots, mounts, tools, drops,
+    outlets) in full pose; ``work`` waypoints for held loads are reached with the orientation
+    relaxed (5-DoF arm, waist fixed) and are checked in context by the kinematic level."""
+    from yori.kitchen.specs import FrameKind
+
     pytest.importorskip("yori.planning.ik.analytic")
     failures = []
     for frame in layout.frames().values():
+        if frame.kind is FrameKind.WORK:
+            continue
         for backoff in (0.0, APPROACH_BACKOFF):
             arm, margin = _ik_margin(layout, frame, backoff)
             if margin < JOINT_MARGIN:

@@ -11,7 +11,7 @@ and are not checked.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -24,7 +24,17 @@ from yori._optional import require
 __all__ = ["CollisionChecker", "Contact"]
 
 FloatArray = NDArray[np.float64]
+PART_BITS = {"left": 8, "right": 16, "torso": 32}
+"""Collision-filter bit of each robot part (a carried body collides with the others' bits)."""
+LOAD_BITS = {"left": 64, "right": 128}
+"""Collision-filter bit of what each arm carries (collides with the other arm's load)."""
+OWNERS = {"left": 1, "right": 2, "torso": 3}
+"""Who a robot-side geom belongs to (its part, or the arm carrying it; 0: the cell)."""
 PENETRATION = 0.003
+ARM_PENETRATION = 0.010
+"""Deeper than this (m) a carried load touching the other arm counts: a graze of a few mm (a
+basket's wall brushing the idle arm's wrist) shows in the physics as a small tracking error,
+a real crossing (a pan swept through the other arm) blocks the motion."""
 """Contacts shallower than this (m) do not count: resting contact and numerical slack."""
 
 
@@ -45,6 +55,8 @@ class _Masks(NamedTuple):
     counts: NDArray[np.bool_]
     contype: NDArray[np.int32]
     conaffinity: NDArray[np.int32]
+    load: NDArray[np.bool_]
+    owner: NDArray[np.int_]
 
 
 class CollisionChecker:
@@ -79,12 +91,20 @@ class CollisionChecker:
             side = body.split("_", 1)[0] if body.startswith(("left_", "right_")) else "torso"
             self._geom_side.append(side)
         self._side_array = np.array(self._geom_side)
-        # collision filter (contype/conaffinity): the robot (2/1) against the cell and the
-        # movables it does not hold (1/2), and what it holds (2/0) against those too; so the
-        # broad phase skips every pair that cannot count (cell-cell, robot-robot, robot-load,
-        # and the resting contacts of parked bodies), see _filter
+        self._owner = np.array(
+            [
+                OWNERS[side] if robot else 0
+                for side, robot in zip(self._geom_side, self._robot_geom, strict=True)
+            ]
+        )
+        # collision filter (contype/conaffinity): the robot (2 + its part's bit / 1) against
+        # the cell and the movables it does not hold (1/2), and what it holds (2 / the bits of
+        # the parts that do not hold it) against those and against the other arm and the torso;
+        # so the broad phase skips every pair that cannot count (cell-cell, robot-robot, a load
+        # and its own arm, the resting contacts of parked bodies), see _filter
         robot = self._robot_geom
-        self._contype = np.where(robot, 2, 1).astype(m.geom_contype.dtype)
+        part = np.array([PART_BITS[side] for side in self._geom_side])
+        self._contype = np.where(robot, 2 | part, 1).astype(m.geom_contype.dtype)
         self._conaffinity = np.where(robot, 1, 2).astype(m.geom_conaffinity.dtype)
         self._applied: Any = None
 
@@ -116,10 +136,15 @@ class CollisionChecker:
         return [self._quat_memo[k] for k in keys]
 
     def _masks(
-        self, held: Iterable[str], ignore: Iterable[str], parts: Iterable[str] | None
+        self,
+        held: Iterable[str],
+        ignore: Iterable[str],
+        parts: Iterable[str] | None,
+        holders: Mapping[str, str] | None = None,
     ) -> _Masks:
-        """Per geom: on the robot's side (robot or carried), to be ignored, counted as ours;
-        and the collision filter for this load."""
+        """Per geom: on the robot's side (robot or carried), to be ignored, counted as ours,
+        carried; and the collision filter for this load (``holders``: body -> the arm carrying
+        it, so it is checked against the other arm and the torso too)."""
         body = self._geom_body
         held_ids = [self._body_id[n] for n in held if n in self._body_id]
         skip_ids = [self._body_id[n] for n in ignore if n in self._body_id]
@@ -129,7 +154,18 @@ class CollisionChecker:
         counts = load | (True if parts is None else np.isin(self._side_array, list(parts)))
         contype = np.where(load, 2, self._contype).astype(self._contype.dtype)
         conaffinity = np.where(load, 0, self._conaffinity).astype(self._conaffinity.dtype)
-        return _Masks(mine, skip, counts, contype, conaffinity)
+        owner = self._owner.copy()
+        for name, arm in (holders or {}).items():
+            bid = self._body_id.get(name)
+            if bid is not None and arm in LOAD_BITS:
+                # against the other arm, the torso and what the other arm holds
+                geoms = body == bid
+                contype[geoms] = 2 | LOAD_BITS[arm]
+                conaffinity[geoms] = sum(
+                    bit for side, bit in PART_BITS.items() if side != arm
+                ) + sum(bit for side, bit in LOAD_BITS.items() if side != arm)
+                owner[geoms] = OWNERS[arm]
+        return _Masks(mine, skip, counts, contype, conaffinity, load, owner)
 
     def _filter(self, masks: _Masks) -> None:
         """Apply ``masks``' collision filter (only pairs with exactly one side the robot or its
@@ -162,12 +198,19 @@ class CollisionChecker:
         dist = d.contact.dist
         geom = d.contact.geom
         g1, g2 = geom[:, 0], geom[:, 1]
-        first_mine = mine[g1]
+        load, owner = masks.load, masks.owner
+        # a carried body against the other arm, the torso or the other arm's load (the filter
+        # made only those robot-side pairs): a load is ours, what it hits the other side
+        arms = mine[g1] & mine[g2] & (owner[g1] != owner[g2])
+        first_mine = np.where(arms, load[g1], mine[g1])
         ours = np.where(first_mine, g1, g2)
         other = np.where(first_mine, g2, g1)
-        # deep enough; one side the robot (or what it holds), the other the cell; not ignored;
-        # and (inside a parallel branch) a part this branch answers for
-        keep = ~(dist > -PENETRATION) & (first_mine != mine[g2]) & ~skip[other] & counts[ours]
+        # deep enough; one side the robot (or what it holds), the other the cell -- or a load
+        # and the other arm; not ignored; and (inside a parallel branch) a part this branch
+        # answers for
+        sides = (mine[g1] != mine[g2]) | arms
+        deep = np.where(arms, dist < -ARM_PENETRATION, dist <= -PENETRATION)
+        keep = deep & sides & ~(skip[other] | skip[ours]) & counts[ours]
         return [
             Contact(_name(m, int(ours[k])), _name(m, int(other[k])), float(-dist[k]))
             for k in np.flatnonzero(keep)
@@ -179,12 +222,14 @@ class CollisionChecker:
         carried: dict[str, FloatArray],
         ignore: Iterable[str] = (),
         parts: Iterable[str] | None = None,
+        holders: Mapping[str, str] | None = None,
     ) -> list[Contact]:
         """Contacts at joint configuration ``q``; ``carried`` maps held body -> its world pose.
 
         ``parts`` limits the robot side to those parts ('left', 'right', 'torso'; carried bodies
-        always count): a branch of a parallel block answers for its own arm only."""
-        masks = self._masks(carried, ignore, parts)
+        always count): a branch of a parallel block answers for its own arm only. ``holders``
+        (body -> arm) also checks each carried body against the other arm and the torso."""
+        masks = self._masks(carried, ignore, parts, holders)
         return self._query(q, carried, self._quats(list(carried.values())), masks)
 
     def first_contact(
@@ -194,6 +239,7 @@ class CollisionChecker:
         ignore: Iterable[str] = (),
         stride: int = 2,
         parts: Iterable[str] | None = None,
+        holders: Mapping[str, str] | None = None,
     ) -> tuple[int, Contact] | None:
         """The first sample of a joint path (rows of ``qs``) in contact, or None.
 
@@ -209,7 +255,7 @@ class CollisionChecker:
         for i, poses in zip(rows, carried, strict=True):
             held = tuple(poses)
             if held not in masks:
-                masks[held] = self._masks(held, ignore, parts)
+                masks[held] = self._masks(held, ignore, parts, holders)
             quats = flat[at : at + len(held)]
             at += len(held)
             found = self._query(qs[i], poses, quats, masks[held])

@@ -30,6 +30,7 @@ POST = 0.018  # half side of the tool-changer post, m
 STEP_KINDS = (FrameKind.SLOT, FrameKind.MOUNT, FrameKind.TOOL)
 """Frame kinds whose height sets a stepped module's rear step (not ``work`` waypoints)."""
 
+
 class Prim(NamedTuple):
     """One primitive: ``size`` is MuJoCo's (half extents for boxes, radius + half height)."""
 
@@ -124,9 +125,7 @@ def module_prims(m: ModuleSpec) -> list[Prim]:
     kind = m.type
     if kind in ("storage_shelf", "tool_rack", "dish_trolley"):
         split = m.step_depth or d / 2.0
-        back = [
-            f.position[2] for f in m.frames if f.kind in STEP_KINDS and f.position[0] > split
-        ]
+        back = [f.position[2] for f in m.frames if f.kind in STEP_KINDS and f.position[0] > split]
         upper = m.step_height or (max(back) if back else h + 0.2)
         front = _box("cabinet", (0.0, -w / 2, 0.0), (split, w / 2, h), "cabinet")
         rear = _box("upper", (split, -w / 2, 0.0), (d, w / 2, upper), "cabinet")

@@ -22,9 +22,10 @@ modules:
     frames:
       - {name: pan_mount, kind: mount, position: [0.20, 0.0, 0.82], description: "induction zone centre, pan bottom"}
       - {name: sweep_start, kind: work, position: [0.20, 0.06, 0.88], description: "squeegee start over the pan"}
-      - {name: steak_spot, kind: drop, position: [0.08, 0.0, 0.91], description: "where food is let go over the pan on its mount: 12 cm in from the pan centre (robot side, over the rim by the handle), just above the pan top and handle, leaving the fryer-side half free for a squeegee stroke"}
+      - {name: steak_spot, kind: drop, position: [0.095, 0.0, 0.91], description: "where food is let go over the pan on its mount: 10.5 cm in from the pan centre (robot side, by the handle), just above the pan top and handle, leaving the fryer-side half free for a squeegee stroke"}
       - {name: squeegee_wait, kind: work, position: [0.20, -0.05, 1.15], description: "the squeegee arm waits here, high over the pan, before a sweep (its way down to the pan then stays clear of the arm holding the pan)"}
       - {name: sweep_end, kind: work, position: [0.20, 0.15, 0.88], description: "a sweep in the pan strokes toward here (the pan's fryer-side rim)"}
+      - {name: pan_lift, kind: work, position: [0.20, 0.0, 1.00], description: "a held pan raised straight up off the induction zone, its bottom 18 cm over the mount: from here it crosses to the dispenser clear of the fry basket's handle on the deep fryer beside it"}
   - name: deep_fryer
     type: deep_fryer
     bus_id: 6
@@ -54,7 +55,7 @@ modules:
       - {name: pan_face, kind: work, position: [0.0, -0.20, 1.15], description: "empty-arm waypoint at the dispenser's fryer-side front corner: a block starting here turns the waist to 60 deg, from where the left arm takes the pan off the cooktop and holds it under the nozzles"}
       - {name: pan_outlet, kind: outlet, position: [0.20, 0.04, 1.05], description: "hold a pan here (its bottom; lower than outlet: the pan's 0.30 m handle keeps the arm stretched); the left arm at waist 60 deg holds it ~8 cm toward the fryer side, its centre under nozzle_0"}
       - {name: pan_side, kind: work, position: [0.211, 0.123, 1.06], approach: [0.175, 0.985, 0.0], description: "waypoint for a held pan leaving the outlet toward the shelf side (past the head); approach sets the pan's yaw"}
-      - {name: pan_carry, kind: work, position: [0.336, 0.306, 1.156], approach: [-0.213, 0.977, 0.0], description: "held pan, stretched out and high beside the dispenser: the waist turn to the trolley sweeps it over the shelf, rack and trolley box"}
+      - {name: pan_carry, kind: work, position: [0.27, 0.29, 1.12], approach: [-0.213, 0.977, 0.0], description: "held pan, stretched out and high beside the dispenser: the waist turn to the trolley sweeps it over the shelf, rack and trolley box"}
       - {name: squeegee_face, kind: work, position: [-0.235, -0.063, 1.05], description: "right-arm waypoint close in front of the chest at the dispenser's bearing: a block whose right branch starts here keeps the waist at 60 deg (with the left arm at pan_face), and a squeegee held here clears the modules in a waist turn"}
       - {name: pot_approach, kind: work, position: [-0.06, 0.08, 1.00], description: "waypoint in front of the dispenser for a held pot (its rim clear of the head), before pot_outlet"}
       - {name: pot_outlet, kind: outlet, position: [0.20, 0.0, 1.08], description: "hold a tall container (the pot) here: its rim 4 cm under the nozzles"}

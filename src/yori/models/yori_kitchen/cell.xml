@@ -47,8 +47,10 @@
       <geom name="cooktop/zone" class="kitchen_visual" type="cylinder" pos="0.2 0 0.8205" size="0.12 0.0005" material="glass" />
       <site name="cooktop__pan_mount" pos="0.2 0 0.82" quat="0 0.8660254038 0 0.5" />
       <site name="cooktop__sweep_start" pos="0.2 0.06 0.88" quat="0.0170158284 -0.8655237633 -0.0294722793 -0.4997103777" />
-      <site name="cooktop__steak_spot" pos="0.11 0 0.9" quat="0 0.8660254038 0 0.5" />
+      <site name="cooktop__steak_spot" pos="0.095 0 0.91" quat="0 0.8660254038 0 0.5" />
+      <site name="cooktop__squeegee_wait" pos="0.2 -0.05 1.15" quat="0.014187385 0.8656767031 -0.0245732716 0.4997986776" />
       <site name="cooktop__sweep_end" pos="0.2 0.15 0.88" quat="0.042157864 -0.8629415644 -0.0730195624 -0.4982195445" />
+      <site name="cooktop__pan_lift" pos="0.2 0 1" quat="0 0.8660254038 0 0.5" />
     </body>
     <body name="deep_fryer" pos="0.550132 0.399694 0" quat="0.9510565163 0 0 0.3090169944" childclass="kitchen">
       <geom name="deep_fryer/cabinet" class="kitchen" type="box" pos="0.225 0 0.3825" size="0.225 0.2 0.3825" material="cabinet" />
@@ -89,7 +91,8 @@
       <site name="spice_dispenser__pan_face" pos="0 -0.2 1.15" quat="0.0712692943 0.8571826311 -0.1234420387 0.4948946228" />
       <site name="spice_dispenser__pan_outlet" pos="0.2 0.04 1.05" quat="0.0113548436 -0.8658020574 -0.0196671661 -0.4998710509" />
       <site name="spice_dispenser__pan_side" pos="0.211 0.123 1.06" quat="0.7043759014 -0.7043759014 0.0620853411 -0.0620853411" />
-      <site name="spice_dispenser__pan_carry" pos="0.336 0.306 1.156" quat="0.7030380201 -0.7030380201 -0.0757465662 0.0757465662" />
+      <site name="spice_dispenser__pan_carry" pos="0.27 0.29 1.12" quat="0.7030380201 -0.7030380201 -0.0757465662 0.0757465662" />
+      <site name="spice_dispenser__squeegee_face" pos="-0.235 -0.063 1.05" quat="0.0351306315 0.863885129 -0.0608480387 0.4987643118" />
       <site name="spice_dispenser__pot_approach" pos="-0.06 0.08 1" quat="0.0320588002 -0.8642434263 -0.0555274708 -0.4989711748" />
       <site name="spice_dispenser__pot_outlet" pos="0.2 0 1.08" quat="0 0.8660254038 0 0.5" />
       <site name="spice_dispenser__pot_clear" pos="-0.06 0.2 1.04" quat="0.0776944192 -0.855506126 -0.1345706816 -0.4939266922" />

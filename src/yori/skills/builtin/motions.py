@@ -74,7 +74,7 @@ def move_tcp(
     traj = ctx.planner.segment(q0, q1, T)
     mode = mode or ControlMode.stiff()
     if mode.kind == "stiff" and collision(ctx, traj, ignore, arm) is not None:
-        traj = _detour(ctx, arm, q0, q1, world_T_tcp, label, ignore)
+        traj = _detour(ctx, arm, q0, q1, world_T_tcp, label, ignore, slow)
         T = traj.duration
     seg = Segment(
         label=label,
@@ -103,7 +103,13 @@ def collision(
     moving = set(ctx.carried(ctx.state.q))
     ctx.collisions.place({n: ctx.pose(n) for n in ctx.state.poses if n not in moving})
     parts = None if arm is None or ctx.with_waist else (arm,)
-    hit = ctx.collisions.first_contact(np.asarray(traj.q), ctx.carried, ignore, parts=parts)
+    holders = {}
+    for holder, h in ctx.state.held.items():  # each load also against the other arm
+        holders[h.name] = holder
+        holders.update(dict.fromkeys(ctx.state.contents(h.name), holder))
+    hit = ctx.collisions.first_contact(
+        np.asarray(traj.q), ctx.carried, ignore, parts=parts, holders=holders
+    )
     return None if hit is None else hit[1]
 
 
@@ -127,6 +133,7 @@ def _detour(
     target: FloatArray,
     label: str,
     ignore: tuple[str, ...] = (),
+    slow: float = 1.0,
 ) -> Trajectory:
     """Up from where the tool is, across above the target, down onto it (one trajectory).
 
@@ -140,7 +147,7 @@ def _detour(
         except NoSolutionFound:
             continue
         pieces = [
-            ctx.planner.segment(a, b, ctx.planner.duration_for(a, b))
+            ctx.planner.segment(a, b, ctx.planner.duration_for(a, b) * slow)
             for a, b in ((q0, qa), (qa, qb), (qb, q1))
         ]
         path = concatenate(pieces, label=f"{label} (detour)")

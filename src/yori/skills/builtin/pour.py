@@ -18,6 +18,8 @@ RISE = 0.08
 SPILL_SAMPLES = 25
 """Samples of the tipping motion searched for the moment the food starts to slide out."""
 POUR_AIM_STEPS = 4
+POUR_CLEARANCE = 0.04
+"""How far (m) above the target's top the tipped container's lowest point stays."""
 POUR_AIM_GAIN = 0.6
 """Fraction of the rim's miss corrected per aiming step (damped: the arm's orientation moves too)."""
 POUR_AIM_TOLERANCE = 0.02
@@ -28,6 +30,8 @@ POUR_AIM_TOLERANCE = 0.02
 class Pour(Skill):
     name = "pour"
     params: PourParams
+    blocked = ""
+    """Why the last aim tried could not tip (a contact), for the error message."""
 
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
@@ -43,6 +47,8 @@ class Pour(Skill):
         if best is None:  # the plain approach above the target, to name the problem
             move_tcp(ctx, p.arm, ctx.place_pose(p.arm, p.into, lift=POUR_HEIGHT), f"above {p.into}")
             raise NoSolutionFound(f"{p.arm} arm: cannot tip the load above {p.into}")
+        if best[0] >= 10.0:
+            raise NoSolutionFound(f"{p.arm} arm: pour into {p.into}: {self.blocked}")
         _, above, q_up, q_tilt = best
         roll = ctx.robot.description.joint_index(f"{p.arm}_wrist_roll")
         ctx.state.q = q_up.copy()
@@ -83,6 +89,7 @@ class Pour(Skill):
         desc = ctx.robot.description.joint(f"{p.arm}_wrist_roll")
         target_xy = ctx.location(p.into)[:2, 3]
         T_above = ctx.place_pose(p.arm, p.into, lift=POUR_HEIGHT)
+        top = _top(ctx, p.into)
         best: tuple[float, Segment, np.ndarray, np.ndarray] | None = None
         for _ in range(POUR_AIM_STEPS):
             ctx.state.q = q_start.copy()
@@ -94,16 +101,26 @@ class Pour(Skill):
             q_tip = q_aim.copy()
             q_tip[roll] = float(np.clip(q_aim[roll] + sign * p.angle, desc.lower, desc.upper))
             tipped = _spilling(ctx, p.arm, q_aim, q_tip)
-            miss = target_xy - ctx.spill_point(ctx.state.held[p.arm].name, tipped)[:2]
-            error = float(np.linalg.norm(miss))
+            name = ctx.state.held[p.arm].name
+            miss = target_xy - ctx.spill_point(name, tipped)[:2]
+            # the tipped container's lowest point stays POUR_CLEARANCE above the target's top
+            low = _lowest(ctx, name, ctx.tcp(p.arm, q_tip) @ ctx.state.held[p.arm].tcp_T_object)
+            rise = max(0.0, top + POUR_CLEARANCE - low)
+            error = float(np.linalg.norm(miss)) + rise
             if float(tipped[2, 2]) > np.cos(SPILL_ANGLE):
                 error += 1.0  # would not empty it: only if nothing better
+            tilt = ctx.planner.segment(q_aim, q_tip, 1.0)
+            hit = collision(ctx, tilt, (p.into, *ctx.state.contents(p.into)), p.arm)
+            if hit is not None:
+                error += 10.0  # tipping it hits the cell: only to name the contact
+                self.blocked = f"tipping it hits {hit.other_geom} ({hit.depth * 1000:.0f} mm)"
             if best is None or error < best[0]:
                 best = (error, seg, q_aim, q_tip)
             if error < POUR_AIM_TOLERANCE:
                 break
             T_above = T_above.copy()
             T_above[:2, 3] += POUR_AIM_GAIN * miss
+            T_above[2, 3] += rise
         ctx.state.q = q_start.copy()
         return best
 
@@ -146,3 +163,23 @@ def _spilling(ctx: PlanContext, arm: str, q_up: np.ndarray, q_tip: np.ndarray) -
         if float(T[2, 2]) <= np.cos(SPILL_ANGLE):
             return T
     return T
+
+
+def _top(ctx: PlanContext, name: str) -> float:
+    """World height of the top of a tool/object (its believed pose plus its height) or of a
+    frame."""
+    z = float(ctx.location(name)[2, 3])
+    spec = ctx.layout.tools().get(name) or ctx.layout.objects().get(name)
+    return z + (float(spec.size[2]) if spec is not None else 0.0)
+
+
+def _lowest(ctx: PlanContext, name: str, T: np.ndarray) -> float:
+    """Lowest world height of ``name``'s bounding box at world pose ``T``."""
+    spec = ctx.layout.tools().get(name) or ctx.layout.objects().get(name)
+    if spec is None:
+        return float(T[2, 3])
+    sx, sy, sz = (float(v) for v in spec.size)
+    corners = np.array(
+        [[x, y, z, 1.0] for x in (-sx / 2, sx / 2) for y in (-sy / 2, sy / 2) for z in (0.0, sz)]
+    )
+    return float(np.min((T @ corners.T)[2]))

@@ -19,6 +19,10 @@ class Release(Skill):
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
         ctx.state.q = q_start.copy()
+        if p.arm not in ctx.state.held:
+            from yori.exceptions import InfeasibleError
+
+            raise InfeasibleError(f"the {p.arm} arm holds nothing to let go of ({p.object})")
         if p.at is None:  # open in place
             seg = hold(ctx, (p.arm,), 0.2, f"open {p.object}")
             from dataclasses import replace

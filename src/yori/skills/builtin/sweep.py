@@ -44,9 +44,15 @@ class Sweep(Skill):
             start[:3, 3] = centre - 0.5 * p.stroke_length * d
             press = ControlMode.compliant(STIFFNESS, p.press_force)
             sink = np.array([0.0, 0.0, -p.press_force / STIFFNESS])
+            # the pan and what it sweeps in it: the squeegee touches them by design
+            food = (p.pan, *ctx.state.contents(p.pan))
             segments = [
                 move_tcp(
-                    ctx, p.squeegee_arm, offset(start, np.array([0, 0, 0.05])), "squeegee over pan"
+                    ctx,
+                    p.squeegee_arm,
+                    offset(start, np.array([0, 0, 0.05])),
+                    "squeegee over pan",
+                    ignore=food,
                 )
             ]
             segments.append(
@@ -63,7 +69,13 @@ class Sweep(Skill):
                     )
                 )
             segments.append(
-                move_tcp(ctx, p.squeegee_arm, offset(start, np.array([0, 0, 0.08])), "squeegee up")
+                move_tcp(
+                    ctx,
+                    p.squeegee_arm,
+                    offset(start, np.array([0, 0, 0.08])),
+                    "squeegee up",
+                    ignore=food,
+                )
             )
             total = sum(s.duration for s in segments)
             pan_hold = hold(ctx, (p.pan_arm,), 0.0, "pan held")

@@ -18,6 +18,9 @@ from yori.skills.params.transport import TransportParams
 __all__ = ["Transport"]
 
 CLEARANCE = 0.15
+LOAD_SLOWDOWN_KG = 1.0
+"""Motions take ``1 + load / LOAD_SLOWDOWN_KG`` times their limit-bound duration: a loose load
+(food sliding in a basket) and the light wrists track a slower carry far better."""
 
 
 class Transport(Skill):
@@ -32,12 +35,16 @@ class Transport(Skill):
             held.mass = float(p.payload)
         mode = ControlMode.compliant(1500.0) if p.controller == "impedance" else ControlMode.stiff()
         segments = []
+        slow = 1.0 + ctx.load(p.arm) / LOAD_SLOWDOWN_KG  # gentler with a heavier load
         for via in p.via:
-            segments.append(move_tcp(ctx, p.arm, ctx.place_pose(p.arm, via), f"via {via}", mode))
+            T_via = ctx.place_pose(p.arm, via)
+            segments.append(move_tcp(ctx, p.arm, T_via, f"via {via}", mode, slow=slow))
         for lift in (CLEARANCE, CLEARANCE / 2):  # approach from above where the arm reaches
             try:
                 above = ctx.place_pose(p.arm, p.to, lift=lift)
-                segments.append(move_tcp(ctx, p.arm, above, f"above {p.to}", mode, recentre=True))
+                segments.append(
+                    move_tcp(ctx, p.arm, above, f"above {p.to}", mode, slow=slow, recentre=True)
+                )
                 break
             except NoSolutionFound:
                 continue
@@ -48,7 +55,7 @@ class Transport(Skill):
                 ctx.place_pose(p.arm, p.to),
                 f"onto {p.to}",
                 mode,
-                slow=1.5,
+                slow=1.5 * slow,
                 recentre=True,
             )
         )

@@ -68,9 +68,11 @@ class WaistTurn(Skill):
         # tuck in: an empty arm goes to its ready pose (tool level in front of the chest, above
         # the modules); a loaded one pulls its tool point towards the torso and up, keeping the
         # load's orientation; further each try, until the turn sweeps clear of the cell
-        for tuck in TUCKS:
+        # (empty arms stay where they are on a first try: parked low, at home, they are out
+        # of the way of the other arm's load and inside the ring)
+        for tuck, empty_too in [(t, e) for t in TUCKS for e in (False, True)]:
             ctx.state.q = q_start.copy()
-            segments = self._tuck(ctx, tuck)
+            segments = self._tuck(ctx, tuck, empty_too)
             turn = self._turn(ctx, angle)
             if collision(ctx, turn.trajectory) is None:  # type: ignore[arg-type]
                 return SkillPlan((*segments, turn), ctx.state.q.copy())
@@ -78,11 +80,12 @@ class WaistTurn(Skill):
         return SkillPlan(tuple(segments), ctx.state.q.copy())
 
     @staticmethod
-    def _tuck(ctx: PlanContext, tuck: float) -> list[Segment]:
+    def _tuck(ctx: PlanContext, tuck: float, empty_too: bool = True) -> list[Segment]:
         segments = []
         for arm in ("left", "right"):
             if arm not in ctx.state.held:
-                segments.append(_ready(ctx, arm))
+                if empty_too:
+                    segments.append(_ready(ctx, arm))
                 continue
             T = ctx.tcp(arm)
             radial = T[:3, 3] - ctx.world_T_body[:3, 3]
