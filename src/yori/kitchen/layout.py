@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from functools import cached_property
 from types import MappingProxyType
 from typing import Literal
 
@@ -201,7 +202,12 @@ class KitchenLayout(Model):
         return T
 
     def frames(self) -> Mapping[str, Frame]:
-        """Every named frame with its world pose: module frames, then tool/object grasp frames."""
+        """Every named frame with its world pose: module frames, then tool/object grasp frames
+        (built once: the layout is immutable)."""
+        return self._frames
+
+    @cached_property
+    def _frames(self) -> Mapping[str, Frame]:
         out: dict[str, Frame] = {}
         xy = (self.robot.position[0], self.robot.position[1])
         for m in self.module_specs:
