@@ -42,6 +42,13 @@
 # - The pan stays in the left hand at the end (as in the pasta dish: parking it back on the
 #   cooktop is another 90 deg waist turn with the pan, not needed for the dish); the squeegee
 #   goes back to the rack.
+# - The pan's grasp axis points along its handle, 26 deg below horizontal (layout, shared with
+#   the pasta dish): the wrist roll tips the pan about (nearly) its handle line, so the plating
+#   pour clears the trolley (the old 45 deg grasp swung the pan's rim into the trolley's step).
+# OPEN (see /work/notes/blockers.md, dish helper 4): in MuJoCo the steak slides off the pan in the
+# 0.94 s waist turn to the trolley (~80 deg with the pan ~1 m out: centripetal plus tangential
+# acceleration well over friction's 0.6 g), and the fries stay in the fry basket when it is
+# poured onto the plate (P003 for both); the run completes.
 yori: 1
 kind: recipe
 name: steak_frites

@@ -35,11 +35,13 @@
 # - It pours onto plate_2 (the left arm's side of the trolley) instead of plate_1.
 # - The pan stays in the left hand at the end (not parked back on the cooktop): the way back
 #   is another 90 deg waist turn with the pan, not needed for the dish.
-# OPEN (see /work/notes/blockers.md): the plating pour plans but cannot be done physically: the
-# wrist roll tips the pan about the tool axis (45 deg down the handle), which swings the pan
-# down a cone: tipped 100 deg its lowest point is 0.30 m below the upright pan's, 8-10 cm inside
-# the trolley's cabinet (the pour's tilt is not collision-checked at plan time), and the left arm
-# at the waist's 150 deg stop cannot hold the upright pan high enough over plate_2 for it to clear.
+# - The pan's grasp axis points along its handle, 26 deg below horizontal (layout): the wrist
+#   roll tips the pan about (nearly) its handle line, and the plating pour clears the trolley
+#   (with the old 45 deg grasp the roll swung the pan down a cone into the trolley's rear step).
+# OPEN (see /work/notes/blockers.md, dish helper 4): in MuJoCo the penne (one rigid cup) goes
+# into the basket but stays in it when the basket is poured into the pan, so the pan holds less
+# than the controller's model says and the compliant toss ends 0.10 rad off in the left wrist
+# pitch (P005); the plating pour then has nothing to pour.
 yori: 1
 kind: recipe
 name: tomato_penne_pasta

@@ -17,21 +17,9 @@ from yori.engine.session import Cell
 
 RECIPES = Path(__file__).resolve().parents[1] / "recipes"
 
-PAN_POUR_BLOCKED = (
-    "the plating pour of the held induction pan onto plate_2 is refused at the kinematic level: "
-    "the pan is gripped with the wrist-roll axis 45 deg down its handle, so tipping it swings "
-    "the pan down a cone and its rim hits the trolley's rear step (K001 'tipping it hits "
-    "trolley/upper'); with the waist at its 150 deg stop the left arm cannot hold the pan higher "
-    "there. Needs a level pan grasp (grasp.tilt 0) and the pan choreography re-fitted to it"
-)
-
 DISHES = [
-    pytest.param(
-        "steak_frites.yaml", marks=pytest.mark.xfail(strict=True, reason=PAN_POUR_BLOCKED)
-    ),
-    pytest.param(
-        "tomato_penne_pasta.yaml", marks=pytest.mark.xfail(strict=True, reason=PAN_POUR_BLOCKED)
-    ),
+    "steak_frites.yaml",
+    "tomato_penne_pasta.yaml",
     "spicy_fried_chicken.yaml",
     "brownie.yaml",
 ]

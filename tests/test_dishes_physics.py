@@ -11,7 +11,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from tests.test_dishes_feasible import PAN_POUR_BLOCKED
 
 from yori.engine.checks import validate_files
 
@@ -22,13 +21,24 @@ CHICKEN_POUR = (
     "on the trolley's rear step, 19 cm from plate_2 (P003): the pour aims the basket's lowest rim "
     "over the plate, but the chicken leaves it with the basket's tipping speed"
 )
+STEAK_LOOSE_FOOD = (
+    "two P003: the fries stay in the fry basket when it is poured onto plate_2 (it tips too "
+    "little to empty it), and the seared steak is flung off the flat pan in the fast waist turn "
+    "to the trolley (no speed limit yet for loose food on a flat container)"
+)
+PASTA_POUR = (
+    "P003: the penne stays in the pasta basket when it is poured into the pan (a 130-150 deg roll "
+    "tips it too little; 170 deg empties it beside the pan), and P005: the left wrist pitch ends "
+    "0.10-0.13 rad off its plan after the toss (the load model counts penne that never reached "
+    "the pan), largest tracking error 0.056 rad"
+)
 
 DISHES = [
     pytest.param(
-        "steak_frites.yaml", marks=pytest.mark.xfail(strict=True, reason=PAN_POUR_BLOCKED)
+        "steak_frites.yaml", marks=pytest.mark.xfail(strict=True, reason=STEAK_LOOSE_FOOD)
     ),
     pytest.param(
-        "tomato_penne_pasta.yaml", marks=pytest.mark.xfail(strict=True, reason=PAN_POUR_BLOCKED)
+        "tomato_penne_pasta.yaml", marks=pytest.mark.xfail(strict=True, reason=PASTA_POUR)
     ),
     pytest.param(
         "spicy_fried_chicken.yaml", marks=pytest.mark.xfail(strict=True, reason=CHICKEN_POUR)

@@ -22,6 +22,7 @@ modules:
     frames:
       - {name: pan_mount, kind: mount, position: [0.20, 0.0, 0.82], description: "induction zone centre, pan bottom"}
       - {name: sweep_start, kind: work, position: [0.20, 0.06, 0.88], description: "squeegee start over the pan"}
+      - {name: catch_zone, kind: work, position: [0.02, -0.25, 1.15], description: "receive: centre of the catch envelope, in front of the right arm (boxes thrown over the cooktop)"}
       - {name: steak_spot, kind: drop, position: [0.095, 0.0, 0.91], description: "where food is let go over the pan on its mount: 10.5 cm in from the pan centre (robot side, by the handle), just above the pan top and handle, leaving the fryer-side half free for a squeegee stroke"}
       - {name: squeegee_wait, kind: work, position: [0.20, -0.05, 1.15], description: "the squeegee arm waits here, high over the pan, before a sweep (its way down to the pan then stays clear of the arm holding the pan)"}
       - {name: sweep_end, kind: work, position: [0.20, 0.15, 0.88], description: "a sweep in the pan strokes toward here (the pan's fryer-side rim)"}
@@ -141,8 +142,12 @@ tools:
   # The pan is light (aluminium-clad, 0.8 kg): held 0.3 m out on its handle with a steak in it,
   # the pan arm's Koala wrist pitch must stay under its 4.2 N m continuous rating for the 15 s+
   # of a sweep and a pour (a 1.2 kg pan needs 5.3 N m RMS there: D002).
+  # Its grasp axis points along the handle, 26 deg below horizontal (was 45 deg, tilt 0.7854):
+  # the wrist roll tips the pan nearly about its handle line, so the plating pour onto plate_2
+  # no longer swings the rim down into the trolley. Level (0 deg) is better for the pour but
+  # puts the wrist pitch at 4.36 N m (D002, steak in the pan); 26 deg gives 4.18 N m.
   - {name: induction_pan, type: induction_pan, mass: 0.8, size: [0.26, 0.26, 0.05], at: cooktop.pan_mount,
-     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.30, 0.0, 0.06], tilt: 0.7854}}
+     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.30, 0.0, 0.06], approach: [0.899, 0.0, -0.438]}}
   - {name: pot, type: pot, mass: 1.0, size: [0.22, 0.22, 0.16], at: rotating_pot.mount,
      material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.19, 0.0, 0.14]}}
   - {name: tongs, type: tongs, mass: 0.25, size: [0.24, 0.04, 0.03], at: tool_rack.tongs, tip: [0.12, 0.0, 0.015],

@@ -47,6 +47,7 @@
       <geom name="cooktop/zone" class="kitchen_visual" type="cylinder" pos="0.2 0 0.8205" size="0.12 0.0005" material="glass" />
       <site name="cooktop__pan_mount" pos="0.2 0 0.82" quat="0 0.8660254038 0 0.5" />
       <site name="cooktop__sweep_start" pos="0.2 0.06 0.88" quat="0.0170158284 -0.8655237633 -0.0294722793 -0.4997103777" />
+      <site name="cooktop__catch_zone" pos="0.02 -0.25 1.15" quat="0.085336165 0.853318942 -0.1478065734 0.4926639209" />
       <site name="cooktop__steak_spot" pos="0.095 0 0.91" quat="0 0.8660254038 0 0.5" />
       <site name="cooktop__squeegee_wait" pos="0.2 -0.05 1.15" quat="0.014187385 0.8656767031 -0.0245732716 0.4997986776" />
       <site name="cooktop__sweep_end" pos="0.2 0.15 0.88" quat="0.042157864 -0.8629415644 -0.0730195624 -0.4982195445" />
@@ -194,8 +195,8 @@
       <geom name="induction_pan/body" class="kitchen_movable" type="cylinder" pos="0 0 0.025" size="0.13 0.025" material="induction_pan_mat" mass="0.755555031" friction="0.4 0.005 0.0001" />
       <geom name="induction_pan/riser" class="kitchen_movable" type="box" pos="-0.136 0 0.054" size="0.006 0.008 0.014" material="induction_pan_mat" mass="0.00153009635" friction="0.4 0.005 0.0001" />
       <geom name="induction_pan/handle" class="kitchen_movable" type="box" pos="-0.215 0 0.06" size="0.085 0.012 0.008" material="induction_pan_mat" mass="0.0185797414" friction="0.4 0.005 0.0001" />
-      <geom name="induction_pan/interface" class="kitchen_movable" type="capsule" size="0.018" material="induction_pan_mat" fromto="-0.3 0 0.06 -0.342426 0 0.102426" mass="0.024335131" friction="0.4 0.005 0.0001" />
-      <site name="induction_pan__grasp" pos="-0.3 0 0.06" quat="0 0.9238791811 0 0.3826842808" />
+      <geom name="induction_pan/interface" class="kitchen_movable" type="capsule" size="0.018" material="induction_pan_mat" fromto="-0.3 0 0.06 -0.353939 0 0.086279" mass="0.024335131" friction="0.4 0.005 0.0001" />
+      <site name="induction_pan__grasp" pos="-0.3 0 0.06" quat="0 0.8479357715 0 0.5300989788" />
     </body>
     <body name="pot" pos="0.278115 -0.855951 0.802" quat="0.8090169944 0 0 -0.5877852523" childclass="kitchen_movable">
       <freejoint name="pot__joint" />
