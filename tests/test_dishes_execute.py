@@ -17,7 +17,7 @@ from yori.cli import main
 from yori.exceptions import EXIT_INFEASIBLE, EXIT_OK
 
 RECIPES = Path(__file__).resolve().parents[1] / "recipes"
-DISHES = [
+DISHES = [  # the four shipped dishes (also the feasibility test's)
     "steak_frites.yaml",
     "tomato_penne_pasta.yaml",
     "spicy_fried_chicken.yaml",

@@ -8,21 +8,11 @@ not. The predicted dish time (sum of the planned segment durations, waits includ
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
+from tests.test_dishes_execute import DISHES, RECIPES
 
 from yori.engine.checks import validate_files
 from yori.engine.session import Cell
-
-RECIPES = Path(__file__).resolve().parents[1] / "recipes"
-
-DISHES = [
-    "steak_frites.yaml",
-    "tomato_penne_pasta.yaml",
-    "spicy_fried_chicken.yaml",
-    "brownie.yaml",
-]
 
 
 @pytest.mark.slow

@@ -8,13 +8,10 @@ minute of wall time; the test fails with every finding of a dish that does not p
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
+from tests.test_dishes_execute import RECIPES
 
 from yori.engine.checks import validate_files
-
-RECIPES = Path(__file__).resolve().parents[1] / "recipes"
 
 CHICKEN_POUR = (
     "the fried chicken slides out of the tipped basket over the plate's far side and comes to rest "

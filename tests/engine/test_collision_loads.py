@@ -27,12 +27,16 @@ def _at_right_hand(cell: Cell, q: np.ndarray) -> np.ndarray:
     return T
 
 
-def test_a_load_held_by_one_arm_through_the_other_arm_is_a_contact(cell: Cell) -> None:
+def _contacts(cell: Cell, holders: dict[str, str] | None) -> list:  # type: ignore[type-arg]
+    """Contacts with the robot at zero and the fry basket through its right tool changer."""
     checker = cell.collisions()
     checker.reset()
     q = np.zeros(cell.robot.nq)
-    carried = {"fry_basket": _at_right_hand(cell, q)}
-    found = checker.contacts(q, carried, holders={"fry_basket": "left"})
+    return checker.contacts(q, {"fry_basket": _at_right_hand(cell, q)}, holders=holders)
+
+
+def test_a_load_held_by_one_arm_through_the_other_arm_is_a_contact(cell: Cell) -> None:
+    found = _contacts(cell, {"fry_basket": "left"})
     assert any(
         c.robot_geom.startswith("fry_basket") and c.other_geom.startswith("right_") for c in found
     )
@@ -40,18 +44,9 @@ def test_a_load_held_by_one_arm_through_the_other_arm_is_a_contact(cell: Cell) -
 
 
 def test_without_knowing_the_holder_the_load_only_meets_the_cell(cell: Cell) -> None:
-    checker = cell.collisions()
-    checker.reset()
-    q = np.zeros(cell.robot.nq)
-    carried = {"fry_basket": _at_right_hand(cell, q)}
-    found = checker.contacts(q, carried)
-    assert not any(c.other_geom.startswith("right_") for c in found)
+    assert not any(c.other_geom.startswith("right_") for c in _contacts(cell, None))
 
 
 def test_a_load_in_the_holding_arms_own_hand_is_not_a_contact(cell: Cell) -> None:
-    checker = cell.collisions()
-    checker.reset()
-    q = np.zeros(cell.robot.nq)
-    carried = {"fry_basket": _at_right_hand(cell, q)}
-    found = checker.contacts(q, carried, holders={"fry_basket": "right"})
+    found = _contacts(cell, {"fry_basket": "right"})
     assert not any(c.other_geom.startswith("right_") for c in found)

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from yori.engine.motion import MotionPlanner, ToolTarget
 from yori.exceptions import UnknownNameError
+from yori.kitchen.frames import rot_z
 
 if TYPE_CHECKING:
     from yori.engine.loads import MassProperties
@@ -41,6 +42,7 @@ RECENTRE_TOLERANCE = 0.005
 CONTAINERS = frozenset({"fry_basket", "induction_pan", "pot", "plate", "tray"})
 """Tool/object types food can rest in (or on): food let go above one goes with it."""
 VESSEL_FLOOR = 0.005
+"""Height of a vessel's inner floor above its body origin (its bottom), m."""
 FLAT_CONTAINERS = frozenset({"plate", "tray", "induction_pan"})
 """Containers food rests *on* (their top face; the pan is a flat disc in the scene) rather than in."""
 SPILL_ANGLE = np.radians(55.0)
@@ -48,7 +50,6 @@ SPILL_ANGLE = np.radians(55.0)
 food's friction (0.45-0.7: it slides past 24-35 deg) and then clears the rim of a 0.1 m deep
 basket (in the simulated cell a 57 deg tip empties the fry basket, 50 deg leaves the penne in
 the pasta basket)."""
-"""Height of a vessel's inner floor above its body origin (its bottom), m."""
 CATCH_HEIGHT = 0.5
 """Food let go at most this far (m) above a container's bottom falls into it."""
 
@@ -207,12 +208,7 @@ class PlanContext:
                 and -0.02 <= p[2] <= CATCH_HEIGHT
             ):
                 rel = np.asarray(np.linalg.solve(T_c, world_T), dtype=float)
-                yaw = np.arctan2(rel[1, 0], rel[0, 0])
-                rel[:3, :3] = [
-                    [np.cos(yaw), -np.sin(yaw), 0.0],
-                    [np.sin(yaw), np.cos(yaw), 0.0],
-                    [0.0, 0.0, 1.0],
-                ]
+                rel[:3, :3] = rot_z(float(np.arctan2(rel[1, 0], rel[0, 0])))  # lies flat
                 rel[2, 3] = floor
                 self.state.inside[name] = (other, rel)
                 self.state.poses[name] = T_c @ rel

@@ -102,8 +102,8 @@ class Executor:
         # higher bandwidth, else their tiny inertia leaves a held load's modelling error (a
         # 0.2 N m gravity-torque error: 2 cm of a basket's centre of mass) as 0.3 rad of roll
         self._kp = joint_gains(desc, 900.0, 3600.0)
-        self._handover = Handover(self._arm_joints)
         self._kd = joint_gains(desc, 60.0, 120.0)
+        self._handover = Handover(self._arm_joints)
 
     # ---------------------------------------------------------------------------------------
     def _model(self, payloads: dict[str, Payload]) -> RobotModel:

@@ -13,6 +13,7 @@ from yori.skills.params.pour import PourParams
 __all__ = ["Pour"]
 
 POUR_HEIGHT = 0.18
+"""How far (m) above its target the container's bottom is held while it pours."""
 RISE = 0.08
 """How far (m) the emptied container rises off the target before it retreats."""
 SPILL_SAMPLES = 25
@@ -24,7 +25,10 @@ POUR_AIM_GAIN = 0.6
 """Fraction of the rim's miss corrected per aiming step (damped: the arm's orientation moves too)."""
 POUR_AIM_TOLERANCE = 0.02
 """How far (m) the tipped container's lowest rim point may be from over the target."""
-"""How far (m) above its target the container's bottom is held while it pours."""
+NO_SPILL = 1.0
+BLOCKED = 10.0
+"""Aim scores (added to the rim's miss, m) of an aim that would not empty the container and of
+one whose tipping hits the cell: such aims are kept only to name the problem."""
 
 
 class Pour(Skill):
@@ -47,7 +51,7 @@ class Pour(Skill):
         if best is None:  # the plain approach above the target, to name the problem
             move_tcp(ctx, p.arm, ctx.place_pose(p.arm, p.into, lift=POUR_HEIGHT), f"above {p.into}")
             raise NoSolutionFound(f"{p.arm} arm: cannot tip the load above {p.into}")
-        if best[0] >= 10.0:
+        if best[0] >= BLOCKED:
             raise NoSolutionFound(f"{p.arm} arm: pour into {p.into}: {self.blocked}")
         _, above, q_up, q_tilt = best
         roll = ctx.robot.description.joint_index(f"{p.arm}_wrist_roll")
@@ -108,11 +112,11 @@ class Pour(Skill):
             rise = max(0.0, top + POUR_CLEARANCE - low)
             error = float(np.linalg.norm(miss)) + rise
             if float(tipped[2, 2]) > np.cos(SPILL_ANGLE):
-                error += 1.0  # would not empty it: only if nothing better
+                error += NO_SPILL
             tilt = ctx.planner.segment(q_aim, q_tip, 1.0)
             hit = collision(ctx, tilt, (p.into, *ctx.state.contents(p.into)), p.arm)
             if hit is not None:
-                error += 10.0  # tipping it hits the cell: only to name the contact
+                error += BLOCKED
                 self.blocked = f"tipping it hits {hit.other_geom} ({hit.depth * 1000:.0f} mm)"
             if best is None or error < best[0]:
                 best = (error, seg, q_aim, q_tip)
