@@ -74,7 +74,7 @@ steps:
       left:
         - transport: {arm: left, object: fry_basket, to: trolley.pour_approach}
           name: basket in front of the trolley
-        - pour: {arm: left, object: fry_basket, into: plate_2, angle: 120 deg}
+        - pour: {arm: left, object: fry_basket, into: plate_2, angle: 145 deg}
         - move: {arm: left, pose: ready}
           name: basket back in front of the chest
     name: chicken onto the plate

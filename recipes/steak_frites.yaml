@@ -45,10 +45,11 @@
 # - The pan's grasp axis points along its handle, 26 deg below horizontal (layout, shared with
 #   the pasta dish): the wrist roll tips the pan about (nearly) its handle line, so the plating
 #   pour clears the trolley (the old 45 deg grasp swung the pan's rim into the trolley's step).
-# OPEN (see /work/notes/blockers.md, dish helper 4): in MuJoCo the steak slides off the pan in the
-# 0.94 s waist turn to the trolley (~80 deg with the pan ~1 m out: centripetal plus tangential
-# acceleration well over friction's 0.6 g), and the fries stay in the fry basket when it is
-# poured onto the plate (P003 for both); the run completes.
+# OPEN (tests/test_dishes_physics.py): in MuJoCo the steak now stays on the pan through the
+# waist turn to the trolley (loaded turns are slowed to what friction holds), and the fries
+# leave the basket (140 deg, past the 125 deg their friction needs), but the fries land beside
+# plate_2 and the pan's plating pour (60 deg about its handle) slides the steak off its side
+# rim onto the floor (P003 for both); the run completes.
 yori: 1
 kind: recipe
 name: steak_frites
@@ -140,7 +141,7 @@ steps:
   - parallel:
       left:
         - transport: {arm: left, object: fry_basket, to: trolley.pour_approach}
-        - pour: {arm: left, object: fry_basket, into: "${plate}", angle: 120 deg}
+        - pour: {arm: left, object: fry_basket, into: "${plate}", angle: 140 deg}
         - transport: {arm: left, object: fry_basket, to: trolley.basket_return}
           name: empty basket above the trolley edge (clear of the modules for the turn back)
     name: fries onto the plate
@@ -200,7 +201,7 @@ steps:
   - parallel:
       left:
         - transport: {arm: left, object: induction_pan, to: trolley.pan_side}
-        - pour: {arm: left, object: induction_pan, into: trolley.pan_pour, angle: 100 deg,
+        - pour: {arm: left, object: induction_pan, into: trolley.pan_pour, angle: 60 deg,
                  duration: 3 s}
           name: steak onto the plate
         - transport: {arm: left, object: induction_pan, to: trolley.pan_side}

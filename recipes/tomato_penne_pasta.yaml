@@ -38,10 +38,11 @@
 # - The pan's grasp axis points along its handle, 26 deg below horizontal (layout): the wrist
 #   roll tips the pan about (nearly) its handle line, and the plating pour clears the trolley
 #   (with the old 45 deg grasp the roll swung the pan down a cone into the trolley's rear step).
-# OPEN (see /work/notes/blockers.md, dish helper 4): in MuJoCo the penne (one rigid cup) goes
-# into the basket but stays in it when the basket is poured into the pan, so the pan holds less
-# than the controller's model says and the compliant toss ends 0.10 rad off in the left wrist
-# pitch (P005); the plating pour then has nothing to pour.
+# OPEN (tests/test_dishes_physics.py): in MuJoCo the penne (one rigid cup) now goes into the
+# basket, out of it into the pan (130 deg) and stays on the pan through the toss and the turn
+# to the trolley, but the plating pour (the pan tipped 60 deg about its handle) slides it off
+# the pan's side rim beside plate_2: no pan pose the left arm reaches clear of the trolley's
+# box puts that rim over the plate.
 yori: 1
 kind: recipe
 name: tomato_penne_pasta
@@ -150,7 +151,7 @@ steps:
       left:
         - transport: {arm: left, object: induction_pan, to: trolley.pan_side}
           name: pan beside the trolley (clear of the box)
-        - pour: {arm: left, object: induction_pan, into: trolley.pan_pour, angle: 100 deg,
+        - pour: {arm: left, object: induction_pan, into: trolley.pan_pour, angle: 60 deg,
                  duration: 3 s}
           name: pasta onto plate_2
         - transport: {arm: left, object: induction_pan, to: trolley.pan_side}

@@ -14,28 +14,27 @@ from tests.test_dishes_execute import RECIPES
 from yori.engine.checks import validate_files
 
 CHICKEN_POUR = (
-    "the fried chicken slides out of the tipped basket over the plate's far side and comes to rest "
-    "on the trolley's rear step, 19 cm from plate_2 (P003): the pour aims the basket's lowest rim "
-    "over the plate, but the chicken leaves it with the basket's tipping speed"
+    "P003: the fried chicken slides out of the basket (tipped 145 deg, past the 133 deg its "
+    "friction needs) and lands on plate_2 where the plan predicts, but it falls ~0.3 m from the "
+    "tipped basket's rim and bounces off the plate's far side, ending ~9 cm outside it"
 )
-STEAK_LOOSE_FOOD = (
-    "two P003: the fries stay in the fry basket when it is poured onto plate_2 (it tips too "
-    "little to empty it), and the seared steak is flung off the flat pan in the fast waist turn "
-    "to the trolley (no speed limit yet for loose food on a flat container)"
+STEAK_PLATING = (
+    "two P003: the fries leave the basket but land beside plate_2, and the steak (kept on the "
+    "pan by the loose-food speed limit through the waist turn) slides off the pan's side rim "
+    "onto the floor: a pan tipped about its handle pours ~0.2 m sideways, and no pan pose the "
+    "left arm reaches clear of the trolley's box puts that over plate_2"
 )
-PASTA_POUR = (
-    "P003: the penne stays in the pasta basket when it is poured into the pan (a 130-150 deg roll "
-    "tips it too little; 170 deg empties it beside the pan), and P005: the left wrist pitch ends "
-    "0.10-0.13 rad off its plan after the toss (the load model counts penne that never reached "
-    "the pan), largest tracking error 0.056 rad"
+PASTA_PLATING = (
+    "P003: the penne reaches the pan (the basket pour empties it, tests/engine/"
+    "test_pour_physics.py) and stays on it through the toss and the turn, but the plating pour "
+    "at trolley.pan_pour slides it off the pan's side rim beside plate_2 (as the plan's landing "
+    "model predicts); P005 toss tracking"
 )
 
 DISHES = [
+    pytest.param("steak_frites.yaml", marks=pytest.mark.xfail(strict=True, reason=STEAK_PLATING)),
     pytest.param(
-        "steak_frites.yaml", marks=pytest.mark.xfail(strict=True, reason=STEAK_LOOSE_FOOD)
-    ),
-    pytest.param(
-        "tomato_penne_pasta.yaml", marks=pytest.mark.xfail(strict=True, reason=PASTA_POUR)
+        "tomato_penne_pasta.yaml", marks=pytest.mark.xfail(strict=True, reason=PASTA_PLATING)
     ),
     pytest.param(
         "spicy_fried_chicken.yaml", marks=pytest.mark.xfail(strict=True, reason=CHICKEN_POUR)

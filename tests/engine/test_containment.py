@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from yori.engine.context import SPILL_ANGLE, VESSEL_FLOOR
+from yori.engine.context import GRAVITY, LOOSE_GRIP, SPILL_MARGIN, VESSEL_FLOOR
 from yori.engine.session import Cell
-from yori.skills.builtin.motions import attach
+from yori.skills.builtin.motions import attach, carry_time
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -72,10 +72,22 @@ def _tipped(ctx, angle: float, lip_over: np.ndarray) -> np.ndarray:  # type: ign
     return T
 
 
+def test_spill_angles_follow_the_friction_angle(ctx) -> None:  # type: ignore[no-untyped-def]
+    ctx.settle("chicken", _above(ctx, "fry_basket", 0.2))
+    ctx.settle("steak", _above(ctx, "plate_2", 0.1))
+    # breaded chicken (0.7) on steel (0.4): it lies on the basket's wall until that tips past
+    # horizontal by atan(0.7); the steak (0.6) slides off the ceramic plate (0.5) at atan(0.6)
+    assert ctx.spill_angle("fry_basket") == pytest.approx(np.pi / 2 + np.arctan(0.7) + SPILL_MARGIN)
+    assert ctx.spill_angle("plate_2") == pytest.approx(np.arctan(0.6) + SPILL_MARGIN)
+    assert np.degrees(ctx.spill_angle("pot")) == pytest.approx(55.0)  # empty: a sauce
+
+
 def test_pouring_past_the_spill_angle_empties_the_basket_onto_the_plate(ctx) -> None:  # type: ignore[no-untyped-def]
     ctx.settle("chicken", _above(ctx, "fry_basket", 0.2))
     plate = ctx.pose("plate_2")[:3, 3]
-    poured = ctx.empty_into("fry_basket", "plate_2", _tipped(ctx, SPILL_ANGLE + 0.3, plate))
+    tilt = ctx.spill_angle("fry_basket") + 0.1
+    lip_over = plate - _throw(ctx, tilt, plate)
+    poured = ctx.empty_into("fry_basket", "plate_2", _tipped(ctx, tilt, lip_over))
     assert poured == ["chicken"]
     assert ctx.state.inside["chicken"][0] == "plate_2"
 
@@ -83,7 +95,8 @@ def test_pouring_past_the_spill_angle_empties_the_basket_onto_the_plate(ctx) -> 
 def test_a_shallow_tip_leaves_the_food_in(ctx) -> None:  # type: ignore[no-untyped-def]
     ctx.settle("chicken", _above(ctx, "fry_basket", 0.2))
     plate = ctx.pose("plate_2")[:3, 3]
-    assert ctx.empty_into("fry_basket", "plate_2", _tipped(ctx, SPILL_ANGLE - 0.2, plate)) == []
+    # a 100 deg tip (past the old 55 deg rule, short of 90 deg + atan(0.7)) leaves it in
+    assert ctx.empty_into("fry_basket", "plate_2", _tipped(ctx, np.radians(100.0), plate)) == []
     assert ctx.state.inside["chicken"][0] == "fry_basket"
 
 
@@ -91,6 +104,63 @@ def test_pouring_that_misses_the_plate_drops_the_food_below_the_rim(ctx) -> None
     ctx.settle("chicken", _above(ctx, "fry_basket", 0.2))
     plate = ctx.pose("plate_2")[:3, 3]
     aside = plate + np.array([0.0, 0.3, 0.0])
-    ctx.empty_into("fry_basket", "plate_2", _tipped(ctx, SPILL_ANGLE + 0.3, aside))
+    tilted = _tipped(ctx, ctx.spill_angle("fry_basket") + 0.1, aside)
+    landing = ctx.landing("fry_basket", tilted, ctx.top("plate_2"))
+    ctx.empty_into("fry_basket", "plate_2", tilted)
     assert "chicken" not in ctx.state.inside
-    np.testing.assert_allclose(ctx.pose("chicken")[:2, 3], aside[:2], atol=1e-9)
+    np.testing.assert_allclose(ctx.pose("chicken")[:2, 3], landing[:2], atol=1e-9)
+
+
+def _throw(ctx, tilt: float, plate: np.ndarray) -> np.ndarray:  # type: ignore[no-untyped-def]
+    """How far (world) the food lands from the lowest rim point of the basket tipped by
+    ``tilt`` with that point above ``plate`` (the landing is independent of where it is)."""
+    T = _tipped(ctx, tilt, plate)
+    out = ctx.landing("fry_basket", T, float(plate[2]) + 0.02) - ctx.spill_point("fry_basket", T)
+    out[2] = 0.0
+    return np.asarray(out)
+
+
+def test_food_slides_out_along_the_wall_and_falls_from_the_rim(ctx) -> None:  # type: ignore[no-untyped-def]
+    ctx.settle("chicken", _above(ctx, "fry_basket", 0.2))
+    plate = ctx.pose("plate_2")[:3, 3]
+    tilt = np.radians(150.0)  # the wall lies 60 deg below horizontal
+    T = _tipped(ctx, tilt, plate)
+    lip = ctx.spill_point("fry_basket", T)
+    height = float(lip[2]) - 0.15
+    land = ctx.landing("fry_basket", T, height)
+    # energy: slid 0.10 m (the basket's depth) down a 60 deg wall with mu = 0.7
+    slope = tilt - np.pi / 2
+    v = np.sqrt(2 * GRAVITY * (np.sin(slope) - 0.7 * np.cos(slope)) * 0.10)
+    # ballistic from the rim: 0.15 m down with v sin(slope) downwards to start with
+    t = (-v * np.sin(slope) + np.sqrt((v * np.sin(slope)) ** 2 + 2 * GRAVITY * 0.15)) / GRAVITY
+    away = T[:2, 2] / np.linalg.norm(T[:2, 2])  # where the opening faces
+    np.testing.assert_allclose(land[:2], lip[:2] + away * v * np.cos(slope) * t, atol=1e-9)
+    assert land[2] == pytest.approx(height)
+    # not steep enough to slide: it would leave at the rim
+    shallow = _tipped(ctx, np.pi / 2 + 0.2, plate)
+    np.testing.assert_allclose(
+        ctx.landing("fry_basket", shallow, 0.5), ctx.spill_point("fry_basket", shallow)
+    )
+
+
+def test_carrying_loose_food_on_a_pan_is_slowed_to_what_friction_holds(ctx) -> None:  # type: ignore[no-untyped-def]
+    q = ctx.state.q.copy()
+    ctx.state.q = ctx.reach("left", ctx.grasp_pose("induction_pan"), "grasp", q)
+    attach(ctx, "left", "induction_pan")
+    q0 = ctx.state.q.copy()
+    q1 = q0.copy()
+    q1[0] += 1.2  # a 69 deg waist turn with the pan held out
+    bare = carry_time(ctx, q0, q1)
+    ctx.settle("steak", _above(ctx, "induction_pan", 0.1))
+    allowed = ctx.loose()["steak"]
+    assert allowed == pytest.approx(LOOSE_GRIP * 0.6 * GRAVITY)
+    slowed = carry_time(ctx, q0, q1)
+    assert slowed > 1.5 * bare
+    # the steak's largest acceleration on the min-jerk motion of that duration, sampled finely
+    traj = ctx.planner.segment(q0, q1, slowed)
+    p = np.array([ctx.carried(q)["steak"][:3, 3] for q in traj.q])
+    dt = float(traj.times[1] - traj.times[0])
+    accel = (p[2:] - 2 * p[1:-1] + p[:-2]) / dt**2
+    peak = float(np.max(np.linalg.norm(accel, axis=1)))
+    assert peak <= allowed * 1.02
+    assert peak >= allowed * 0.9  # and no slower than it needs

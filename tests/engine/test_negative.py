@@ -38,8 +38,9 @@ def test_toss_too_fast_for_the_wrist(capsys: pytest.CaptureFixture[str]) -> None
     text = _validate("fast_toss.yaml", capsys, "dynamic")
     line = _line_of("fast_toss.yaml", "toss:")
     toss = [t for t in text.splitlines() if f"fast_toss.yaml:{line}:" in t]
-    assert toss and all("error[D001]" in t for t in toss), text
-    assert any("left_wrist" in t for t in toss), text  # a wrist joint of the tossing arm
+    # peak limits (D001) and, held up to 3.5 s, the wrist's continuous rating (D002)
+    assert toss and all(re.search(r"error\[D00[12]\]", t) for t in toss), text
+    assert any("error[D001]" in t and "left_wrist" in t for t in toss), text
     assert any(re.search(r"(velocity|torque) of left_", t) for t in toss), text
 
 

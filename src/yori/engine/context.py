@@ -45,11 +45,17 @@ VESSEL_FLOOR = 0.005
 """Height of a vessel's inner floor above its body origin (its bottom), m."""
 FLAT_CONTAINERS = frozenset({"plate", "tray", "induction_pan"})
 """Containers food rests *on* (their top face; the pan is a flat disc in the scene) rather than in."""
-SPILL_ANGLE = np.radians(55.0)
-"""Tilt of a container's up axis from vertical past which what rests in it slides out: the
-food's friction (0.45-0.7: it slides past 24-35 deg) and then clears the rim of a 0.1 m deep
-basket (in the simulated cell a 57 deg tip empties the fry basket, 50 deg leaves the penne in
-the pasta basket)."""
+LIQUID_SPILL_ANGLE = np.radians(55.0)
+"""Tilt of a vessel's up axis from vertical past which a notional liquid content (a sauce, a
+batter: not a body in the model) pours over its rim."""
+SPILL_MARGIN = np.radians(8.0)
+"""Tilt past the friction-limited angle at which a lump of food is taken to be sliding out
+(it has to accelerate off the wall or the plate it rests on)."""
+GRAVITY = 9.81
+"""m/s^2."""
+LOOSE_GRIP = 0.5
+"""Fraction of friction's hold (mu g) that a carrying motion may ask of food lying loose on a
+held pan, plate or tray: the rest is margin for the container's tilt and the tracking error."""
 CATCH_HEIGHT = 0.5
 """Food let go at most this far (m) above a container's bottom falls into it."""
 
@@ -161,6 +167,17 @@ class PlanContext:
                 out[name] = T @ self.state.inside[name][1]
         return out
 
+    def loose(self) -> dict[str, float]:
+        """Food lying loose on a held flat container (pan, plate, tray; a vessel's walls hold
+        what is in it), with the largest acceleration (m/s^2) a carrying motion may give it:
+        :data:`LOOSE_GRIP` of what friction holds, mu g."""
+        return {
+            food: LOOSE_GRIP * self._friction(h.name, food) * GRAVITY
+            for h in self.state.held.values()
+            if self._flat(h.name)
+            for food in self.state.contents(h.name)
+        }
+
     def load(self, arm: str) -> float:
         """Mass (kg) ``arm`` carries: what it holds plus what rests in it."""
         held = self.state.held.get(arm)
@@ -233,22 +250,95 @@ class PlanContext:
         world = (tilted @ rim.T).T[:, :3]
         return np.asarray(world[int(np.argmin(world[:, 2]))], dtype=float)
 
+    def spill_angle(self, container: str, food: str | None = None) -> float:
+        """Tilt of ``container``'s up axis from vertical past which ``food`` (default: the
+        last of what rests in it to come out) slides out, rad.
+
+        A rigid lump slides once its support is steeper than the friction angle atan(mu), mu
+        the larger of the two materials' coefficients (MuJoCo's contact friction): off a flat
+        container (plate, tray, pan) at atan(mu); out of a vessel only when the wall it then
+        lies against tips past horizontal by that much, 90 deg + atan(mu) (a 55 deg tip of the
+        basket leaves the penne lying on its wall). Plus :data:`SPILL_MARGIN`. An empty vessel
+        pours its notional liquid at :data:`LIQUID_SPILL_ANGLE`."""
+        if food is None:
+            foods = self.state.contents(container)
+            if not foods:
+                return float(LIQUID_SPILL_ANGLE)
+            return max(self.spill_angle(container, f) for f in foods)
+        flat = self._flat(container)
+        return float(
+            np.arctan(self._friction(container, food)) + (0.0 if flat else np.pi / 2) + SPILL_MARGIN
+        )
+
+    def _flat(self, container: str) -> bool:
+        spec = self.layout.tools().get(container) or self.layout.objects().get(container)
+        return spec is not None and spec.type in FLAT_CONTAINERS
+
+    def _friction(self, container: str, food: str | None) -> float:
+        """Contact friction of ``food`` (default: the most sticking of the contents) on
+        ``container``: the larger of the two materials' coefficients, as MuJoCo combines them."""
+        foods = [food] if food is not None else self.state.contents(container)
+        names = [container, *foods]
+        specs = [self.layout.tools().get(n) or self.layout.objects().get(n) for n in names]
+        return max(float(s.material.friction) for s in specs if s is not None)
+
+    def landing(self, container: str, tilted: FloatArray, height: float) -> FloatArray:
+        """World point where food sliding out of ``container`` (held at world pose ``tilted``)
+        comes down to world height ``height``.
+
+        The food slides down the surface it lies on (the wall of a vessel tipped past
+        horizontal, the top of a flat container) with acceleration g (sin b - mu cos b), b that
+        surface's slope, over the vessel's depth (the flat container's half width), leaves
+        over the lowest rim point (:meth:`spill_point`) with that speed along the surface, and
+        falls from there. The lowest rim point when it would not slide."""
+        lip = self.spill_point(container, tilted)
+        up = np.asarray(tilted[:3, 2], dtype=float)
+        across = float(np.linalg.norm(up[:2]))
+        spec = self.layout.tools().get(container) or self.layout.objects().get(container)
+        if spec is None or across < 1e-9:
+            return lip
+        tilt = float(np.arccos(np.clip(up[2], -1.0, 1.0)))
+        flat = self._flat(container)
+        slope = tilt if flat else tilt - np.pi / 2
+        mu = self._friction(container, None)
+        accel = GRAVITY * (np.sin(slope) - mu * np.cos(slope))
+        if accel <= 0.0:
+            return lip
+        run = float(spec.size[0]) / 2 if flat else float(spec.size[2])
+        speed = float(np.sqrt(2.0 * accel * run))
+        drop = max(0.0, float(lip[2]) - height)
+        down = speed * np.sin(slope)
+        t = (-down + np.sqrt(down * down + 2.0 * GRAVITY * drop)) / GRAVITY
+        out = lip.copy()
+        out[:2] += up[:2] / across * speed * np.cos(slope) * t
+        out[2] = height
+        return out
+
     def empty_into(self, container: str, target: str, tilted: FloatArray) -> list[str]:
         """Belief update for pouring ``container`` out over ``target`` (a container or a
-        frame) with the container at world pose ``tilted`` at full tilt: what rests in it
-        slides out only if its opening faces down past :data:`SPILL_ANGLE`, and lands below
-        its centre (in ``target`` when that is over it). Returns what was poured out."""
-        if float(tilted[2, 2]) > np.cos(SPILL_ANGLE):
+        frame) with the container at world pose ``tilted`` as the food leaves it: what rests
+        in it slides out only if its opening faces down past its :meth:`spill_angle`, lands
+        where :meth:`landing` says at the target's top, and rests in whatever container is
+        there (the target, if the pour was aimed well). Returns what was poured out."""
+        tilt = float(np.arccos(np.clip(tilted[2, 2], -1.0, 1.0)))
+        poured = [
+            f for f in self.state.contents(container) if tilt > self.spill_angle(container, f)
+        ]
+        if not poured:
             return []  # not tipped far enough: the food stays in
-        poured = self.state.contents(container)
         T = self.location(target).copy()
-        T[:3, 3] += [0.0, 0.0, 0.02]
-        lip = self.spill_point(container, tilted)[:2]
-        if self._container(target) is None or float(np.linalg.norm(lip - T[:2, 3])) > 0.1:
-            T[:2, 3] = lip  # misses the target: falls from where the rim points
+        T[:2, 3] = self.landing(container, tilted, self.top(target))[:2]
+        T[2, 3] += 0.02
         for name in poured:
             self.settle(name, T)
         return poured
+
+    def top(self, name: str) -> float:
+        """World height of the top of a tool/object (its believed pose plus its height) or of
+        a frame."""
+        z = float(self.location(name)[2, 3])
+        spec = self.layout.tools().get(name) or self.layout.objects().get(name)
+        return z + (float(spec.size[2]) if spec is not None else 0.0)
 
     def location(self, name: str) -> FloatArray:
         """World pose of a tool/object (believed) or of a kitchen frame."""

@@ -70,14 +70,52 @@ class ObjectCheck:
     target: str
     expected: np.ndarray
     observed: np.ndarray
+    region: Region | None = None
+    """Food judged by where it rests, not by a point: the container it must be in."""
+
+
+@dataclass(frozen=True)
+class Region:
+    """A container's inside at the end of the run: its world pose (bottom centre) and the box
+    (half widths, height range, m) in its frame that the food's centre of mass must be in."""
+
+    pose: np.ndarray
+    half: tuple[float, float]
+    heights: tuple[float, float]
+    round: bool = False
+    """A disc (plate, pan) of radius ``half[0]`` rather than a box."""
+
+    def outside(self, point: np.ndarray) -> float:
+        """How far (m) ``point`` (world) is outside the box; 0 inside it."""
+        p = np.linalg.solve(self.pose, np.append(point, 1.0))[:3]
+        lo, hi = self.heights
+        if self.round:
+            across = [max(0.0, float(np.hypot(p[0], p[1])) - self.half[0])]
+        else:
+            across = [max(0.0, abs(float(p[i])) - self.half[i]) for i in (0, 1)]
+        out = [*across, max(0.0, lo - float(p[2]), float(p[2]) - hi)]
+        return float(np.linalg.norm(out))
 
 
 def check_objects(
     checks: Iterable[ObjectCheck], tolerance: float = OBJECT_TOLERANCE
 ) -> list[Diagnostic]:
-    """``P003`` for every object farther than ``tolerance`` from where its step put it."""
+    """``P003`` for every object farther than ``tolerance`` from where its step put it, and
+    for food whose centre of mass is outside the container it should rest in."""
     out = []
     for c in checks:
+        if c.region is not None:
+            miss = c.region.outside(c.observed)
+            if miss > 0.0:
+                out.append(
+                    _diag(
+                        "P003",
+                        c.node,
+                        f"{c.object} ended {miss * 100:.1f} cm outside {c.target.removeprefix('in ')}: "
+                        f"its centre at {_xyz(c.observed)}, the container at {_xyz(c.region.pose[:3, 3])}",
+                    )
+                )
+            continue
         miss = float(np.linalg.norm(c.observed - c.expected))
         if miss > tolerance:
             out.append(
@@ -124,12 +162,31 @@ def _physics(path: str, mtime: float) -> tuple[Diagnostic, ...]:
             )
         if result.status == "completed":
             settle(backend, cell.robot, SETTLE_S)
-        final = np.array(backend.data.xpos, copy=True)
+        final = Final(
+            np.array(backend.data.xpos, copy=True),
+            np.array(backend.data.xmat, copy=True).reshape(-1, 3, 3),
+            np.array(backend.data.xipos, copy=True),
+        )
         bodies = {name: backend.body_id(name) for name in backend.objects}
     finally:
         backend.shutdown()
     run = _Run(cell, predicted, recorder, result, final, bodies)
     return tuple(run.diagnostics())
+
+
+@dataclass(frozen=True)
+class Final:
+    """Body poses at the end of the run (MuJoCo ``xpos``, ``xmat``, ``xipos``)."""
+
+    xpos: np.ndarray
+    xmat: np.ndarray
+    xipos: np.ndarray
+
+    def pose(self, body: int) -> np.ndarray:
+        T = np.eye(4)
+        T[:3, :3] = self.xmat[body]
+        T[:3, 3] = self.xpos[body]
+        return T
 
 
 class _Run:
@@ -141,7 +198,7 @@ class _Run:
         predicted: list[Any],
         rec: Recorder,
         result: Any,
-        final: np.ndarray,
+        final: Final,
         bodies: dict[str, int],
     ) -> None:
         self.cell, self.rec, self.result, self.final, self.bodies = cell, rec, result, final, bodies
@@ -250,7 +307,7 @@ class _Run:
             target = params.at if skill == "release" else params.to
             settled = self._settled(name) if skill == "release" else None
             if settled is not None:  # fell into a container: it ends where the belief has it
-                expected, label = settled
+                expected, label = settled[0], settled[1]
             elif target is None:  # released in place: it must stay where it was let go
                 expected, label = s.xpos_end[body], "where it was released"
             elif target in self.bodies:  # onto a tool or object: on top of it
@@ -268,18 +325,38 @@ class _Run:
             else:
                 expected, label = self.cell.layout.frame(target).matrix()[:3, 3], target
             done_with = skill == "release" and later.get(name, i) == i
-            observed = self.final[body] if done_with else s.xpos_end[body]
+            if done_with and settled is not None and settled[2] in self.bodies:
+                region = self._inside(name, settled[2])
+                observed = self.final.xipos[body]
+                out.append(ObjectCheck(p.call, name, label, expected, observed, region))
+                continue
+            observed = self.final.xpos[body] if done_with else s.xpos_end[body]
             out.append(ObjectCheck(p.call, name, label, np.asarray(expected), np.asarray(observed)))
         return out
 
-    def _settled(self, name: str) -> tuple[np.ndarray, str] | None:
-        """Final believed position (and its label) of food that came to rest in a container
-        (body origins, as the simulation's body positions are)."""
+    def _inside(self, food: str, container: str) -> Region:
+        """Where ``food``'s centre of mass must be at the end to rest in ``container``: over
+        its footprint, between its floor and its top plus the food's largest extent."""
+        layout = self.cell.layout
+        c = layout.tools().get(container) or layout.objects().get(container)
+        f = layout.objects()[food]
+        size = c.size if c is not None else (0.0, 0.0, 0.0)
+        pose = self.final.pose(self.bodies[container])
+        reach = float(size[2]) + float(max(f.size))
+        round_ = c is not None and (
+            getattr(c, "shape", "box") == "cylinder" or c.type == "induction_pan"
+        )
+        half = (float(size[0]) / 2, float(size[1]) / 2)
+        return Region(pose, half, (-0.02, reach), round_)
+
+    def _settled(self, name: str) -> tuple[np.ndarray, str, str] | None:
+        """Final believed position, label and container of food that came to rest in a
+        container (body origins, as the simulation's body positions are)."""
         ends = [p.after for p in self.predicted if getattr(p, "after", None) is not None]
         if not ends or name not in ends[-1].inside:
             return None
         container = ends[-1].inside[name][0]
-        return self.cell.context(ends[-1]).pose(name)[:3, 3], f"in {container}"
+        return self.cell.context(ends[-1]).pose(name)[:3, 3], f"in {container}", container
 
     def _tracking(self) -> list[Diagnostic]:
         out = []

@@ -136,9 +136,9 @@ modules:
 tools:
   # The baskets live on their appliances' lifts (a tool is parked back at its `at:` frame).
   - {name: fry_basket, type: fry_basket, mass: 0.6, size: [0.16, 0.17, 0.10], at: deep_fryer.basket_mount,
-     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.20, 0.0, 0.17]}}
+     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.20, 0.0, 0.17], tilt: 1.5708}}
   - {name: pasta_basket, type: fry_basket, mass: 0.6, size: [0.16, 0.17, 0.10], at: pasta_cooker.basket_mount,
-     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.20, 0.0, 0.17]}}
+     material: {name: stainless_steel, friction: 0.4}, grasp: {position: [-0.20, 0.0, 0.17], tilt: 1.5708}}
   # The pan is light (aluminium-clad, 0.8 kg): held 0.3 m out on its handle with a steak in it,
   # the pan arm's Koala wrist pitch must stay under its 4.2 N m continuous rating for the 15 s+
   # of a sweep and a pour (a 1.2 kg pan needs 5.3 N m RMS there: D002).

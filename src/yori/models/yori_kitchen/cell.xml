@@ -175,8 +175,8 @@
       <geom name="fry_basket/wall_right" class="kitchen_movable" type="box" pos="0 -0.0825 0.05" size="0.075 0.0025 0.05" material="fry_basket_mat" mass="0.0744444477" friction="0.4 0.005 0.0001" />
       <geom name="fry_basket/riser" class="kitchen_movable" type="box" pos="-0.086 0 0.134" size="0.006 0.008 0.044" material="fry_basket_mat" mass="0.0167708452" friction="0.4 0.005 0.0001" />
       <geom name="fry_basket/handle" class="kitchen_movable" type="box" pos="-0.14 0 0.17" size="0.06 0.012 0.008" material="fry_basket_mat" mass="0.0457386687" friction="0.4 0.005 0.0001" />
-      <geom name="fry_basket/interface" class="kitchen_movable" type="capsule" size="0.018" material="fry_basket_mat" fromto="-0.2 0 0.17 -0.251962 0 0.2" mass="0.0848682443" friction="0.4 0.005 0.0001" />
-      <site name="fry_basket__grasp" pos="-0.2 0 0.17" quat="0 -0.8660254038 0 -0.5" />
+      <geom name="fry_basket/interface" class="kitchen_movable" type="capsule" size="0.018" material="fry_basket_mat" fromto="-0.2 0 0.17 -0.26 0 0.17" mass="0.0848682443" friction="0.4 0.005 0.0001" />
+      <site name="fry_basket__grasp" pos="-0.2 0 0.17" quat="0.7071080798 0 0.7071054825 0" />
     </body>
     <body name="pasta_basket" pos="0.728115 -0.529007 0.782" quat="0.9510565163 0 0 -0.3090169944" childclass="kitchen_movable">
       <freejoint name="pasta_basket__joint" />
@@ -187,8 +187,8 @@
       <geom name="pasta_basket/wall_right" class="kitchen_movable" type="box" pos="0 -0.0825 0.05" size="0.075 0.0025 0.05" material="pasta_basket_mat" mass="0.0744444477" friction="0.4 0.005 0.0001" />
       <geom name="pasta_basket/riser" class="kitchen_movable" type="box" pos="-0.086 0 0.134" size="0.006 0.008 0.044" material="pasta_basket_mat" mass="0.0167708452" friction="0.4 0.005 0.0001" />
       <geom name="pasta_basket/handle" class="kitchen_movable" type="box" pos="-0.14 0 0.17" size="0.06 0.012 0.008" material="pasta_basket_mat" mass="0.0457386687" friction="0.4 0.005 0.0001" />
-      <geom name="pasta_basket/interface" class="kitchen_movable" type="capsule" size="0.018" material="pasta_basket_mat" fromto="-0.2 0 0.17 -0.251962 0 0.2" mass="0.0848682443" friction="0.4 0.005 0.0001" />
-      <site name="pasta_basket__grasp" pos="-0.2 0 0.17" quat="0 -0.8660254038 0 -0.5" />
+      <geom name="pasta_basket/interface" class="kitchen_movable" type="capsule" size="0.018" material="pasta_basket_mat" fromto="-0.2 0 0.17 -0.26 0 0.17" mass="0.0848682443" friction="0.4 0.005 0.0001" />
+      <site name="pasta_basket__grasp" pos="-0.2 0 0.17" quat="0.7071080799 0 0.7071054825 0" />
     </body>
     <body name="induction_pan" pos="0.88 0 0.822" quat="1 0 0 0" childclass="kitchen_movable">
       <freejoint name="induction_pan__joint" />

@@ -16,9 +16,12 @@ from yori.skills.base import Action, ControlMode, Segment
 
 DETOUR_HEIGHTS = (0.15, 0.08, 0.25)
 """How far above the start and the goal a detour passes, m, in the order tried."""
+LOOSE_SAMPLES = 41
+"""Samples of a carrying motion searched for the largest acceleration of loose food."""
 
 __all__ = [
     "attach",
+    "carry_time",
     "collision",
     "detach",
     "hold",
@@ -51,6 +54,29 @@ def payloads(ctx: PlanContext) -> Mapping[str, float]:
     return Loads({arm: payload(ctx.load_properties(arm)) for arm in ctx.state.held})
 
 
+def carry_time(ctx: PlanContext, q0: FloatArray, q1: FloatArray, slow: float = 1.0) -> float:
+    """Duration of the min-jerk joint motion ``q0`` -> ``q1``: ``slow`` times the shortest one
+    within the joint limits, or longer where food lies loose on a held pan, plate or tray
+    (:meth:`~yori.engine.context.PlanContext.loose`) and the motion would accelerate it past
+    what friction holds. The path is fixed, so the food's acceleration scales with 1/T^2: it
+    is found once (finite differences over the path) and the duration stretched to suit."""
+    T = ctx.planner.duration_for(q0, q1) * slow
+    loose = ctx.loose()
+    if not loose:
+        return T
+    s = np.linspace(0.0, 1.0, LOOSE_SAMPLES)
+    blend = s**3 * (10.0 - 15.0 * s + 6.0 * s * s)  # min jerk
+    dq = np.asarray(q1, dtype=float) - np.asarray(q0, dtype=float)
+    path = [ctx.carried(q0 + b * dq) for b in blend]
+    h = float(s[1] - s[0])
+    for food, allowed in loose.items():
+        p = np.array([poses[food][:3, 3] for poses in path])
+        accel = (p[2:] - 2.0 * p[1:-1] + p[:-2]) / (h * h)  # at T = 1 s
+        peak = float(np.max(np.linalg.norm(accel, axis=1)))
+        T = max(T, float(np.sqrt(peak / allowed)))
+    return T
+
+
 def move_tcp(
     ctx: PlanContext,
     arm: str,
@@ -70,7 +96,7 @@ def move_tcp(
     the handle it is about to grasp) and detours over the top when the direct motion hits."""
     q0 = ctx.state.q
     q1 = ctx.reach(arm, world_T_tcp, label, q0, recentre)
-    T = duration if duration is not None else ctx.planner.duration_for(q0, q1) * slow
+    T = duration if duration is not None else carry_time(ctx, q0, q1, slow)
     traj = ctx.planner.segment(q0, q1, T)
     mode = mode or ControlMode.stiff()
     if mode.kind == "stiff" and collision(ctx, traj, ignore, arm) is not None:
@@ -147,7 +173,7 @@ def _detour(
         except NoSolutionFound:
             continue
         pieces = [
-            ctx.planner.segment(a, b, ctx.planner.duration_for(a, b) * slow)
+            ctx.planner.segment(a, b, carry_time(ctx, a, b, slow))
             for a, b in ((q0, qa), (qa, qb), (qb, q1))
         ]
         path = concatenate(pieces, label=f"{label} (detour)")

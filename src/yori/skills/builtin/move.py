@@ -10,7 +10,14 @@ from yori.engine.context import PlanContext, tool_rotation
 from yori.exceptions import NoSolutionFound
 from yori.planning.trajectory import concatenate
 from yori.skills.base import ControlMode, Segment, Skill, SkillPlan
-from yori.skills.builtin.motions import collision, move_tcp, offset, payloads, require_clear
+from yori.skills.builtin.motions import (
+    carry_time,
+    collision,
+    move_tcp,
+    offset,
+    payloads,
+    require_clear,
+)
 from yori.skills.params.move import MoveParams
 
 __all__ = ["NAMED_POSES", "Move"]
@@ -83,7 +90,7 @@ class Move(Skill):
         q1[idx] = NAMED_POSES[p.pose or "home"]
         if ctx.with_waist and (p.pose or "home") == "home":
             q1[0] = 0.0  # outside a parallel block the waist is this step's: home is all zero
-        T_move = p.duration or ctx.planner.duration_for(q0, q1)
+        T_move = p.duration or carry_time(ctx, q0, q1)
         seg = Segment(
             label=f"move to {p.pose}",
             duration=T_move,
@@ -96,8 +103,7 @@ class Move(Skill):
             qv = q0.copy()
             qv[idx] = NAMED_POSES["ready"]
             parts = [
-                ctx.planner.segment(a, b, ctx.planner.duration_for(a, b))
-                for a, b in ((q0, qv), (qv, q1))
+                ctx.planner.segment(a, b, carry_time(ctx, a, b)) for a, b in ((q0, qv), (qv, q1))
             ]
             path = concatenate(parts, label=f"move to {p.pose} via ready")
             seg = replace(seg, label=path.label, duration=path.duration, trajectory=path)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from yori.engine.context import SPILL_ANGLE, PlanContext
+from yori.engine.context import PlanContext
 from yori.exceptions import NoSolutionFound
 from yori.skills.base import ControlMode, Segment, Skill, SkillPlan
 from yori.skills.builtin.motions import collision, move_tcp, offset, payloads
@@ -18,13 +18,19 @@ RISE = 0.08
 """How far (m) the emptied container rises off the target before it retreats."""
 SPILL_SAMPLES = 25
 """Samples of the tipping motion searched for the moment the food starts to slide out."""
-POUR_AIM_STEPS = 4
+TIP_SAMPLES = 73
+"""Wrist-roll samples (2.5 deg apart over half a turn) searched for the asked tilt."""
+POUR_AIM_STEPS = 8
+"""Aiming steps tried per tipping direction (a step the arm cannot reach is retried shorter)."""
 POUR_CLEARANCE = 0.04
 """How far (m) above the target's top the tipped container's lowest point stays."""
 POUR_AIM_GAIN = 0.6
 """Fraction of the rim's miss corrected per aiming step (damped: the arm's orientation moves too)."""
 POUR_AIM_TOLERANCE = 0.02
 """How far (m) the tipped container's lowest rim point may be from over the target."""
+TIPS = (("wrist_roll", 1.0), ("wrist_roll", -1.0), ("wrist_pitch", 1.0), ("wrist_pitch", -1.0))
+"""How a pour may tip its container: the wrist roll tips it about the tool axis (a basket
+gripped by its handle: sideways), the pitch across it (a pan: over its far rim)."""
 NO_SPILL = 1.0
 BLOCKED = 10.0
 """Aim scores (added to the rim's miss, m) of an aim that would not empty the container and of
@@ -40,12 +46,11 @@ class Pour(Skill):
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
         ctx.state.q = q_start.copy()
-        # the roll swings the load about the tool axis: aim so that the tipped container's
-        # lowest rim point (where the food leaves it) is over the target -- damped fixed-point
-        # steps, tipping whichever way brings the rim nearer
+        # tipping swings the load: aim so that what slides out of the tipped container lands
+        # on the target -- damped fixed-point steps, tipping whichever way lands nearest
         best: tuple[float, Segment, np.ndarray, np.ndarray] | None = None
-        for sign in (1.0, -1.0):
-            found = self._aim(ctx, q_start, sign)
+        for joint, sign in TIPS:
+            found = self._aim(ctx, q_start, joint, sign)
             if found is not None and (best is None or found[0] < best[0] - POUR_AIM_TOLERANCE):
                 best = found
         if best is None:  # the plain approach above the target, to name the problem
@@ -54,7 +59,6 @@ class Pour(Skill):
         if best[0] >= BLOCKED:
             raise NoSolutionFound(f"{p.arm} arm: pour into {p.into}: {self.blocked}")
         _, above, q_up, q_tilt = best
-        roll = ctx.robot.description.joint_index(f"{p.arm}_wrist_roll")
         ctx.state.q = q_up.copy()
         third = p.duration / 3.0
         mode: dict[str, ControlMode] = {p.arm: ControlMode.stiff()}
@@ -73,45 +77,52 @@ class Pour(Skill):
         )
         ctx.state.q = q_up
         held = ctx.state.held[p.arm]
+        _check_empties(ctx, p.arm, p.into, q_tilt)
         tilted = _spilling(ctx, p.arm, q_up, q_tilt)
-        ctx.empty_into(held.name, p.into, tilted)  # what slid out is now there
+        poured = ctx.empty_into(held.name, p.into, tilted)  # what slid out is now there
+        _check_lands(ctx, p.into, poured)
         segments = [above, tilt, pour, back]
         # back to where it came from (the way in is known to be clear of the cell; what was
         # poured now lies below, so the retreat is checked again), unless that hits
         segments += _retreat(ctx, p.arm, q_start, above.duration, mode)
         return SkillPlan(
-            tuple(segments), ctx.state.q.copy(), {"tilt_rad": float(q_tilt[roll] - q_up[roll])}
+            tuple(segments),
+            ctx.state.q.copy(),
+            {"tilt_rad": tilt_of(ctx.tcp(p.arm, q_tilt) @ held.tcp_T_object)},
         )
 
     def _aim(
-        self, ctx: PlanContext, q_start: np.ndarray, sign: float
+        self, ctx: PlanContext, q_start: np.ndarray, joint: str, sign: float
     ) -> tuple[float, Segment, np.ndarray, np.ndarray] | None:
-        """(rim miss, approach, aimed and tipped configurations) tipping by ``sign * angle``;
-        None when the arm cannot reach even the first aim."""
+        """(landing miss, approach, aimed and tipped configurations) tipping with the wrist
+        ``joint`` in the ``sign`` direction; None when the arm cannot reach even the first aim."""
         p = self.params
-        roll = ctx.robot.description.joint_index(f"{p.arm}_wrist_roll")
-        desc = ctx.robot.description.joint(f"{p.arm}_wrist_roll")
         target_xy = ctx.location(p.into)[:2, 3]
         T_above = ctx.place_pose(p.arm, p.into, lift=POUR_HEIGHT)
-        top = _top(ctx, p.into)
+        top = ctx.top(p.into)
         best: tuple[float, Segment, np.ndarray, np.ndarray] | None = None
+        gain, last = POUR_AIM_GAIN, None  # last: the previous aim reached and its correction
         for _ in range(POUR_AIM_STEPS):
             ctx.state.q = q_start.copy()
             try:
                 seg = move_tcp(ctx, p.arm, T_above, f"above {p.into}", recentre=True)
             except NoSolutionFound:
-                break  # keep the best aim the arm reached
+                if last is None:
+                    break  # not even the first aim: keep nothing
+                gain /= 2.0  # a shorter step from the last aim reached
+                T_above = last[0].copy()
+                T_above[:3, 3] += gain * last[1]
+                continue
             q_aim = ctx.state.q.copy()
-            q_tip = q_aim.copy()
-            q_tip[roll] = float(np.clip(q_aim[roll] + sign * p.angle, desc.lower, desc.upper))
+            q_tip = _tip(ctx, p.arm, q_aim, joint, sign, p.angle)
             tipped = _spilling(ctx, p.arm, q_aim, q_tip)
             name = ctx.state.held[p.arm].name
-            miss = target_xy - ctx.spill_point(name, tipped)[:2]
+            miss = target_xy - ctx.landing(name, tipped, top)[:2]
             # the tipped container's lowest point stays POUR_CLEARANCE above the target's top
             low = _lowest(ctx, name, ctx.tcp(p.arm, q_tip) @ ctx.state.held[p.arm].tcp_T_object)
             rise = max(0.0, top + POUR_CLEARANCE - low)
             error = float(np.linalg.norm(miss)) + rise
-            if float(tipped[2, 2]) > np.cos(SPILL_ANGLE):
+            if float(tipped[2, 2]) > np.cos(ctx.spill_angle(name)):
                 error += NO_SPILL
             tilt = ctx.planner.segment(q_aim, q_tip, 1.0)
             hit = collision(ctx, tilt, (p.into, *ctx.state.contents(p.into)), p.arm)
@@ -122,8 +133,9 @@ class Pour(Skill):
                 best = (error, seg, q_aim, q_tip)
             if error < POUR_AIM_TOLERANCE:
                 break
+            last = (T_above.copy(), np.array([miss[0], miss[1], rise / gain]))
             T_above = T_above.copy()
-            T_above[:2, 3] += POUR_AIM_GAIN * miss
+            T_above[:2, 3] += gain * miss
             T_above[2, 3] += rise
         ctx.state.q = q_start.copy()
         return best
@@ -156,25 +168,79 @@ def _retreat(
     return [rise, Segment("retreat", duration, back, mode, payloads=payloads(ctx))]
 
 
+def _check_empties(ctx: PlanContext, arm: str, into: str, q_tilt: np.ndarray) -> None:
+    """Refuse a pour that would leave food in the container (tipped too little)."""
+    held = ctx.state.held[arm]
+    tilt = tilt_of(ctx.tcp(arm, q_tilt) @ held.tcp_T_object)
+    for food in ctx.state.contents(held.name):
+        need = ctx.spill_angle(held.name, food)
+        if tilt <= need:
+            raise NoSolutionFound(
+                f"{arm} arm: pour into {into}: {held.name} tips to {np.degrees(tilt):.0f} deg, "
+                f"{food} slides out of it only past {np.degrees(need):.0f} deg (raise 'angle')"
+            )
+
+
+def _check_lands(ctx: PlanContext, into: str, poured: list[str]) -> None:
+    """Refuse a pour into a container (a tool or object) whose food would not come to rest in
+    it: it would land beside it. (A pour at a kitchen frame pours there, whatever is below:
+    the physics level judges where the food ends.)"""
+    if into not in ctx.state.poses:
+        return
+    for food in poured:
+        inside = ctx.state.inside.get(food)
+        if inside is None or inside[0] != into:
+            where = ctx.pose(food)[:3, 3]
+            aim = ctx.location(into)[:3, 3]
+            miss = float(np.linalg.norm(where[:2] - aim[:2]))
+            raise NoSolutionFound(
+                f"pour into {into}: {food} would land at ({where[0]:.2f}, {where[1]:.2f}), "
+                f"{miss * 100:.0f} cm from it, "
+                + (f"in {inside[0]}" if inside is not None else "not in a container")
+            )
+
+
+def tilt_of(T: np.ndarray) -> float:
+    """Tilt (rad) of a world pose's z axis (a container's up axis) from vertical."""
+    return float(np.arccos(np.clip(T[2, 2], -1.0, 1.0)))
+
+
+def _tip(
+    ctx: PlanContext, arm: str, q_aim: np.ndarray, joint: str, sign: float, angle: float
+) -> np.ndarray:
+    """The configuration that tips the held container to ``angle`` from vertical by turning
+    the wrist ``joint`` from ``q_aim`` in the ``sign`` direction (the roll turns about the
+    tool axis, which a 5-DoF arm cannot always hold level, the pitch about a horizontal axis
+    across it: the turn is solved for, in :data:`TIP_SAMPLES` steps up to half a turn or the
+    joint limit); the most tipped one when the joint cannot reach ``angle``."""
+    held = ctx.state.held[arm]
+    roll = ctx.robot.description.joint_index(f"{arm}_{joint}")
+    desc = ctx.robot.description.joint(f"{arm}_{joint}")
+    room = (desc.upper - q_aim[roll]) if sign > 0 else (q_aim[roll] - desc.lower)
+    best, most = q_aim, -1.0
+    for turn in np.linspace(0.0, min(max(room, 0.0), np.pi), TIP_SAMPLES)[1:]:
+        q = q_aim.copy()
+        q[roll] += sign * turn
+        tilt = tilt_of(ctx.tcp(arm, q) @ held.tcp_T_object)
+        if tilt >= angle:
+            return q
+        if tilt > most:
+            best, most = q, tilt
+    return best
+
+
 def _spilling(ctx: PlanContext, arm: str, q_up: np.ndarray, q_tip: np.ndarray) -> np.ndarray:
     """World pose of the held container when, tipping from ``q_up`` to ``q_tip``, its opening
-    first passes :data:`SPILL_ANGLE` (food slides out then, over the rim lowest at that
-    moment); the fully tipped pose if it never does."""
+    first passes its :meth:`~yori.engine.context.PlanContext.spill_angle` (food slides out
+    then, over the rim lowest at that moment); the fully tipped pose if it never does."""
     held = ctx.state.held[arm]
+    spill = np.cos(ctx.spill_angle(held.name))
     T = ctx.tcp(arm, q_tip) @ held.tcp_T_object
     for s in np.linspace(0.0, 1.0, SPILL_SAMPLES):
         T = ctx.tcp(arm, q_up + s * (q_tip - q_up)) @ held.tcp_T_object
-        if float(T[2, 2]) <= np.cos(SPILL_ANGLE):
+        if float(T[2, 2]) <= spill:
             return T
     return T
-
-
-def _top(ctx: PlanContext, name: str) -> float:
-    """World height of the top of a tool/object (its believed pose plus its height) or of a
-    frame."""
-    z = float(ctx.location(name)[2, 3])
-    spec = ctx.layout.tools().get(name) or ctx.layout.objects().get(name)
-    return z + (float(spec.size[2]) if spec is not None else 0.0)
 
 
 def _lowest(ctx: PlanContext, name: str, T: np.ndarray) -> float:

@@ -14,7 +14,7 @@ from yori.engine.motion import ToolTarget
 from yori.engine.plan import Parallel, PlanNode, Sequence, SkillCall
 from yori.exceptions import NoSolutionFound
 from yori.skills.base import Segment, Skill, SkillPlan
-from yori.skills.builtin.motions import collision, move_tcp, payloads, require_clear
+from yori.skills.builtin.motions import carry_time, collision, move_tcp, payloads, require_clear
 
 __all__ = ["WaistTurn", "first_location"]
 
@@ -107,7 +107,7 @@ class WaistTurn(Skill):
         q0 = ctx.state.q.copy()
         q1 = q0.copy()
         q1[0] = angle
-        T = ctx.planner.duration_for(q0, q1)
+        T = carry_time(ctx, q0, q1)
         seg = Segment("turn waist", T, ctx.planner.segment(q0, q1, T), payloads=payloads(ctx))
         ctx.state.q = q1
         return seg
@@ -182,6 +182,6 @@ def _ready(ctx: PlanContext, arm: str) -> Segment:
     q0 = ctx.state.q.copy()
     q1 = q0.copy()
     q1[list(ctx.robot.description.chain_indices(arm))[1:]] = NAMED_POSES["ready"]
-    T = ctx.planner.duration_for(q0, q1)
+    T = carry_time(ctx, q0, q1)
     ctx.state.q = q1
     return Segment(f"{arm} arm to ready", T, ctx.planner.segment(q0, q1, T), payloads=payloads(ctx))
