@@ -237,7 +237,7 @@ class PlanContext:
         if spec is None or spec.type not in CONTAINERS:
             return None
         size = (float(spec.size[0]), float(spec.size[1]), float(spec.size[2]))
-        return size, size[2] if spec.type in FLAT_CONTAINERS else VESSEL_FLOOR
+        return size, size[2] if self._flat(name) else VESSEL_FLOOR
 
     def spill_point(self, container: str, tilted: FloatArray) -> FloatArray:
         """World point of ``container``'s rim that is lowest at world pose ``tilted``: where

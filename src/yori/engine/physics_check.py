@@ -38,6 +38,7 @@ import numpy as np
 from yori.engine.checks import CheckContext, register_level
 from yori.engine.physics_probe import ProbeStep, Recorder, probe_backend, replay_appliances, settle
 from yori.exceptions import EXIT_INFEASIBLE, EXIT_RUNTIME
+from yori.kitchen.geometry import is_disc
 from yori.schemas.diagnostics import Diagnostic, Position, Severity
 
 __all__ = [
@@ -343,9 +344,7 @@ class _Run:
         size = c.size if c is not None else (0.0, 0.0, 0.0)
         pose = self.final.pose(self.bodies[container])
         reach = float(size[2]) + float(max(f.size))
-        round_ = c is not None and (
-            getattr(c, "shape", "box") == "cylinder" or c.type == "induction_pan"
-        )
+        round_ = c is not None and is_disc(c)
         half = (float(size[0]) / 2, float(size[1]) / 2)
         return Region(pose, half, (-0.02, reach), round_)
 

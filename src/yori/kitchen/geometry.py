@@ -190,6 +190,14 @@ def _interface(grasp: tuple[float, float, float], approach: np.ndarray, mat: str
     return Prim("interface", "capsule", (0.0, 0.0, 0.0), (POST,), mat, True, fromto)
 
 
+def is_disc(body: ToolSpec | ObjectSpec) -> bool:
+    """Whether the body is a cylinder (its x size the diameter): a cylinder-shaped object, the
+    induction pan."""
+    if isinstance(body, ObjectSpec):
+        return body.shape == "cylinder"
+    return body.type == "induction_pan"
+
+
 def body_prims(body: ToolSpec | ObjectSpec, approach: np.ndarray) -> list[Prim]:
     """Primitives of a tool or object in its body frame (origin at the bottom centre);
     ``approach`` is the grasp approach direction in the body frame (orients the post)."""
@@ -197,15 +205,16 @@ def body_prims(body: ToolSpec | ObjectSpec, approach: np.ndarray) -> list[Prim]:
     g = body.grasp_spec()
     gx, gy, gz = g.position
     mat = f"{body.name}_mat"
+    disc = Prim("body", "cylinder", (0.0, 0.0, sz / 2), (sx / 2, sz / 2), mat)
     if isinstance(body, ObjectSpec):
-        if body.shape == "cylinder":
-            return [Prim("body", "cylinder", (0.0, 0.0, sz / 2), (sx / 2, sz / 2), mat)]
+        if is_disc(body):
+            return [disc]
         return [_box("body", (-sx / 2, -sy / 2, 0.0), (sx / 2, sy / 2, sz), mat)]
     out: list[Prim]
     if body.type in ("fry_basket", "pot"):
         out = _open_box("", 0.0, 0.0, 0.0, (sx / 2 - THIN, sy / 2 - THIN), sz, THIN, mat)
-    elif body.type == "induction_pan":
-        out = [Prim("body", "cylinder", (0.0, 0.0, sz / 2), (sx / 2, sz / 2), mat)]
+    elif is_disc(body):
+        out = [disc]
     else:  # tongs, spatula, squeegee: a bar / blade
         out = [_box("body", (-sx / 2, -sy / 2, 0.0), (sx / 2, sy / 2, sz), mat)]
     if gx < -sx / 2:  # handle from the front edge out to the grasp point (riser if above)

@@ -214,13 +214,13 @@ def _tip(
     across it: the turn is solved for, in :data:`TIP_SAMPLES` steps up to half a turn or the
     joint limit); the most tipped one when the joint cannot reach ``angle``."""
     held = ctx.state.held[arm]
-    roll = ctx.robot.description.joint_index(f"{arm}_{joint}")
+    index = ctx.robot.description.joint_index(f"{arm}_{joint}")
     desc = ctx.robot.description.joint(f"{arm}_{joint}")
-    room = (desc.upper - q_aim[roll]) if sign > 0 else (q_aim[roll] - desc.lower)
+    room = (desc.upper - q_aim[index]) if sign > 0 else (q_aim[index] - desc.lower)
     best, most = q_aim, -1.0
     for turn in np.linspace(0.0, min(max(room, 0.0), np.pi), TIP_SAMPLES)[1:]:
         q = q_aim.copy()
-        q[roll] += sign * turn
+        q[index] += sign * turn
         tilt = tilt_of(ctx.tcp(arm, q) @ held.tcp_T_object)
         if tilt >= angle:
             return q
