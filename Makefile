@@ -2,7 +2,7 @@
 PY ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
-RECIPE ?= recipes/brownie.yaml
+RECIPE ?= recipes/steak_frites.yaml
 
 .PHONY: install demo test lint pytest wheel clean
 

@@ -181,37 +181,41 @@ steps:
     name: sweep the steak in the pan
     timeout: 60 s
   - parallel:
-      left:
-        - wait: {duration: 1.5 s}
-          name: pan held still while the squeegee leaves
-        - transport: {arm: left, object: induction_pan, to: spice_dispenser.pan_outlet}
-          name: pan in front of the dispenser
-        - transport: {arm: left, object: induction_pan, to: spice_dispenser.pan_carry,
-                      via: [spice_dispenser.pan_side]}
+      waist: keep
       right:
-        - move: {arm: right, pose: ready}
+        - move: {arm: right, to: cooktop.squeegee_wait}
           name: squeegee up off the pan
-        - wait: {duration: 6 s}
-          name: squeegee still while the pan passes
         - move: {arm: right, to: spice_dispenser.squeegee_face}
           name: squeegee close in front of the chest (clear of the modules for the turn)
-    name: pan out high beside the dispenser
-
-  # 8. The steak slid from the pan onto the plate on the trolley, the squeegee back on the rack.
+    name: squeegee off the pan
   - parallel:
+      waist: keep
       left:
-        - transport: {arm: left, object: induction_pan, to: trolley.pan_side}
-        - pour: {arm: left, object: induction_pan, into: trolley.pan_pour, angle: 60 deg,
-                 duration: 3 s}
-          name: steak onto the plate
-        - transport: {arm: left, object: induction_pan, to: trolley.pan_side}
-    name: steak onto the plate
+        - tool_change: {arm: left, tool: none, at: cooktop.pan_mount}
+          name: pan back on the cooktop
+    name: pan down
   - parallel:
       right:
         - use: motions/park_tool.yaml
           with: {arm: right, tool: squeegee, at: tool_rack.squeegee}
         - move: {arm: right, pose: ready}
     name: squeegee back on the rack
+  - parallel:
+      left:
+        - grasp: {arm: left, object: steak}
+          name: take the seared steak out of the pan
+        - move: {arm: left, pose: ready}
+          name: steak in front of the chest (clear of the modules for the turn)
+    name: steak out of the pan
+
+  # 8. The steak onto the plate on the trolley, the squeegee back on the rack.
+  - parallel:
+      left:
+        - transport: {arm: left, object: steak, to: trolley.pour_approach}
+        - release: {arm: left, object: steak, at: "${plate}"}
+          name: steak onto the plate
+        - move: {arm: left, pose: ready}
+    name: steak onto the plate
 
   # 9. Appliances off, the trolley presents the dish.
   - appliance: {device: deep_fryer, command: "off"}

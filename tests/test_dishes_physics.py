@@ -18,12 +18,6 @@ CHICKEN_POUR = (
     "friction needs) and lands on plate_2 where the plan predicts, but it falls ~0.3 m from the "
     "tipped basket's rim and bounces off the plate's far side, ending ~9 cm outside it"
 )
-STEAK_PLATING = (
-    "two P003: the fries leave the basket but land beside plate_2, and the steak (kept on the "
-    "pan by the loose-food speed limit through the waist turn) slides off the pan's side rim "
-    "onto the floor: a pan tipped about its handle pours ~0.2 m sideways, and no pan pose the "
-    "left arm reaches clear of the trolley's box puts that over plate_2"
-)
 PASTA_PLATING = (
     "P003: the penne reaches the pan (the basket pour empties it, tests/engine/"
     "test_pour_physics.py) and stays on it through the toss and the turn, but the plating pour "
@@ -32,7 +26,7 @@ PASTA_PLATING = (
 )
 
 DISHES = [
-    pytest.param("steak_frites.yaml", marks=pytest.mark.xfail(strict=True, reason=STEAK_PLATING)),
+    "steak_frites.yaml",
     pytest.param(
         "tomato_penne_pasta.yaml", marks=pytest.mark.xfail(strict=True, reason=PASTA_PLATING)
     ),

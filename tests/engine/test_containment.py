@@ -164,3 +164,28 @@ def test_carrying_loose_food_on_a_pan_is_slowed_to_what_friction_holds(ctx) -> N
     peak = float(np.max(np.linalg.norm(accel, axis=1)))
     assert peak <= allowed * 1.02
     assert peak >= allowed * 0.9  # and no slower than it needs
+
+
+def test_food_let_go_onto_food_on_a_plate_rests_on_top_of_it(ctx) -> None:  # type: ignore[no-untyped-def]
+    plate = ctx.pose("plate_2")
+    ctx.settle("fries", _above(ctx, "plate_2", 0.1))
+    assert ctx.state.inside["fries"][0] == "plate_2"
+    fries_top = ctx.pose("fries")[2, 3] + 0.05  # the fries' height (layout)
+    assert ctx.pose("fries")[2, 3] == pytest.approx(plate[2, 3] + 0.02)
+    # the steak let go over the fries lies on them; one let go beside them, on the plate
+    ctx.settle("steak", _above(ctx, "plate_2", 0.15))
+    assert ctx.state.inside["steak"][0] == "plate_2"
+    assert ctx.pose("steak")[2, 3] == pytest.approx(fries_top)
+    ctx.settle("chicken", _above(ctx, "plate_1", 0.1))
+    assert ctx.pose("chicken")[2, 3] == pytest.approx(ctx.pose("plate_1")[2, 3] + 0.02)
+
+
+def test_placing_onto_an_object_puts_the_load_on_top_of_what_is_in_it(ctx) -> None:  # type: ignore[no-untyped-def]
+    ctx.settle("fries", _above(ctx, "plate_2", 0.1))
+    q = ctx.state.q.copy()
+    ctx.state.q = ctx.reach("left", ctx.grasp_pose("steak"), "grasp", q)
+    attach(ctx, "left", "steak")
+    held = ctx.state.held["left"]
+    T = ctx.place_pose("left", "plate_2", lift=0.01) @ held.tcp_T_object
+    assert T[2, 3] == pytest.approx(ctx.pose("fries")[2, 3] + 0.05 + 0.01)
+    np.testing.assert_allclose(T[:2, 3], ctx.pose("plate_2")[:2, 3], atol=1e-9)

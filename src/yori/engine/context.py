@@ -206,7 +206,8 @@ class PlanContext:
 
     def settle(self, name: str, world_T: FloatArray) -> None:
         """Belief update for food let go at ``world_T``: it comes to rest in the container
-        below it (on its floor, or on top of a plate or tray), or stays where it was let go."""
+        below it (on its floor, or on top of a plate or tray -- or on top of food already
+        there that it overlaps), or stays where it was let go."""
         self.state.inside.pop(name, None)
         self.state.poses[name] = world_T
         spec = self.layout.objects().get(name)
@@ -226,10 +227,25 @@ class PlanContext:
             ):
                 rel = np.asarray(np.linalg.solve(T_c, world_T), dtype=float)
                 rel[:3, :3] = rot_z(float(np.arctan2(rel[1, 0], rel[0, 0])))  # lies flat
-                rel[2, 3] = floor
+                rel[2, 3] = self._stack(other, name, rel, floor)
                 self.state.inside[name] = (other, rel)
                 self.state.poses[name] = T_c @ rel
                 return
+
+    def _stack(self, container: str, name: str, rel: FloatArray, floor: float) -> float:
+        """Height in ``container``'s frame that food ``name`` (its pose ``rel`` there) comes to
+        rest at: the floor, or the top of the food already in it that it overlaps."""
+        spec = self.layout.objects()[name]
+        top = floor
+        for other in self.state.contents(container):
+            o_spec = self.layout.objects().get(other)
+            if other == name or o_spec is None:
+                continue
+            o_rel = self.state.inside[other][1]
+            reach = (float(max(spec.size[:2])) + float(max(o_spec.size[:2]))) / 2
+            if float(np.linalg.norm(o_rel[:2, 3] - rel[:2, 3])) < reach:
+                top = max(top, float(o_rel[2, 3]) + float(o_spec.size[2]))
+        return top
 
     def _container(self, name: str) -> tuple[tuple[float, float, float], float] | None:
         """(size, floor height) of a container tool/object; None for anything else."""
@@ -364,7 +380,8 @@ class PlanContext:
         """World tool-point pose that puts what ``arm`` holds at ``frame`` (+ ``lift`` up).
 
         ``frame`` may name a tool or object instead: then the held thing goes on top of it (its
-        believed pose raised by its height), e.g. the steak into the pan.
+        believed pose raised by its height, or on top of what already rests in it: the steak
+        onto the fries on the plate), e.g. the steak into the pan.
         """
         held = self.state.held.get(arm)
         if held is None:
@@ -373,8 +390,9 @@ class PlanContext:
             raise InfeasibleError(f"the {arm} arm holds nothing to bring to {frame}")
         if frame in self.state.poses:
             T_frame = self.pose(frame).copy()
-            spec = self.layout.tools().get(frame) or self.layout.objects().get(frame)
-            T_frame[:3, 3] += [0.0, 0.0, float(spec.size[2]) if spec is not None else 0.0]
+            T_frame[2, 3] = max(
+                [self.top(frame), *(self.top(c) for c in self.state.contents(frame))]
+            )
         else:
             T_frame = self.frame(frame)
         yaw = np.arctan2(T_frame[1, 0], T_frame[0, 0])

@@ -306,7 +306,14 @@ class _Run:
                 continue
             body = self.bodies[name]
             target = params.at if skill == "release" else params.to
-            settled = self._settled(name) if skill == "release" else None
+            done_with = skill == "release" and later.get(name, i) == i
+            # food let go into a container: where the belief finally has it, or -- taken out
+            # again later (the steak off the pan) -- where it had it after this step
+            settled = (
+                self._settled(name, None if done_with else getattr(p, "after", None))
+                if skill == "release"
+                else None
+            )
             if settled is not None:  # fell into a container: it ends where the belief has it
                 expected, label = settled[0], settled[1]
             elif target is None:  # released in place: it must stay where it was let go
@@ -325,7 +332,6 @@ class _Run:
                 expected, label = planned, f"{target} (as planned)"
             else:
                 expected, label = self.cell.layout.frame(target).matrix()[:3, 3], target
-            done_with = skill == "release" and later.get(name, i) == i
             if done_with and settled is not None and settled[2] in self.bodies:
                 region = self._inside(name, settled[2])
                 observed = self.final.xipos[body]
@@ -348,14 +354,17 @@ class _Run:
         half = (float(size[0]) / 2, float(size[1]) / 2)
         return Region(pose, half, (-0.02, reach), round_)
 
-    def _settled(self, name: str) -> tuple[np.ndarray, str, str] | None:
-        """Final believed position, label and container of food that came to rest in a
-        container (body origins, as the simulation's body positions are)."""
-        ends = [p.after for p in self.predicted if getattr(p, "after", None) is not None]
-        if not ends or name not in ends[-1].inside:
+    def _settled(self, name: str, after: Any = None) -> tuple[np.ndarray, str, str] | None:
+        """Believed position, label and container of food that came to rest in a container
+        (body origins, as the simulation's body positions are): in the final belief, or in
+        the belief ``after`` a step."""
+        if after is None:
+            ends = [p.after for p in self.predicted if getattr(p, "after", None) is not None]
+            after = ends[-1] if ends else None
+        if after is None or name not in after.inside:
             return None
-        container = ends[-1].inside[name][0]
-        return self.cell.context(ends[-1]).pose(name)[:3, 3], f"in {container}", container
+        container = after.inside[name][0]
+        return self.cell.context(after).pose(name)[:3, 3], f"in {container}", container
 
     def _tracking(self) -> list[Diagnostic]:
         out = []

@@ -121,6 +121,9 @@ class Parallel(PlanNode):
     """One :class:`Sequence` per arm, run at the same time; all must succeed."""
 
     branches: tuple[tuple[str, Sequence], ...] = ()
+    keep_waist: bool = False
+    """``waist: keep``: the block works from the waist angle it starts at (no turn to face the
+    branches' first places)."""
 
     def children(self) -> tuple[PlanNode, ...]:
         return tuple(seq for _arm, seq in self.branches)

@@ -167,14 +167,31 @@ class StepCompiler:
             )
             return None
         branches: list[tuple[str, Sequence]] = []
+        keep = False
         for arm, steps in body.value.items():
+            if arm == "waist":
+                keep = steps.value == "keep"
+                if not keep:
+                    self.error(
+                        "S003",
+                        f"parallel 'waist' must be 'keep' (work from the waist angle the block "
+                        f"starts at), got {steps.value!r}",
+                        steps.pos,
+                        scope,
+                    )
+                continue
             if arm not in ARMS:
                 exc = UnknownNameError("parallel branch (arm)", arm, ARMS)
                 self.error("R013", str(exc), steps.key_pos or body.pos, scope)
                 continue
             branches.append((arm, self.sequence(steps, scope, f"{label}.{arm}")))
         return Parallel(
-            label=label, pos=node.pos, via=scope.via, policy=policy, branches=tuple(branches)
+            label=label,
+            pos=node.pos,
+            via=scope.via,
+            policy=policy,
+            branches=tuple(branches),
+            keep_waist=keep,
         )
 
     def _skill(

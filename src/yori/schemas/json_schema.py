@@ -89,7 +89,15 @@ def _step_defs(registry: SkillRegistry) -> dict[str, Any]:
         {
             "type": "object",
             "description": "One list of steps per arm, run at the same time; all must succeed.",
-            "properties": {"left": steps, "right": steps},
+            "properties": {
+                "left": steps,
+                "right": steps,
+                "waist": {
+                    "enum": ["keep"],
+                    "description": "keep: work from the waist angle the block starts at "
+                    "(default: turn to face the branches' first places).",
+                },
+            },
             "additionalProperties": False,
             "minProperties": 1,
         },

@@ -215,8 +215,12 @@ def detach(ctx: PlanContext, arm: str) -> Action:
 
 
 def pick(ctx: PlanContext, arm: str, name: str, stiffness: float) -> list[Segment]:
-    """Pre-grasp (stiff), approach (compliant), latch, lift (stiff)."""
+    """Pre-grasp (stiff), approach (compliant), latch, lift (stiff). Food taken out of a
+    container lifts straight up out of it: the lift may start touching it (a steak lying over
+    the pan's rim against the handle's riser)."""
     T_grasp = ctx.grasp_pose(name)
+    inside = ctx.state.inside.get(name)
+    container = () if inside is None else (inside[0],)
     pre = move_tcp(
         ctx,
         arm,
@@ -228,7 +232,9 @@ def pick(ctx: PlanContext, arm: str, name: str, stiffness: float) -> list[Segmen
         ctx, arm, T_grasp, f"approach {name}", ControlMode.compliant(stiffness), slow=2.0
     )
     latch = attach(ctx, arm, name)
-    lift = move_tcp(ctx, arm, offset(T_grasp, np.array([0.0, 0.0, LIFT])), f"lift {name}")
+    lift = move_tcp(
+        ctx, arm, offset(T_grasp, np.array([0.0, 0.0, LIFT])), f"lift {name}", ignore=container
+    )
     approach = replace(approach, end=(latch,))
     return [pre, approach, lift]
 

@@ -57,6 +57,8 @@ class WaistTurn(Skill):
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         ctx.state.q = q_start.copy()
         goals: list[tuple[str, np.ndarray]] = []
+        if self.block.keep_waist:
+            return SkillPlan((), ctx.state.q.copy())
         for arm, seq in self.block.branches:
             loc = first_location(seq, ctx)
             if loc is not None:

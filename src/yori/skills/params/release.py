@@ -5,7 +5,7 @@ from __future__ import annotations
 from pydantic import Field
 
 from yori.schemas.world import WorldIndex
-from yori.skills.params.base import Arm, FrameRef, ObjectRef, SkillParams
+from yori.skills.params.base import Arm, ObjectRef, SkillParams, TargetRef
 from yori.skills.params.hands import Hands, Holding
 from yori.skills.params.rules import require_holding
 
@@ -19,7 +19,11 @@ class ReleaseParams(SkillParams):
 
     arm: Arm = Field(description="Arm that releases.")
     object: ObjectRef = Field(description="The held object (checked against the arm's state).")
-    at: FrameRef | None = Field(default=None, description="Place the object here first.")
+    at: TargetRef | None = Field(
+        default=None,
+        description="Place the object here first: a frame, or on top of an object or tool "
+        "(food onto a plate).",
+    )
 
     def apply(self, hands: Hands, world: WorldIndex) -> Hands:
         require_holding(hands, self.arm, self.object, "object")

@@ -1,0 +1,65 @@
+"""``parallel: {waist: keep, ...}``: a block that works from the waist angle it starts at."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from yori.engine.compile import compile_file, compile_or_raise
+from yori.engine.plan import Parallel
+from yori.engine.session import Cell
+
+RECIPE = """yori: 1
+kind: recipe
+name: keep
+kitchen: kitchens/yori_cell.yaml
+steps:
+  - parallel:
+      left:
+        - move: {arm: left, to: spice_dispenser.pan_face}
+    name: face the dispenser
+  - parallel:
+      WAIST
+      right:
+        - move: {arm: right, to: cooktop.squeegee_wait}
+    name: right arm over the pan
+"""
+
+
+def _cell(tmp_path: Path, waist: str) -> Cell:
+    path = tmp_path / "keep.yaml"
+    path.write_text(RECIPE.replace("WAIST", waist), encoding="utf-8")
+    return Cell.from_recipe(path)
+
+
+def test_keep_compiles_to_a_block_that_keeps_the_waist(tmp_path: Path) -> None:
+    path = tmp_path / "keep.yaml"
+    path.write_text(RECIPE.replace("WAIST", "waist: keep"), encoding="utf-8")
+    blocks = [n for n in compile_or_raise(path).root.steps if isinstance(n, Parallel)]
+    assert [b.keep_waist for b in blocks] == [False, True]
+    assert [arm for arm, _ in blocks[1].branches] == ["right"]
+
+
+def test_waist_other_than_keep_is_an_error_at_its_line(tmp_path: Path) -> None:
+    path = tmp_path / "keep.yaml"
+    path.write_text(RECIPE.replace("WAIST", "waist: turn"), encoding="utf-8")
+    errors = compile_file(path).errors
+    assert [e.code for e in errors] == ["S003"]
+    assert errors[0].position.line == 11 and "'keep'" in errors[0].message
+
+
+def test_the_kept_block_does_not_turn_the_waist_a_default_block_does(tmp_path: Path) -> None:
+    waists = {}
+    for waist in ("waist: keep", ""):
+        predicted = _cell(tmp_path, waist).predict()
+        assert all(p.error is None for p in predicted), [str(p.error) for p in predicted]
+        turns = [p for p in predicted if p.call.skill == "waist_turn"]
+        facing = float(turns[0].plan.q_end[0])  # type: ignore[union-attr]
+        second = turns[1].plan
+        assert second is not None
+        waists[waist] = (facing, float(predicted[-1].plan.q_end[0]), second.segments)  # type: ignore[union-attr]
+    facing, end, segments = waists["waist: keep"]
+    assert segments == () and end == facing  # no turn: the right arm reaches from there
+    facing, end, segments = waists[""]
+    assert segments and abs(end - facing) > np.radians(10.0)  # turned to face the cooktop
