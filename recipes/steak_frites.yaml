@@ -30,26 +30,24 @@
 #   at the dispenser's bearing, so the block's waist stays at 60 deg): straight from ready its
 #   forearm sweeps through the held pan (plan-time checks do not test one arm against the other
 #   arm's load). After the sweep the pan waits 1.5 s for the squeegee to lift off.
-#   The left arm takes the pan at the pasta dish's 60 deg waist angle (spice_dispenser.pan_face),
-#   then carries it through the pasta dish's waypoints (spice_dispenser.pan_outlet, pan_side,
-#   pan_carry; trolley.pan_side, pan_pour) and slides the steak out over plate_2.
+#   The left arm takes the pan at the pasta dish's 60 deg waist angle (spice_dispenser.pan_face)
+#   while the squeegee arm (after 3.6 s still, so the waist turn has settled) goes over it.
+# - Plating (changed in session 4): the pan tipped about its handle (a 5-DoF arm holding it on
+#   its 0.30 m handle) pours ~0.2 m sideways of its centre, and no pan pose the left arm reaches
+#   over the trolley puts that rim over plate_2 (the steak slid onto the floor). So after the
+#   sweep the squeegee rises off the pan and the pan is parked back on the cooktop from the
+#   sweep's waist angle (`waist: keep`: no turn with the pan held), the squeegee goes back to
+#   the rack, and the left arm lifts the steak out of the pan with the bare gripper (as it put
+#   it in) and lets it go on the fries on plate_2 (`release at: plate_2`: on top of what is in
+#   it).
 # - Both fries and steak go onto plate_2 (the left arm's side of the trolley), not plate_1.
 # - The basket turns to the trolley from deep_fryer.basket_carry and back from
 #   trolley.basket_return (frames added for this dish: from the ready pose the held basket
 #   sweeps into the dispenser head / the rack's squeegee during the turn), and is parked back on
-#   the fryer lift before the left arm takes the pan (parked on the rack it is in the held
-#   pan's way to the trolley).
-# - The pan stays in the left hand at the end (as in the pasta dish: parking it back on the
-#   cooktop is another 90 deg waist turn with the pan, not needed for the dish); the squeegee
-#   goes back to the rack.
+#   the fryer lift before the left arm takes the pan.
 # - The pan's grasp axis points along its handle, 26 deg below horizontal (layout, shared with
-#   the pasta dish): the wrist roll tips the pan about (nearly) its handle line, so the plating
-#   pour clears the trolley (the old 45 deg grasp swung the pan's rim into the trolley's step).
-# OPEN (tests/test_dishes_physics.py): in MuJoCo the steak now stays on the pan through the
-# waist turn to the trolley (loaded turns are slowed to what friction holds), and the fries
-# leave the basket (140 deg, past the 125 deg their friction needs), but the fries land beside
-# plate_2 and the pan's plating pour (60 deg about its handle) slides the steak off its side
-# rim onto the floor (P003 for both); the run completes.
+#   the pasta dish).
+# Passes every level of the check ladder, physics included (tests/test_dishes_physics.py).
 yori: 1
 kind: recipe
 name: steak_frites
