@@ -2,7 +2,7 @@
 # Tomato Penne Pasta (seed Fig. 3.1): penne boiled in the pasta cooker's basket, the tomato
 # sauce mixed in the rotating pot and poured into the induction pan, the drained pasta poured
 # into the sauce, seasoned with oregano and salt from the dispenser while the pan is tossed,
-# and poured onto a plate on the trolley.
+# and plated on the trolley.
 #
 # Who works where: the left arm handles the penne (the shelf is on its side) and the pan; the
 # right arm the pot and the pasta basket (the pot, the pasta cooker and the cooktop are on its
@@ -24,25 +24,20 @@
 #   neither turns with the waist while held. The basket pour's tilt passes the 55 deg spill
 #   angle (the plan's belief puts the penne in the pan).
 # - The pan is tossed right after it is lifted off the cooktop (the seed's "toss the pasta in the
-#   pan"; 1.4 Hz: 1.5 Hz exceeds the elbow jerk limit at this pose), raised straight up off the
-#   induction zone (cooktop.pan_lift: crossing to the dispenser lower, the pan body hit the fry
-#   basket's handle on the deep fryer) and carried out under the dispenser head (via
-#   spice_dispenser.pan_outlet, pan_side) to pan_carry, high beside the dispenser: the waist turn
-#   to the trolley sweeps it over the shelf, rack and trolley box. The held pan (0.30 m handle)
-#   can only be ~0.85 m+ from the shoulder (elbow fold limit).
+#   pan"; 1.4 Hz: 1.5 Hz exceeds the elbow jerk limit at this pose; the toss ends with a short
+#   stiff hold, so the soft arm is back on its plan before the pan is set down).
 # - The right arm is stowed after parking the basket: left over the cooktop/fryer (or at
 #   `ready`) it is in the way of the pan's handle on the way from the cooktop to the dispenser.
-# - It pours onto plate_2 (the left arm's side of the trolley) instead of plate_1.
-# - The pan stays in the left hand at the end (not parked back on the cooktop): the way back
-#   is another 90 deg waist turn with the pan, not needed for the dish.
-# - The pan's grasp axis points along its handle, 26 deg below horizontal (layout): the wrist
-#   roll tips the pan about (nearly) its handle line, and the plating pour clears the trolley
-#   (with the old 45 deg grasp the roll swung the pan down a cone into the trolley's rear step).
-# OPEN (tests/test_dishes_physics.py): in MuJoCo the penne (one rigid cup) now goes into the
-# basket, out of it into the pan (130 deg) and stays on the pan through the toss and the turn
-# to the trolley, but the plating pour (the pan tipped 60 deg about its handle) slides it off
-# the pan's side rim beside plate_2: no pan pose the left arm reaches clear of the trolley's
-# box puts that rim over the plate.
+# - Plating (session 4): the pan tipped about its handle pours ~0.2 m sideways of its centre
+#   and no pan pose the left arm reaches over the trolley puts that rim over plate_2 (the
+#   penne slid off beside it). So the tossed pan goes back on the cooktop from the toss's
+#   waist angle, and the left arm lifts the penne (one rigid body in the model) out of it with
+#   the bare gripper and lets it go on plate_2 (the left arm's side of the trolley).
+# - The pan's grasp axis points along its handle, 26 deg below horizontal (layout).
+# OPEN (tests/test_dishes_physics.py): in MuJoCo the penne goes into the basket, out of it
+# into the pan (130 deg), is lifted out and ends on plate_2; but it lands in the pan ~5 cm
+# from (and upside down to) where the landing model puts it, so the gripper holds it off
+# centre: P003 6.4 cm at trolley.pour_approach, P005 left wrist roll 0.03 rad while carried.
 yori: 1
 kind: recipe
 name: tomato_penne_pasta
@@ -140,24 +135,26 @@ steps:
         - toss: {arm: left, object: induction_pan, amplitude: 2 cm, frequency: 1.4 Hz, cycles: 4,
                  stiffness: soft}
           name: toss the pasta through the sauce (compliant)
-        - transport: {arm: left, object: induction_pan, to: spice_dispenser.pan_carry,
-                      via: [cooktop.pan_lift, spice_dispenser.pan_outlet, spice_dispenser.pan_side]}
-          name: pan out beside the dispenser, high (clear of the shelf and rack for the turn)
+        - tool_change: {arm: left, tool: none, at: cooktop.pan_mount}
+          name: pan back on the cooktop
     name: toss the pasta in the pan
 
-  # Plating: the pan swings over the shelf and rack to the trolley and pours onto plate_2.
+  # Plating: the left arm lifts the pasta out of the pan and lets it go on plate_2.
+  - parallel:
+      left:
+        - grasp: {arm: left, object: penne}
+          name: take the pasta out of the pan
+        - move: {arm: left, pose: ready}
+          name: pasta in front of the chest (clear of the modules for the turn)
+    name: pasta out of the pan
   - wait: {until: trolley.plate_present, timeout: 30 s}
   - parallel:
       left:
-        - transport: {arm: left, object: induction_pan, to: trolley.pan_side}
-          name: pan beside the trolley (clear of the box)
-        - pour: {arm: left, object: induction_pan, into: trolley.pan_pour, angle: 60 deg,
-                 duration: 3 s}
+        - transport: {arm: left, object: penne, to: trolley.pour_approach}
+        - release: {arm: left, object: penne, at: plate_2}
           name: pasta onto plate_2
-        - transport: {arm: left, object: induction_pan, to: trolley.pan_side}
-          name: empty pan back beside the trolley
+        - move: {arm: left, pose: ready}
     name: pasta onto the plate
-  # The pan stays in the left hand (see the header).
   - appliance: {device: cooktop, command: "off"}
   - appliance: {device: pasta_cooker, command: "off"}
   - appliance: {device: trolley, command: advance}

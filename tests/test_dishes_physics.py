@@ -19,10 +19,11 @@ CHICKEN_POUR = (
     "tipped basket's rim and bounces off the plate's far side, ending ~9 cm outside it"
 )
 PASTA_PLATING = (
-    "P003: the penne reaches the pan (the basket pour empties it, tests/engine/"
-    "test_pour_physics.py) and stays on it through the toss and the turn, but the plating pour "
-    "at trolley.pan_pour slides it off the pan's side rim beside plate_2 (as the plan's landing "
-    "model predicts); P005 toss tracking"
+    "the penne reaches the pan (the basket pour empties it, tests/engine/test_pour_physics.py), "
+    "is lifted out of it and ends on plate_2, but it lands in the pan ~5 cm from (and upside "
+    "down to) where the plan's landing model puts it, so the gripper holds it off-centre: P003 "
+    "6.4 cm at trolley.pour_approach (tolerance 5 cm) and P005 left wrist roll 0.03 rad off "
+    "while it carries it (the load model's centre of mass is where the belief has it)"
 )
 
 DISHES = [

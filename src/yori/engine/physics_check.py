@@ -7,7 +7,9 @@ backend counts contacts every control tick. Findings, each at the step's ``file:
 * ``P001`` a step failed in the simulation (its reason); ``P002`` the run faulted (safety guard,
   appliance bus) while the step ran -- later checks are skipped when the run did not complete;
 * ``P003`` an object did not end where the recipe says: for ``release`` (``at`` frame, where
-  it was let go, or -- food let go above a container -- where the container finally has it)
+  it was let go, or -- food let go above a container -- in the container the belief finally
+  has it in; food a later step takes out again: still in that container when a later step
+  next uses the container or the food)
   and ``transport`` (the planned pose at ``to``), the simulated body position vs the target, more than
   :data:`OBJECT_TOLERANCE` apart -- a released object is judged after the run (plus
   :data:`SETTLE_S` of settling) unless a later step touches it, a transported one at its step end;
@@ -150,7 +152,12 @@ def _physics(path: str, mtime: float) -> tuple[Diagnostic, ...]:
     try:
         try:
             result = cell.execute(
-                backend, log=recorder, realtime=False, progress=None, predicted=predicted
+                backend,
+                log=recorder,
+                realtime=False,
+                progress=None,
+                predicted=predicted,
+                observers=(recorder.observe,),
             )
         except Exception as exc:
             return (
@@ -333,22 +340,41 @@ class _Run:
             else:
                 expected, label = self.cell.layout.frame(target).matrix()[:3, 3], target
             if done_with and settled is not None and settled[2] in self.bodies:
-                region = self._inside(name, settled[2])
+                region = self._inside(name, settled[2], self.final)
                 observed = self.final.xipos[body]
                 out.append(ObjectCheck(p.call, name, label, expected, observed, region))
                 continue
+            if settled is not None and settled[2] in self.bodies:
+                # let go into a container and taken out again later: judged in it when a
+                # later step next uses it or the food (after falling in, and before leaving)
+                at = self._next_use(i, (name, settled[2]))
+                if at.xipos_end is not None and at.xmat_end is not None:
+                    then = Final(at.xpos_end, at.xmat_end, at.xipos_end)  # type: ignore[arg-type]
+                    region = self._inside(name, settled[2], then)
+                    observed = at.xipos_end[body]
+                    out.append(ObjectCheck(p.call, name, label, expected, observed, region))
+                    continue
             observed = self.final.xpos[body] if done_with else s.xpos_end[body]
             out.append(ObjectCheck(p.call, name, label, np.asarray(expected), np.asarray(observed)))
         return out
 
-    def _inside(self, food: str, container: str) -> Region:
+    def _next_use(self, i: int, names: tuple[str, ...]) -> ProbeStep:
+        """The first executed step after leaf ``i`` that claims one of ``names`` (leaf ``i``
+        itself when none does)."""
+        for s, p in self.leaves[i + 1 :]:
+            claims = p.call.claims
+            if set(names) & (claims.objects | claims.tools) and s.xipos_end is not None:
+                return s
+        return self.leaves[i][0]
+
+    def _inside(self, food: str, container: str, at: Final) -> Region:
         """Where ``food``'s centre of mass must be at the end to rest in ``container``: over
         its footprint, between its floor and its top plus the food's largest extent."""
         layout = self.cell.layout
         c = layout.tools().get(container) or layout.objects().get(container)
         f = layout.objects()[food]
         size = c.size if c is not None else (0.0, 0.0, 0.0)
-        pose = self.final.pose(self.bodies[container])
+        pose = at.pose(self.bodies[container])
         reach = float(size[2]) + float(max(f.size))
         round_ = c is not None and is_disc(c)
         half = (float(size[0]) / 2, float(size[1]) / 2)
@@ -387,7 +413,8 @@ class _Run:
             )
             if not idx:
                 continue
-            err = np.abs(s.q_end[idx] - p.plan.q_end[idx])
+            planned = p.plan.q_end if s.q_ref_end is None else s.q_ref_end
+            err = np.abs(s.q_end[idx] - planned[idx])
             j = int(np.argmax(err))
             if err[j] > SETTLE_BOUND:
                 joint = self.cell.robot.joint_names[idx[j]]

@@ -37,6 +37,11 @@ class ProbeStep:
     reason: str = ""
     q_end: np.ndarray | None = None
     xpos_end: np.ndarray | None = None
+    xmat_end: np.ndarray | None = None
+    xipos_end: np.ndarray | None = None
+    q_ref_end: np.ndarray | None = None
+    """The reference the step ended on (its plan's last configuration: the one the checks
+    validated, or the one it planned afresh at run time)."""
 
 
 class Recorder:
@@ -51,6 +56,11 @@ class Recorder:
         self.appliances: dict[str, dict[str, Any]] = {}
         self.contacts: list[tuple[float, str, str]] = []
         """(t, arm or '' for the torso, 'robot geom / other geom') per touching tick."""
+        self.runtime: Any = None
+
+    def observe(self, rt: Any) -> None:
+        """Executor observer: keeps the running cell, to read the reference at step ends."""
+        self.runtime = rt
 
     def event(self, kind: Any, t: float | None = None, **f: Any) -> None:
         kind, t, sid = str(getattr(kind, "value", kind)), float(t or 0.0), f.get("step_id")
@@ -63,6 +73,10 @@ class Recorder:
             s.finished, s.kind, s.reason = t, kind, str(f.get("message", ""))
             s.q_end = self.backend.true_state()[0].copy()
             s.xpos_end = np.array(self.backend.data.xpos, copy=True)
+            s.xmat_end = np.array(self.backend.data.xmat, copy=True).reshape(-1, 3, 3)
+            s.xipos_end = np.array(self.backend.data.xipos, copy=True)
+            if self.runtime is not None:
+                s.q_ref_end = np.array(self.runtime.q_ref, copy=True)
             if sid in self.active:
                 self.active.remove(sid)
         elif kind == "fault":

@@ -90,7 +90,9 @@ def frame_rotation(
 
 
 def quat_from_matrix(R: NDArray[np.float64]) -> Quat:
-    """Unit quaternion (w, x, y, z), w >= 0, of a rotation matrix."""
+    """Unit quaternion (w, x, y, z), w >= 0, of a rotation matrix (canonical: components
+    within 1e-12 of zero are zero and the first nonzero one is positive, so a half turn -- w
+    zero up to rounding -- has one spelling whatever the floating-point noise)."""
     m = np.asarray(R, dtype=float)
     tr = m[0, 0] + m[1, 1] + m[2, 2]
     if tr > 0.0:
@@ -106,7 +108,8 @@ def quat_from_matrix(R: NDArray[np.float64]) -> Quat:
         s = 2.0 * math.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
         q = ((m[1, 0] - m[0, 1]) / s, (m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, 0.25 * s)
     arr = np.array(q) / np.linalg.norm(q)
-    if arr[0] < 0.0:
+    arr[np.abs(arr) < 1e-12] = 0.0
+    if arr[np.flatnonzero(arr)[0]] < 0.0:
         arr = -arr
     return (float(arr[0]), float(arr[1]), float(arr[2]), float(arr[3]))
 

@@ -62,10 +62,10 @@
       <geom name="deep_fryer/vat_wall_right" class="kitchen" type="box" pos="0.225 -0.1275 0.845" size="0.11 0.0075 0.08" material="steel" />
       <geom name="deep_fryer/oil" class="kitchen_visual" type="box" pos="0.225 0 0.7925" size="0.11 0.12 0.0125" material="oil" />
       <geom name="deep_fryer/controls" class="kitchen" type="box" pos="0.415 0 0.89" size="0.035 0.2 0.125" material="panel" />
-      <site name="deep_fryer__basket_mount" pos="0.22 0 0.78" quat="0 -0.8660254038 0 -0.5" />
-      <site name="deep_fryer__drop" pos="0.22 0 1.1" quat="0 -0.8660254038 0 -0.5" />
+      <site name="deep_fryer__basket_mount" pos="0.22 0 0.78" quat="0 0.8660254038 0 0.5" />
+      <site name="deep_fryer__drop" pos="0.22 0 1.1" quat="0 0.8660254038 0 0.5" />
       <site name="deep_fryer__lift_out" pos="-0.06 0.06 0.9" quat="0.0241090918 -0.8650180663 -0.0417581719 -0.4994184135" />
-      <site name="deep_fryer__basket_carry" pos="0 0 1.05" quat="0 -0.8660254038 0 -0.5" />
+      <site name="deep_fryer__basket_carry" pos="0 0 1.05" quat="0 0.8660254038 0 0.5" />
     </body>
     <body name="pasta_cooker" pos="0.550132 -0.399694 0" quat="0.9510565163 0 0 -0.3090169944" childclass="kitchen">
       <geom name="pasta_cooker/cabinet" class="kitchen" type="box" pos="0.225 0 0.3825" size="0.225 0.2 0.3825" material="cabinet" />
@@ -123,7 +123,7 @@
       <geom name="oven/cavity_side_right" class="kitchen" type="box" pos="0.225 -0.1925 0.94" size="0.225 0.0075 0.16" material="steel" />
       <geom name="oven/cavity_back" class="kitchen" type="box" pos="0.4425 0 0.94" size="0.0075 0.2 0.16" material="steel" />
       <site name="oven__tray_slot" pos="0.22 0 0.8" quat="0.7071080799 0 0.7071054825 0" />
-      <site name="oven__tray_front" pos="-0.1 0 0.86" quat="0 -0.8660254038 0 -0.5" />
+      <site name="oven__tray_front" pos="-0.1 0 0.86" quat="0 0.8660254038 0 0.5" />
       <site name="oven__tray_out" pos="-0.135 0.2 0.92" quat="0.0874760747 -0.8526686396 -0.1515130059 -0.4922884686" />
     </body>
     <body name="salamander" pos="-0.210132 -0.646718 1.1" quat="0.5877852523 0 0 -0.8090169944" childclass="kitchen">
@@ -188,7 +188,7 @@
       <geom name="pasta_basket/riser" class="kitchen_movable" type="box" pos="-0.086 0 0.134" size="0.006 0.008 0.044" material="pasta_basket_mat" mass="0.0167708452" friction="0.4 0.005 0.0001" />
       <geom name="pasta_basket/handle" class="kitchen_movable" type="box" pos="-0.14 0 0.17" size="0.06 0.012 0.008" material="pasta_basket_mat" mass="0.0457386687" friction="0.4 0.005 0.0001" />
       <geom name="pasta_basket/interface" class="kitchen_movable" type="capsule" size="0.018" material="pasta_basket_mat" fromto="-0.2 0 0.17 -0.26 0 0.17" mass="0.0848682443" friction="0.4 0.005 0.0001" />
-      <site name="pasta_basket__grasp" pos="-0.2 0 0.17" quat="0.7071080799 0 0.7071054825 0" />
+      <site name="pasta_basket__grasp" pos="-0.2 0 0.17" quat="0.7071080798 0 0.7071054825 0" />
     </body>
     <body name="induction_pan" pos="0.88 0 0.822" quat="1 0 0 0" childclass="kitchen_movable">
       <freejoint name="induction_pan__joint" />

@@ -3,22 +3,28 @@
 The tool point oscillates ``amplitude * sin(2 pi f t)`` along a tool-frame axis under a
 raised-cosine envelope (one period in, one out) so the motion starts and ends at rest. The joint
 motion is the linearised map ``dq = J^+ dx`` at the start pose (cm amplitudes), so the dynamic
-check sees exactly the joint velocities, accelerations and torques the wrist must deliver.
+check sees exactly the joint velocities, accelerations and torques the wrist must deliver. A
+short stiff hold at the start pose ends it: the soft arm sags under its load while it tosses,
+and the next step starts from where the plan has it.
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 
 from yori.engine.context import PlanContext
 from yori.planning.trajectory import Trajectory
 from yori.skills.base import ControlMode, Segment, Skill, SkillPlan
-from yori.skills.builtin.motions import payloads
+from yori.skills.builtin.motions import hold, payloads
 from yori.skills.params.toss import TossParams
 
 __all__ = ["Toss", "toss_profile"]
 
 _STIFFNESS = {"soft": 250.0, "medium": 800.0}
+SETTLE_S = 0.5
+"""Stiff hold (s) at the start pose after the toss: the arm comes back from its compliant sag."""
 
 
 def toss_profile(
@@ -72,4 +78,8 @@ class Toss(Skill):
             modes={p.arm: ControlMode.compliant(stiffness)},
             payloads=payloads(ctx),
         )
-        return SkillPlan((seg,), q_start.copy(), {"peak_speed_m_s": float(np.abs(v).max())})
+        settle = replace(
+            hold(ctx, (p.arm,), SETTLE_S, f"settle {p.object}"),
+            modes={p.arm: ControlMode.stiff()},
+        )
+        return SkillPlan((seg, settle), q_start.copy(), {"peak_speed_m_s": float(np.abs(v).max())})
