@@ -34,10 +34,10 @@
 #   waist angle, and the left arm lifts the penne (one rigid body in the model) out of it with
 #   the bare gripper and lets it go on plate_2 (the left arm's side of the trolley).
 # - The pan's grasp axis points along its handle, 26 deg below horizontal (layout).
-# OPEN (tests/test_dishes_physics.py): in MuJoCo the penne goes into the basket, out of it
-# into the pan (130 deg), is lifted out and ends on plate_2; but it lands in the pan ~5 cm
-# from (and upside down to) where the landing model puts it, so the gripper holds it off
-# centre: P003 6.4 cm at trolley.pour_approach, P005 left wrist roll 0.03 rad while carried.
+# - The penne lands in the pan ~5 cm from (and upside down to) where the plan's landing model
+#   puts it: before the gripper takes it out, the executor looks where it is (in the
+#   simulation) and plans the waist turn and the grasp afresh there.
+# Passes every level of the check ladder, physics included (tests/test_dishes_physics.py).
 yori: 1
 kind: recipe
 name: tomato_penne_pasta

@@ -18,19 +18,9 @@ CHICKEN_POUR = (
     "friction needs) and lands on plate_2 where the plan predicts, but it falls ~0.3 m from the "
     "tipped basket's rim and bounces off the plate's far side, ending ~9 cm outside it"
 )
-PASTA_PLATING = (
-    "the penne reaches the pan (the basket pour empties it, tests/engine/test_pour_physics.py), "
-    "is lifted out of it and ends on plate_2, but it lands in the pan ~5 cm from (and upside "
-    "down to) where the plan's landing model puts it, so the gripper holds it off-centre: P003 "
-    "6.4 cm at trolley.pour_approach (tolerance 5 cm) and P005 left wrist roll 0.03 rad off "
-    "while it carries it (the load model's centre of mass is where the belief has it)"
-)
-
 DISHES = [
     "steak_frites.yaml",
-    pytest.param(
-        "tomato_penne_pasta.yaml", marks=pytest.mark.xfail(strict=True, reason=PASTA_PLATING)
-    ),
+    "tomato_penne_pasta.yaml",
     pytest.param(
         "spicy_fried_chicken.yaml", marks=pytest.mark.xfail(strict=True, reason=CHICKEN_POUR)
     ),

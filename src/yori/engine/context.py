@@ -232,6 +232,28 @@ class PlanContext:
                 self.state.poses[name] = T_c @ rel
                 return
 
+    def centre(self, name: str) -> FloatArray:
+        """Believed world position of an object's centre (its bounding box's middle)."""
+        spec = self.layout.objects().get(name) or self.layout.tools().get(name)
+        height = float(spec.size[2]) if spec is not None else 0.0
+        return np.asarray((self.pose(name) @ np.array([0.0, 0.0, height / 2, 1.0]))[:3])
+
+    def relocate(self, name: str, centre: FloatArray) -> None:
+        """Belief update from an observation of where an object's centre is (food that slid
+        or tumbled where the belief cannot follow: poured, tossed): it moves there, keeping
+        its believed orientation and the container it rests in."""
+        delta = np.asarray(centre, dtype=float) - self.centre(name)
+        if name in self.state.inside:
+            container, rel = self.state.inside[name]
+            rel = rel.copy()
+            rel[:3, 3] += self.pose(container)[:3, :3].T @ delta
+            self.state.inside[name] = (container, rel)
+            self.state.poses[name] = self.pose(name).copy()
+            return
+        T = self.pose(name).copy()
+        T[:3, 3] += delta
+        self.state.poses[name] = T
+
     def _stack(self, container: str, name: str, rel: FloatArray, floor: float) -> float:
         """Height in ``container``'s frame that food ``name`` (its pose ``rel`` there) comes to
         rest at: the floor, or the top of the food already in it that it overlaps."""

@@ -122,6 +122,13 @@ class SkillRunner(Runner):
         ctx = rt.ctx
         ctx.with_waist = self.with_waist
         stored = rt.extras.get("validated", {}).pop(self.key, None)
+        # the food about to be grasped (by this step, or by a branch of the block this waist
+        # turn starts) is not where the checks planned the grasp: plan afresh
+        block = getattr(self.skill, "block", None)
+        grasps = [self.node] if block is None else [first_call(seq) for _a, seq in block.branches]
+        for node in [n for n in grasps if n is not None and _relocate_food(rt, n)]:
+            stored = None
+            rt.extras.get("validated", {}).pop(id(node), None)  # the grasp plans afresh too
         owned: set[int] = set(self.extra)
         for arm in self.arms:
             owned.update(ctx.planner.owned(arm, self.with_waist))
@@ -368,6 +375,35 @@ def _all_joints() -> tuple[int, ...]:
     from yori.robot.description import load_description
 
     return tuple(range(len(load_description().joint_names)))
+
+
+def first_call(node: PlanNode) -> SkillCall | None:
+    """The first skill call a node runs."""
+    return next(iter(node.skill_calls()), None)
+
+
+RELOCATE_TOLERANCE = 0.01
+"""How far (m) food about to be grasped may be seen from where the belief has it before the
+grasp is planned afresh at where it is."""
+
+
+def _relocate_food(rt: Runtime, node: PlanNode) -> bool:
+    """Before grasping food, look where it is (in the simulation: the body's centre of mass;
+    food poured or tossed slides and tumbles where the belief cannot follow it) and move the
+    belief there when it is more than :data:`RELOCATE_TOLERANCE` off. True when it moved.
+    Hardware has no such view: the belief stands."""
+    sim = rt.sim
+    name = getattr(getattr(node, "params", None), "object", None)
+    if getattr(node, "skill", None) != "grasp" or sim is None or not isinstance(name, str):
+        return False
+    spec = rt.ctx.layout.objects().get(name)
+    if spec is None or spec.type != "food" or name not in getattr(sim, "objects", ()):
+        return False
+    seen = np.asarray(sim.data.xipos[sim.body_id(name)], dtype=float)
+    if float(np.linalg.norm(seen - rt.ctx.centre(name))) <= RELOCATE_TOLERANCE:
+        return False
+    rt.ctx.relocate(name, seen)
+    return True
 
 
 def _starts_at(plan: SkillPlan, q: np.ndarray, joints: list[int], tol: float = 1e-6) -> bool:

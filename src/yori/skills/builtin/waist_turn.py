@@ -12,6 +12,7 @@ import numpy as np
 from yori.engine.context import PlanContext
 from yori.engine.motion import ToolTarget
 from yori.engine.plan import Parallel, PlanNode, Sequence, SkillCall
+from yori.engine.runners import first_call
 from yori.exceptions import NoSolutionFound
 from yori.skills.base import Segment, Skill, SkillPlan
 from yori.skills.builtin.motions import carry_time, collision, move_tcp, payloads, require_clear
@@ -59,11 +60,15 @@ class WaistTurn(Skill):
         goals: list[tuple[str, np.ndarray]] = []
         if self.block.keep_waist:
             return SkillPlan((), ctx.state.q.copy())
+        grasps: dict[str, str] = {}
         for arm, seq in self.block.branches:
             loc = first_location(seq, ctx)
             if loc is not None:
                 goals.append((arm, loc))
-        angle = self._choose(ctx, q_start, goals) if goals else float(q_start[0])
+            first = first_call(seq)
+            if first is not None and first.skill == "grasp":
+                grasps[arm] = str(getattr(first.params, "object", ""))
+        angle = self._choose(ctx, q_start, goals, grasps) if goals else float(q_start[0])
         turn = self._turn(ctx, angle)
         if collision(ctx, turn.trajectory) is None:  # type: ignore[arg-type]
             return SkillPlan((turn,), ctx.state.q.copy())
@@ -115,9 +120,15 @@ class WaistTurn(Skill):
         return seg
 
     @staticmethod
-    def _choose(ctx: PlanContext, q: np.ndarray, goals: list[tuple[str, np.ndarray]]) -> float:
+    def _choose(
+        ctx: PlanContext,
+        q: np.ndarray,
+        goals: list[tuple[str, np.ndarray]],
+        grasps: dict[str, str] | None = None,
+    ) -> float:
         """The waist angle nearest the mean bearing from which every branch reaches its first
-        place (tool point at the place, tool axis free); the mean bearing if none is found."""
+        place (tool point at the place, tool axis free; a branch that starts by grasping
+        reaches the grasp pose itself); the mean bearing if none is found."""
         from yori.exceptions import NoSolutionFound
 
         bearings = []
@@ -139,6 +150,8 @@ class WaistTurn(Skill):
                 qw = q.copy()
                 qw[0] = w
                 try:
+                    for arm, name in (grasps or {}).items():
+                        ctx.reach(arm, ctx.grasp_pose(name), "waist choice", qw)
                     for arm, loc in goals:
                         T = np.eye(4)
                         T[:3, 3] = loc + np.array([0.0, 0.0, 0.08])
