@@ -189,3 +189,24 @@ def test_placing_onto_an_object_puts_the_load_on_top_of_what_is_in_it(ctx) -> No
     T = ctx.place_pose("left", "plate_2", lift=0.01) @ held.tcp_T_object
     assert T[2, 3] == pytest.approx(ctx.pose("fries")[2, 3] + 0.05 + 0.01)
     np.testing.assert_allclose(T[:2, 3], ctx.pose("plate_2")[:2, 3], atol=1e-9)
+
+
+def test_relocating_food_in_a_container_moves_it_there_and_keeps_it_in(ctx) -> None:  # type: ignore[no-untyped-def]
+    ctx.settle("penne", _above(ctx, "induction_pan", 0.1))
+    seen = ctx.centre("penne") + np.array([0.01, -0.05, 0.03])
+    ctx.relocate("penne", seen)
+    np.testing.assert_allclose(ctx.centre("penne"), seen, atol=1e-12)
+    assert ctx.state.inside["penne"][0] == "induction_pan"
+    # it still moves with the pan
+    T = ctx.state.poses["induction_pan"].copy()
+    T[0, 3] += 0.2
+    ctx.state.poses["induction_pan"] = T
+    np.testing.assert_allclose(ctx.centre("penne"), seen + [0.2, 0.0, 0.0], atol=1e-12)
+
+
+def test_relocating_loose_food_moves_it_keeping_its_orientation(ctx) -> None:  # type: ignore[no-untyped-def]
+    R = ctx.pose("chicken")[:3, :3].copy()
+    seen = ctx.centre("chicken") + np.array([0.0, 0.04, 0.0])
+    ctx.relocate("chicken", seen)
+    np.testing.assert_allclose(ctx.centre("chicken"), seen, atol=1e-12)
+    np.testing.assert_allclose(ctx.pose("chicken")[:3, :3], R)
