@@ -53,6 +53,8 @@ class Pour(Skill):
             found = self._aim(ctx, q_start, joint, sign)
             if found is not None and (best is None or found[0] < best[0] - POUR_AIM_TOLERANCE):
                 best = found
+            if best is not None and best[0] < POUR_AIM_TOLERANCE:
+                break  # on target: no other way of tipping can beat it by the tolerance
         if best is None:  # the plain approach above the target, to name the problem
             move_tcp(ctx, p.arm, ctx.place_pose(p.arm, p.into, lift=POUR_HEIGHT), f"above {p.into}")
             raise NoSolutionFound(f"{p.arm} arm: cannot tip the load above {p.into}")

@@ -150,13 +150,13 @@ class WaistTurn(Skill):
                 qw = q.copy()
                 qw[0] = w
                 try:
-                    for arm, name in (grasps or {}).items():
-                        ctx.reach(arm, ctx.grasp_pose(name), "waist choice", qw)
                     for arm, loc in goals:
                         T = np.eye(4)
                         T[:3, 3] = loc + np.array([0.0, 0.0, 0.08])
                         point = ctx.to_body(T)[:3, 3]  # position only: the choice needs no axis
                         ctx.planner.reach(arm, ToolTarget(point, None, "waist choice"), qw, False)
+                    for arm, name in (grasps or {}).items():  # then the grasp pose itself
+                        ctx.reach(arm, ctx.grasp_pose(name), "waist choice", qw)
                 except NoSolutionFound:
                     continue
                 return float(w)
