@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from yori.cli import main
 from yori.engine.compile import compile_file, compile_or_raise
 from yori.engine.plan import Parallel
 from yori.engine.session import Cell
@@ -63,3 +64,14 @@ def test_the_kept_block_does_not_turn_the_waist_a_default_block_does(tmp_path: P
     assert segments == () and end == facing  # no turn: the right arm reaches from there
     facing, end, segments = waists[""]
     assert segments and abs(end - facing) > np.radians(10.0)  # turned to face the cooktop
+
+
+def test_plan_tree_says_the_block_keeps_the_waist(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    path = tmp_path / "keep.yaml"
+    path.write_text(RECIPE.replace("WAIST", "waist: keep"), encoding="utf-8")
+    assert main(["plan", str(path)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    kept = [line for line in lines if "right arm over the pan  parallel" in line]
+    turned = [line for line in lines if "face the dispenser  parallel" in line]
+    assert len(kept) == 1 and kept[0].endswith("(waist kept)"), lines
+    assert len(turned) == 1 and "(waist " in turned[0] and "kept" not in turned[0]

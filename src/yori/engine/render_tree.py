@@ -147,7 +147,9 @@ def _timing(node: PlanNode, times: TimeEstimate | None) -> str:
             return f"INFEASIBLE: {est.error}"
         return f"~{est.seconds:.2f} s"
     text = f"~{times.seconds(node):.2f} s"
-    if isinstance(node, Parallel) and id(node) in times.waist:
+    if isinstance(node, Parallel) and node.keep_waist:
+        text += " (waist kept)"
+    elif isinstance(node, Parallel) and id(node) in times.waist:
         text += f" (waist {times.waist[id(node)]:.2f} s)"
     return text
 
