@@ -2,7 +2,9 @@
 
 Inside a parallel block each branch moves only its own arm (the waist is shared, so neither
 branch may turn it). Before the block starts, the waist turns to the circular mean of the
-bearings of the first place each branch works at, so both arms face their work.
+bearings of the first place each branch works at, so both arms face their work (a branch that
+starts by grasping: at an angle from which the grasp pose itself is reachable). A block with
+``waist: keep`` works from the angle it starts at: its turn is empty.
 """
 
 from __future__ import annotations
