@@ -339,33 +339,30 @@ class _Run:
                 expected, label = planned, f"{target} (as planned)"
             else:
                 expected, label = self.cell.layout.frame(target).matrix()[:3, 3], target
-            if done_with and settled is not None and settled[2] in self.bodies:
-                region = self._inside(name, settled[2], self.final)
-                observed = self.final.xipos[body]
-                out.append(ObjectCheck(p.call, name, label, expected, observed, region))
-                continue
             if settled is not None and settled[2] in self.bodies:
-                # let go into a container and taken out again later: judged in it when a
-                # later step next uses it or the food (after falling in, and before leaving)
-                at = self._next_use(i, (name, settled[2]))
-                if at.xipos_end is not None and at.xmat_end is not None:
-                    then = Final(at.xpos_end, at.xmat_end, at.xipos_end)  # type: ignore[arg-type]
-                    region = self._inside(name, settled[2], then)
-                    observed = at.xipos_end[body]
-                    out.append(ObjectCheck(p.call, name, label, expected, observed, region))
-                    continue
+                # in its container at the end -- or, taken out again later, when a later step
+                # next uses the container or the food (after falling in, before leaving)
+                at = self.final if done_with else self._next_use(i, (name, settled[2]))
+                region = self._inside(name, settled[2], at)
+                out.append(ObjectCheck(p.call, name, label, expected, at.xipos[body], region))
+                continue
             observed = self.final.xpos[body] if done_with else s.xpos_end[body]
             out.append(ObjectCheck(p.call, name, label, np.asarray(expected), np.asarray(observed)))
         return out
 
-    def _next_use(self, i: int, names: tuple[str, ...]) -> ProbeStep:
-        """The first executed step after leaf ``i`` that claims one of ``names`` (leaf ``i``
-        itself when none does)."""
-        for s, p in self.leaves[i + 1 :]:
-            claims = p.call.claims
-            if set(names) & (claims.objects | claims.tools) and s.xipos_end is not None:
-                return s
-        return self.leaves[i][0]
+    def _next_use(self, i: int, names: tuple[str, ...]) -> Final:
+        """Body poses at the end of the first executed step after leaf ``i`` that claims one
+        of ``names`` (of leaf ``i`` itself when none does)."""
+        s = next(
+            (
+                s
+                for s, p in self.leaves[i + 1 :]
+                if set(names) & (p.call.claims.objects | p.call.claims.tools)
+                and s.xipos_end is not None
+            ),
+            self.leaves[i][0],
+        )
+        return Final(s.xpos_end, s.xmat_end, s.xipos_end)  # type: ignore[arg-type]
 
     def _inside(self, food: str, container: str, at: Final) -> Region:
         """Where ``food``'s centre of mass must be at the end to rest in ``container``: over

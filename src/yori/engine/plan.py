@@ -73,6 +73,10 @@ class PlanNode:
             if isinstance(node, SkillCall):
                 yield node
 
+    def first_call(self) -> SkillCall | None:
+        """The first skill call this node runs."""
+        return next(self.skill_calls(), None)
+
     def total_claims(self) -> Claims:
         """Union of the claims of every skill call below (on_failure included)."""
         parts = [c.claims for c in self.skill_calls()]

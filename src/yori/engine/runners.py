@@ -125,7 +125,7 @@ class SkillRunner(Runner):
         # the food about to be grasped (by this step, or by a branch of the block this waist
         # turn starts) is not where the checks planned the grasp: plan afresh
         block = getattr(self.skill, "block", None)
-        grasps = [self.node] if block is None else [first_call(seq) for _a, seq in block.branches]
+        grasps = [self.node] if block is None else [seq.first_call() for _a, seq in block.branches]
         for node in [n for n in grasps if n is not None and _relocate_food(rt, n)]:
             stored = None
             rt.extras.get("validated", {}).pop(id(node), None)  # the grasp plans afresh too
@@ -375,11 +375,6 @@ def _all_joints() -> tuple[int, ...]:
     from yori.robot.description import load_description
 
     return tuple(range(len(load_description().joint_names)))
-
-
-def first_call(node: PlanNode) -> SkillCall | None:
-    """The first skill call a node runs."""
-    return next(iter(node.skill_calls()), None)
 
 
 RELOCATE_TOLERANCE = 0.01

@@ -14,7 +14,6 @@ import numpy as np
 from yori.engine.context import PlanContext
 from yori.engine.motion import ToolTarget
 from yori.engine.plan import Parallel, PlanNode, Sequence, SkillCall
-from yori.engine.runners import first_call
 from yori.exceptions import NoSolutionFound
 from yori.skills.base import Segment, Skill, SkillPlan
 from yori.skills.builtin.motions import carry_time, collision, move_tcp, payloads, require_clear
@@ -67,7 +66,7 @@ class WaistTurn(Skill):
             loc = first_location(seq, ctx)
             if loc is not None:
                 goals.append((arm, loc))
-            first = first_call(seq)
+            first = seq.first_call()
             if first is not None and first.skill == "grasp":
                 grasps[arm] = str(getattr(first.params, "object", ""))
         angle = self._choose(ctx, q_start, goals, grasps) if goals else float(q_start[0])
