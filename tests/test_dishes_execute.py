@@ -11,12 +11,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from yori.cli import main
 from yori.exceptions import EXIT_INFEASIBLE, EXIT_OK
 
 RECIPES = Path(__file__).resolve().parents[1] / "recipes"
+KITCHEN = Path(__file__).resolve().parents[1] / "src/yori/data/kitchens/yori_cell.yaml"
 DISHES = [  # the four shipped dishes (also the feasibility test's)
     "steak_frites.yaml",
     "tomato_penne_pasta.yaml",
@@ -30,6 +32,7 @@ DISHES = [  # the four shipped dishes (also the feasibility test's)
 def test_dish_executes_and_its_log_reads_back(
     dish: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
+    from yori.kitchen.loader import load_layout
     from yori.robot.description import load_description
     from yori.telemetry.limits import check_joint_limits
     from yori.telemetry.reader import read_log
@@ -55,3 +58,14 @@ def test_dish_executes_and_its_log_reads_back(
     # 0.02 rad before it trips): 5 mrad of position tolerance, none on velocity or torque
     tolerance = {"position": 0.005}
     assert check_joint_limits(data, load_description(), tolerance=tolerance) == []
+    # every tool and object of the cell has its pose series, from where the kitchen puts it
+    # and at least once a second to the end (a resting one is logged at 1 Hz, a moving one
+    # at up to 100 Hz)
+    layout = load_layout(KITCHEN)
+    end = max(e.t for e in data.events)
+    for name in (*layout.tools(), *layout.objects()):
+        series = data.poses[f"/objects/{name}/pose"]
+        assert series.frame_id == "world"
+        start = layout.body_pose(name)[:3, 3]
+        assert np.linalg.norm(series.position[0] - start) < 0.01, name
+        assert np.max(np.diff(series.t)) <= 1.0 + 1e-6 and end - series.t[-1] <= 1.0, name

@@ -13,19 +13,10 @@ from tests.test_dishes_execute import RECIPES
 
 from yori.engine.checks import validate_files
 
-CHICKEN_POUR = (
-    "P003: the fried chicken slides out of the basket (tipped 145 deg, past the 133 deg its "
-    "friction needs) and lands on plate_2 where the plan predicts, but the basket turns about "
-    "its handle (0.17 m above its bottom), so tipped over its opening is ~0.4 m above the plate: "
-    "the chicken falls that far and bounces off (to the floor in the session-4 run); the arm "
-    "reaches no lower tipped pose clear of the trolley"
-)
 DISHES = [
     "steak_frites.yaml",
     "tomato_penne_pasta.yaml",
-    pytest.param(
-        "spicy_fried_chicken.yaml", marks=pytest.mark.xfail(strict=True, reason=CHICKEN_POUR)
-    ),
+    "spicy_fried_chicken.yaml",
     "brownie.yaml",
 ]
 

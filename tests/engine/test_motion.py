@@ -52,6 +52,7 @@ def test_stall_exit_gives_the_answers_and_messages_of_full_starts(
     targets = _targets(planner, tilt)
     fast = [_answer(planner, t) for t in targets]
     monkeypatch.setattr(motion, "STALL", 0)  # every start runs its 200 iterations
+    planner.forget()  # solved afresh, not the answers remembered with the stall exit
     full = [_answer(planner, t) for t in targets]
     kinds = {kind for kind, _ in fast}
     expected = {0.0: {"reached"}, 0.004: {"reached", "unreachable"}, 1.0: {"unreachable"}}
@@ -66,6 +67,7 @@ def test_stall_exit_gives_the_answers_and_messages_of_full_starts(
 
 def test_unreachable_message_is_computed_once_when_read(planner: MotionPlanner) -> None:
     target = _targets(planner, 1.0)[3]
+    planner.forget()  # not the error an earlier test read
     with pytest.raises(Unreachable) as info:
         planner.reach("right", target, np.zeros(11), with_waist=False)
     exc = info.value
@@ -75,3 +77,18 @@ def test_unreachable_message_is_computed_once_when_read(planner: MotionPlanner) 
     assert exc.args == (text,) and str(exc) == text
     copy = pickle.loads(pickle.dumps(exc))
     assert type(copy) is NoSolutionFound and str(copy) == text
+
+
+def test_reach_remembers_its_answers_and_hands_out_copies(planner: MotionPlanner) -> None:
+    planner.forget()
+    reached = next(t for t in _targets(planner, 0.0))
+    first = planner.reach("right", reached, np.zeros(11), with_waist=False)
+    first.q[:] = 99.0  # a caller scribbling on its answer does not change the next one
+    again = planner.reach("right", reached, np.zeros(11), with_waist=False)
+    assert np.abs(again.q).max() < 10.0
+    assert len(planner._memo) == 1  # one solve for both
+    unreachable = _targets(planner, 1.0)[3]
+    for _ in range(2):
+        with pytest.raises(Unreachable, match="cannot reach target 3"):
+            planner.reach("right", unreachable, np.zeros(11), with_waist=False)
+    assert len(planner._memo) == 2

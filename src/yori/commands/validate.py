@@ -5,10 +5,12 @@ Usage::
     yori-cli validate recipes/steak_frites.yaml
     yori-cli validate recipes/*.yaml recipes/motions/*.yaml --level static
     yori-cli validate recipes/brownie.yaml --format junit > report.xml
+    yori-cli validate recipes/*.yaml --jobs 1       # one file after another, in this process
 
 Levels (``--level``, default ``all``): static (schema, references, resources, tool state),
 kinematic, dynamic, physics; every registered level up to the requested one runs, a level only
-when the ones below passed. Exit codes: 0 valid, 2 invalid input, 3 infeasible plan.
+when the ones below passed. Several files are validated side by side, one worker process per
+CPU core (``--jobs``). Exit codes: 0 valid, 2 invalid input, 3 infeasible plan.
 """
 
 from __future__ import annotations
@@ -35,16 +37,30 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument(
         "--format", choices=("text", "json", "junit"), default="text", help="report format"
     )
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=0,
+        metavar="N",
+        help="files validated side by side in N worker processes (default 0: one per CPU core; "
+        "1: one after another in this process)",
+    )
     p.set_defaults(func=_run)
 
 
 def _run(args: argparse.Namespace) -> int:
+    import os
     from pathlib import Path
 
     from yori.engine.checks import validate_files
     from yori.engine.report_format import render
+    from yori.exceptions import EXIT_INVALID
 
-    report = validate_files([Path(f) for f in args.files], level=args.level)
+    if args.jobs < 0:
+        print(f"yori-cli validate: --jobs must be 0 or more, got {args.jobs}", file=sys.stderr)
+        return EXIT_INVALID
+    jobs = args.jobs or os.cpu_count() or 1
+    report = validate_files([Path(f) for f in args.files], level=args.level, jobs=jobs)
     text = render(report, args.format)
     print(text, file=sys.stdout)
     return report.exit_code

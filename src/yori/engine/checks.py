@@ -190,8 +190,28 @@ def validate_file(path: Path, level: str = "all", *, world: WorldIndex | None = 
 
 
 def validate_files(
-    paths: Sequence[Path], level: str = "all", *, world: WorldIndex | None = None
+    paths: Sequence[Path],
+    level: str = "all",
+    *,
+    world: WorldIndex | None = None,
+    jobs: int = 1,
 ) -> Report:
-    """Validate every file in ``paths`` (none raises for bad input)."""
+    """Validate every file in ``paths`` (none raises for bad input).
+
+    ``jobs`` > 1: that many worker processes validate the files side by side (each file's
+    checks are independent and deterministic: the same reports, in the order of ``paths``);
+    a 2-core machine validates the shipped dishes in about half the time."""
     levels_up_to(level)
-    return Report(level, tuple(validate_file(p, level, world=world) for p in paths))
+    workers = min(jobs, len(paths))
+    if workers <= 1:
+        return Report(level, tuple(validate_file(p, level, world=world) for p in paths))
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+    from functools import partial
+
+    methods = multiprocessing.get_all_start_methods()
+    # fork: the workers start with this process's imports (the parent has loaded little yet)
+    context = multiprocessing.get_context("fork" if "fork" in methods else None)
+    run = partial(validate_file, level=level, world=world)
+    with ProcessPoolExecutor(workers, mp_context=context) as pool:
+        return Report(level, tuple(pool.map(run, paths)))

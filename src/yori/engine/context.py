@@ -53,6 +53,9 @@ SPILL_MARGIN = np.radians(8.0)
 (it has to accelerate off the wall or the plate it rests on)."""
 GRAVITY = 9.81
 """m/s^2."""
+AXIS_HOPELESS = np.radians(5.0)
+"""Tool-axis error (rad) of the best position-exact IK past which the exact tool axis is not
+tried (it needs 0.6 deg)."""
 LOOSE_GRIP = 0.5
 """Fraction of friction's hold (mu g) that a carrying motion may ask of food lying loose on a
 held pan, plate or tray: the rest is margin for the container's tilt and the tracking error."""
@@ -447,24 +450,57 @@ class PlanContext:
         ``recentre``: a relaxed pose puts the held load's centre (not the tool point) where the
         full pose would have (see :meth:`_recentre`): pouring over a plate, say.
         """
+        return self.reach_relaxed(arm, world_T_tcp, label, q_from, recentre)[0]
+
+    def reach_relaxed(
+        self,
+        arm: str,
+        world_T_tcp: FloatArray,
+        label: str,
+        q_from: FloatArray,
+        recentre: bool = False,
+        relaxed: int = 0,
+    ) -> tuple[FloatArray, int]:
+        """:meth:`reach`, and how far it relaxed the orientation (0: full pose, 1: position +
+        tool axis, 2: the axis as close as the arm allows). ``relaxed``: start there (a
+        sequence of nearby targets, as a pour's aiming steps, skips the attempts that failed
+        for the first of them: each failing IK burns all its restarts)."""
         from yori.exceptions import NoSolutionFound
 
         attempts = [(True, 1.0), (False, 1.0), (False, 0.5)]
-        if not self.with_waist:
-            attempts = attempts[1:]
+        first = 0 if self.with_waist else 1
         error: NoSolutionFound | None = None
-        for full, weight in attempts:
+        for level in range(max(first, relaxed), len(attempts)):
+            full, weight = attempts[level]
             try:
+                if level == 1 and self._axis_hopeless(arm, world_T_tcp, label, q_from):
+                    continue
                 target = self.target(world_T_tcp, label, full, weight)
                 q = self.planner.reach(arm, target, q_from, self.with_waist).q
                 if full or not recentre:
-                    return q
-                return self._recentre(arm, world_T_tcp, label, q, weight)
+                    return q, level
+                return self._recentre(arm, world_T_tcp, label, q, weight), level
             except NoSolutionFound as exc:
                 error = exc
         if error is None:  # pragma: no cover - attempts is never empty
             raise NoSolutionFound(f"{arm} arm: no IK attempt for {label}")
         raise error
+
+    def _axis_hopeless(
+        self, arm: str, world_T_tcp: FloatArray, label: str, q_from: FloatArray
+    ) -> bool:
+        """Whether the tool axis is out of the question at this position: the best axis the
+        arm takes with the position met (the next attempt's IK, remembered by the planner) is
+        off by more than :data:`AXIS_HOPELESS`. Most targets of a 5-DoF arm are such, and an
+        IK that fails burns all its restarts."""
+        from yori.exceptions import NoSolutionFound
+
+        try:
+            target = self.target(world_T_tcp, label, False, 0.5)
+            best = self.planner.reach(arm, target, q_from, self.with_waist)
+        except NoSolutionFound:
+            return False  # its refinement lost the position: the exact axis may still do
+        return best.axis_error > AXIS_HOPELESS
 
     def _recentre(
         self, arm: str, world_T_tcp: FloatArray, label: str, q: FloatArray, weight: float

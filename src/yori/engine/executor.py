@@ -38,6 +38,11 @@ FAST_FORWARD_MIN = 0.5
 REST_VELOCITY = 2e-3
 """Largest |qvel| (rad/s, m/s) of any simulated dof for the cell to count as at rest."""
 STOP_TICKS = 300
+OBJECT_LOG_MOVE = 1e-3
+"""An object's pose is logged again once any entry of it moved this much (m; rotation entries
+~0.06 deg) since it was last logged ..."""
+OBJECT_LOG_KEEP = 1.0
+"""... or this long (s) after: a resting object costs the log one message a second."""
 
 
 @dataclass
@@ -104,6 +109,7 @@ class Executor:
         self._kp = joint_gains(desc, 900.0, 3600.0)
         self._kd = joint_gains(desc, 60.0, 120.0)
         self._handover = Handover(self._arm_joints)
+        self._objects_logged: dict[str, tuple[float, np.ndarray]] = {}
 
     # ---------------------------------------------------------------------------------------
     def _model(self, payloads: dict[str, Payload]) -> RobotModel:
@@ -112,6 +118,24 @@ class Executor:
         if key not in self._models:
             self._models[key] = loaded_model(self.ctx.planner.robot, dict(key))
         return self._models[key]
+
+    def _log_objects(self, backend: Backend, t: float) -> None:
+        """Object poses of a simulated cell (a backend with ``objects``: hardware has no such
+        view), each when it moved (:data:`OBJECT_LOG_MOVE`) or every :data:`OBJECT_LOG_KEEP`."""
+        pose_of: Callable[[str], Any] | None = getattr(backend, "object_pose", None)
+        if pose_of is None:
+            return
+        for name in getattr(backend, "objects", ()):
+            T: np.ndarray = np.array(pose_of(name), dtype=np.float64)
+            last = self._objects_logged.get(name)
+            if (
+                last is not None
+                and t - last[0] < OBJECT_LOG_KEEP
+                and float(np.abs(T - last[1]).max()) < OBJECT_LOG_MOVE
+            ):
+                continue
+            if self.log.object_pose(name, t, T):
+                self._objects_logged[name] = (t, T)
 
     def _emit(self, kind: str, t: float = 0.0, **fields: Any) -> None:
         record = {"kind": kind, "t": t, **fields}
@@ -266,6 +290,7 @@ class Executor:
                             self.log.tool_pose(
                                 arm, rt.t, self.ctx.planner.robot.fk(rt.state.q, f"{arm}_tcp")
                             )
+                        self._log_objects(backend, rt.t)
                 for observe in self.observers:
                     observe(rt)
                 if tree_status is not Status.RUNNING:
@@ -340,6 +365,8 @@ class Executor:
             rt.t = k * dt
             if self.appliances is not None:
                 self._poll_appliances(rt)
+            if self.log is not None:  # resting objects: their 1 Hz poses through the skip
+                self._log_objects(self.backend, rt.t)
             if tree.tick(rt) is not Status.RUNNING:
                 break
         if k > start and self.log is not None:

@@ -41,6 +41,8 @@ _PEAK_J = 60.0
 LIMIT_MARGIN = 0.0
 """How far (rad) IK solutions keep inside the joint limits (0: the dishes are fitted to the full
 range; the safety guard allows 0.02 rad of tracking overshoot)."""
+REACH_MEMO = 4096
+"""IK answers a planner remembers (the oldest are forgotten first)."""
 FAR = 0.08
 """A residual (m) that no further restart will close: the target is out of reach."""
 STALL = 25
@@ -114,6 +116,10 @@ def _rotvec(R: FloatArray) -> FloatArray:
     return angle / (2.0 * np.sin(angle)) * skew
 
 
+def _bytes(a: FloatArray | None) -> bytes | None:
+    return None if a is None else np.asarray(a, dtype=float).tobytes()
+
+
 class Unreachable(NoSolutionFound):
     """A reach that no start solved. The message names the best residual of the failed starts,
     computed when first read (most failed reaches are caught and retried with a relaxed target,
@@ -142,6 +148,7 @@ class MotionPlanner:
         self.limits = limits
         self.speed = speed
         """Fraction of the velocity/acceleration limits used by default (cooking is not a race)."""
+        self._memo: dict[tuple[object, ...], Reach | NoSolutionFound] = {}
 
     def owned(self, arm: str, with_waist: bool) -> list[int]:
         """Joint indices a step of ``arm`` may move."""
@@ -156,8 +163,50 @@ class MotionPlanner:
         with_waist: bool = True,
         tolerance: float = 1e-3,
     ) -> Reach:
-        """IK for ``<arm>_tcp`` at ``target``; raises :class:`NoSolutionFound` naming the residual."""
+        """IK for ``<arm>_tcp`` at ``target``; raises :class:`NoSolutionFound` naming the residual.
+
+        A pure function of its arguments (restarts seeded by the target's label), so answers
+        are remembered (:data:`REACH_MEMO` of them): planning asks the same IK again and again
+        (each aiming step of a pour plans its detour's rise from the same start; a failing IK,
+        which burns all its restarts, is asked again by the next skill trying the same pose)."""
         q0 = np.asarray(q_start, dtype=float)
+        key = (
+            arm,
+            _bytes(target.position),
+            _bytes(target.axis),
+            _bytes(target.rotation),
+            target.label,
+            float(target.axis_weight),
+            q0.tobytes(),
+            with_waist,
+            float(tolerance),
+        )
+        memo = self._memo.get(key)
+        if memo is None:
+            try:
+                memo = self._solve(arm, target, q0, with_waist, tolerance)
+            except NoSolutionFound as exc:
+                memo = exc
+            if len(self._memo) >= REACH_MEMO:
+                self._memo.pop(next(iter(self._memo)))  # the oldest
+            self._memo[key] = memo
+        if isinstance(memo, NoSolutionFound):
+            raise memo.with_traceback(None)
+        return replace(memo, q=memo.q.copy())
+
+    def forget(self) -> None:
+        """Drop the remembered IK answers (after changing what :meth:`reach` depends on: the
+        module's solver settings, in tests)."""
+        self._memo.clear()
+
+    def _solve(
+        self,
+        arm: str,
+        target: ToolTarget,
+        q0: FloatArray,
+        with_waist: bool,
+        tolerance: float,
+    ) -> Reach:
         idx = self.owned(arm, with_waist)
         frame = f"{arm}_tcp"
         lo, hi = self.limits.lower[idx] + LIMIT_MARGIN, self.limits.upper[idx] - LIMIT_MARGIN
@@ -357,8 +406,12 @@ class MotionPlanner:
             biggest = float(np.abs(step).max())
             scale = min(1.0, 0.2 / max(biggest, 1e-12))
             step *= scale
-            x = np.minimum(np.maximum(x + step, lo), hi)  # np.clip, without its wrapper
-            if biggest * scale < 1e-7:  # == max |step| after scaling (rounding is monotonic)
+            moved = np.minimum(np.maximum(x + step, lo), hi)  # np.clip, without its wrapper
+            # at rest: the step (or, pressed against a joint limit, what the clip leaves of it)
+            # is below 1e-7 rad
+            done = float(np.abs(moved - x).max()) < 1e-7
+            x = moved
+            if done:
                 break
         return x
 

@@ -26,6 +26,7 @@ __all__ = [
     "detach",
     "hold",
     "move_tcp",
+    "move_to",
     "offset",
     "payloads",
     "pick",
@@ -94,8 +95,24 @@ def move_tcp(
 
     A stiff segment is collision-checked (``ignore``: bodies it is meant to come close to, e.g.
     the handle it is about to grasp) and detours over the top when the direct motion hits."""
+    q1 = ctx.reach(arm, world_T_tcp, label, ctx.state.q, recentre)
+    return move_to(ctx, arm, q1, world_T_tcp, label, mode, duration, slow, ignore)
+
+
+def move_to(
+    ctx: PlanContext,
+    arm: str,
+    q1: FloatArray,
+    world_T_tcp: FloatArray,
+    label: str,
+    mode: ControlMode | None = None,
+    duration: float | None = None,
+    slow: float = 1.0,
+    ignore: tuple[str, ...] = (),
+) -> Segment:
+    """:func:`move_tcp` to a configuration already solved for (``q1``, which puts the tool
+    point at ``world_T_tcp``: the detour's way down aims there)."""
     q0 = ctx.state.q
-    q1 = ctx.reach(arm, world_T_tcp, label, q0, recentre)
     T = duration if duration is not None else carry_time(ctx, q0, q1, slow)
     traj = ctx.planner.segment(q0, q1, T)
     mode = mode or ControlMode.stiff()

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass, replace
+
 import numpy as np
 
 from yori.engine.context import PlanContext
 from yori.exceptions import NoSolutionFound
 from yori.skills.base import ControlMode, Segment, Skill, SkillPlan
-from yori.skills.builtin.motions import collision, move_tcp, offset, payloads
+from yori.skills.builtin.motions import collision, move_tcp, move_to, offset, payloads
 from yori.skills.params.pour import PourParams
 
 __all__ = ["Pour"]
@@ -48,19 +50,28 @@ class Pour(Skill):
         ctx.state.q = q_start.copy()
         # tipping swings the load: aim so that what slides out of the tipped container lands
         # on the target -- damped fixed-point steps, tipping whichever way lands nearest
-        best: tuple[float, Segment, np.ndarray, np.ndarray] | None = None
-        for joint, sign in TIPS:
-            found = self._aim(ctx, q_start, joint, sign)
-            if found is not None and (best is None or found[0] < best[0] - POUR_AIM_TOLERANCE):
-                best = found
-            if best is not None and best[0] < POUR_AIM_TOLERANCE:
-                break  # on target: no other way of tipping can beat it by the tolerance
+        aims: list[_Aim] = []
+        best = self._choose(ctx, q_start, approach=False, tried=aims)
+        if best is not None and best.error < BLOCKED:
+            best = None  # the best aim the arm gets to (the aims are IK only)
+            for aim in sorted((a for a in aims if a.error < BLOCKED), key=lambda a: a.error):
+                ctx.state.q = q_start.copy()
+                try:
+                    above = move_to(ctx, p.arm, aim.q_aim, aim.T_above, f"above {p.into}")
+                except NoSolutionFound:
+                    continue
+                best = replace(aim, above=above)
+                break
+            if best is None:  # aim again, each aim with its way there
+                best = self._choose(ctx, q_start, approach=True, tried=[])
         if best is None:  # the plain approach above the target, to name the problem
+            ctx.state.q = q_start.copy()
             move_tcp(ctx, p.arm, ctx.place_pose(p.arm, p.into, lift=POUR_HEIGHT), f"above {p.into}")
             raise NoSolutionFound(f"{p.arm} arm: cannot tip the load above {p.into}")
-        if best[0] >= BLOCKED:
+        if best.error >= BLOCKED or best.above is None:
             raise NoSolutionFound(f"{p.arm} arm: pour into {p.into}: {self.blocked}")
-        _, above, q_up, q_tilt = best
+        above = best.above
+        q_up, q_tilt = best.q_aim, best.q_tip
         ctx.state.q = q_up.copy()
         third = p.duration / 3.0
         mode: dict[str, ControlMode] = {p.arm: ControlMode.stiff()}
@@ -93,21 +104,54 @@ class Pour(Skill):
             {"tilt_rad": tilt_of(ctx.tcp(p.arm, q_tilt) @ held.tcp_T_object)},
         )
 
+    def _choose(
+        self, ctx: PlanContext, q_start: np.ndarray, approach: bool, tried: list[_Aim]
+    ) -> _Aim | None:
+        """The best aim over the ways of tipping (:data:`TIPS`, the first one on target);
+        every aim tried is added to ``tried``."""
+        best: _Aim | None = None
+        for joint, sign in TIPS:
+            aim = self._aim(ctx, q_start, joint, sign, approach, tried)
+            if aim is not None and (best is None or aim.error < best.error - POUR_AIM_TOLERANCE):
+                best = aim
+            if best is not None and best.error < POUR_AIM_TOLERANCE:
+                break  # on target: no other way of tipping can beat it by the tolerance
+        ctx.state.q = q_start.copy()
+        return best
+
     def _aim(
-        self, ctx: PlanContext, q_start: np.ndarray, joint: str, sign: float
-    ) -> tuple[float, Segment, np.ndarray, np.ndarray] | None:
-        """(landing miss, approach, aimed and tipped configurations) tipping with the wrist
-        ``joint`` in the ``sign`` direction; None when the arm cannot reach even the first aim."""
+        self,
+        ctx: PlanContext,
+        q_start: np.ndarray,
+        joint: str,
+        sign: float,
+        approach: bool,
+        tried: list[_Aim],
+    ) -> _Aim | None:
+        """The aim that lands nearest, tipping with the wrist ``joint`` in the ``sign``
+        direction; None when the arm cannot reach even the first aim. ``approach``: each aim
+        with its way there (an aim the arm cannot get to counts as out of reach); else the
+        aims are IK only and ``plan`` plans the way to the chosen one (most often clear: the
+        detour search per aim was most of a dish's planning time)."""
         p = self.params
         target_xy = ctx.location(p.into)[:2, 3]
         T_above = ctx.place_pose(p.arm, p.into, lift=POUR_HEIGHT)
         top = ctx.top(p.into)
-        best: tuple[float, Segment, np.ndarray, np.ndarray] | None = None
+        best: _Aim | None = None
         gain, last = POUR_AIM_GAIN, None  # last: the previous aim reached and its correction
+        relaxed = 0  # the aims are centimetres apart: what the first one relaxed, all do
+        name = ctx.state.held[p.arm].name
         for _ in range(POUR_AIM_STEPS):
             ctx.state.q = q_start.copy()
+            above = None
             try:
-                seg = move_tcp(ctx, p.arm, T_above, f"above {p.into}", recentre=True)
+                if approach:
+                    above = move_tcp(ctx, p.arm, T_above, f"above {p.into}", recentre=True)
+                    q_aim = ctx.state.q.copy()
+                else:
+                    q_aim, relaxed = ctx.reach_relaxed(
+                        p.arm, T_above, f"above {p.into}", q_start, True, relaxed
+                    )
             except NoSolutionFound:
                 if last is None:
                     break  # not even the first aim: keep nothing
@@ -115,10 +159,9 @@ class Pour(Skill):
                 T_above = last[0].copy()
                 T_above[:3, 3] += gain * last[1]
                 continue
-            q_aim = ctx.state.q.copy()
+            ctx.state.q = q_aim.copy()
             q_tip = _tip(ctx, p.arm, q_aim, joint, sign, p.angle)
             tipped = _spilling(ctx, p.arm, q_aim, q_tip)
-            name = ctx.state.held[p.arm].name
             miss = target_xy - ctx.landing(name, tipped, top)[:2]
             # the tipped container's lowest point stays POUR_CLEARANCE above the target's top
             low = _lowest(ctx, name, ctx.tcp(p.arm, q_tip) @ ctx.state.held[p.arm].tcp_T_object)
@@ -131,8 +174,9 @@ class Pour(Skill):
             if hit is not None:
                 error += BLOCKED
                 self.blocked = f"tipping it hits {hit.other_geom} ({hit.depth * 1000:.0f} mm)"
-            if best is None or error < best[0]:
-                best = (error, seg, q_aim, q_tip)
+            tried.append(_Aim(error, T_above.copy(), q_aim, q_tip, above))
+            if best is None or error < best.error:
+                best = tried[-1]
             if error < POUR_AIM_TOLERANCE:
                 break
             last = (T_above.copy(), np.array([miss[0], miss[1], rise / gain]))
@@ -141,6 +185,19 @@ class Pour(Skill):
             T_above[2, 3] += rise
         ctx.state.q = q_start.copy()
         return best
+
+
+@dataclass(frozen=True, eq=False)
+class _Aim:
+    """One aim of a pour: its score (the landing's miss, m, plus penalties), the tool-point
+    pose above the target and the configurations there and tipped."""
+
+    error: float
+    T_above: np.ndarray
+    q_aim: np.ndarray
+    q_tip: np.ndarray
+    above: Segment | None = None
+    """The way there (planned for the aim chosen, or for each aim when aiming with it)."""
 
 
 def _retreat(
