@@ -60,7 +60,7 @@ def test_dish_executes_and_its_log_reads_back(
     assert check_joint_limits(data, load_description(), tolerance=tolerance) == []
     # every tool and object of the cell has its pose series, from where the kitchen puts it
     # and at least once a second to the end (a resting one is logged at 1 Hz, a moving one
-    # at up to 100 Hz)
+    # at up to 100 Hz; the poses are looked at every 10 ms, 20 ms in a fast-forwarded wait)
     layout = load_layout(KITCHEN)
     end = max(e.t for e in data.events)
     for name in (*layout.tools(), *layout.objects()):
@@ -68,4 +68,4 @@ def test_dish_executes_and_its_log_reads_back(
         assert series.frame_id == "world"
         start = layout.body_pose(name)[:3, 3]
         assert np.linalg.norm(series.position[0] - start) < 0.01, name
-        assert np.max(np.diff(series.t)) <= 1.0 + 1e-6 and end - series.t[-1] <= 1.0, name
+        assert np.max(np.diff(series.t)) <= 1.021 and end - series.t[-1] <= 1.021, name

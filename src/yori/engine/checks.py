@@ -214,4 +214,14 @@ def validate_files(
     context = multiprocessing.get_context("fork" if "fork" in methods else None)
     run = partial(validate_file, level=level, world=world)
     with ProcessPoolExecutor(workers, mp_context=context) as pool:
-        return Report(level, tuple(pool.map(run, paths)))
+        # the biggest files first (planning time grows with a recipe's length): the workers
+        # then end about together
+        futures = {p: pool.submit(run, p) for p in sorted(set(paths), key=_size, reverse=True)}
+        return Report(level, tuple(futures[p].result() for p in paths))
+
+
+def _size(path: Path) -> int:
+    try:
+        return path.stat().st_size
+    except OSError:
+        return 0  # validate_file reports it
