@@ -74,10 +74,7 @@ steps:
       left:
         - transport: {arm: left, object: fry_basket, to: trolley.pour_approach}
           name: basket in front of the trolley
-        # 9 s: the basket tips over 3 s. Tipped in 1 s (the default 3 s pour) its rim swings
-        # at ~0.3 m/s as the chicken leaves it, which flings it 13 cm past the plate's edge
-        # (the landing model counts the slide, not the basket's own motion).
-        - pour: {arm: left, object: fry_basket, into: plate_2, angle: 145 deg, duration: 9 s}
+        - pour: {arm: left, object: fry_basket, into: plate_2, angle: 145 deg}
         - move: {arm: left, pose: ready}
           name: basket back in front of the chest
     name: chicken onto the plate

@@ -38,3 +38,29 @@ def test_a_pour_that_tips_too_little_is_refused_at_plan_time(tmp_path: Path) -> 
     assert error.code == "K001"
     assert "slides out of it only past 122 deg" in error.message
     assert error.position.line == 24
+
+
+def test_the_rim_the_food_leaves_over_moves_no_faster_than_the_limit() -> None:
+    import numpy as np
+
+    from yori.engine.session import Cell
+    from yori.skills.builtin.pour import POUR_RIM_SPEED
+
+    cell = Cell.from_recipe(RECIPE)
+    steps = cell.predict()
+    k = next(i for i, s in enumerate(steps) if s.call.skill == "pour" and s.call.arms == ("right",))
+    before, plan = steps[k - 1].after, steps[k].plan
+    assert before is not None and plan is not None
+    ctx = cell.context(before)
+    held = before.held["right"]
+    assert held.name == "pasta_basket" and before.inside["penne"][0] == "pasta_basket"
+    spill = ctx.spill_angle("pasta_basket")
+    (tilt,) = [seg for seg in plan.segments if seg.label == "tilt"]
+    # a 3 s pour tilts for a third of it unless that swings the rim too fast: here it does
+    assert tilt.duration > 1.0 + 0.1
+    q, dt = np.asarray(tilt.trajectory.q), tilt.duration / (len(tilt.trajectory.q) - 1)
+    poses = [ctx.tcp("right", qk) @ held.tcp_T_object for qk in q]
+    first = next(i for i, T in enumerate(poses) if np.arccos(np.clip(T[2, 2], -1, 1)) > spill)
+    lip = np.linalg.solve(poses[first], np.append(ctx.spill_point("pasta_basket", poses[first]), 1))
+    speed = np.linalg.norm((poses[first + 1] @ lip - poses[first - 1] @ lip)[:3]) / (2 * dt)
+    assert 0.8 * POUR_RIM_SPEED < speed < 1.1 * POUR_RIM_SPEED, speed

@@ -12,7 +12,7 @@ from yori.skills.base import ControlMode, Segment, Skill, SkillPlan
 from yori.skills.builtin.motions import collision, move_tcp, move_to, offset, payloads
 from yori.skills.params.pour import PourParams
 
-__all__ = ["Pour"]
+__all__ = ["Pour", "tilt_time"]
 
 POUR_HEIGHT = 0.18
 """How far (m) above its target the container's bottom is held while it pours."""
@@ -30,6 +30,10 @@ POUR_AIM_GAIN = 0.6
 """Fraction of the rim's miss corrected per aiming step (damped: the arm's orientation moves too)."""
 POUR_AIM_TOLERANCE = 0.02
 """How far (m) the tipped container's lowest rim point may be from over the target."""
+POUR_RIM_SPEED = 0.15
+"""Fastest (m/s) the rim moves as the food leaves over it (:func:`tilt_time`). In MuJoCo the
+fried chicken tipped out of its basket with that rim at 0.14 m/s (a 3 s tilt) lands 3.5 cm from
+where the landing model has it, at 0.42 m/s (1 s) 13 cm off, beside the plate."""
 TIPS = (("wrist_roll", 1.0), ("wrist_roll", -1.0), ("wrist_pitch", 1.0), ("wrist_pitch", -1.0))
 """How a pour may tip its container: the wrist roll tips it about the tool axis (a basket
 gripped by its handle: sideways), the pitch across it (a pan: over its far rim)."""
@@ -75,8 +79,13 @@ class Pour(Skill):
         ctx.state.q = q_up.copy()
         third = p.duration / 3.0
         mode: dict[str, ControlMode] = {p.arm: ControlMode.stiff()}
+        tilting = max(third, tilt_time(ctx, p.arm, q_up, q_tilt))
         tilt = Segment(
-            "tilt", third, ctx.planner.segment(q_up, q_tilt, third), mode, payloads=payloads(ctx)
+            "tilt",
+            tilting,
+            ctx.planner.segment(q_up, q_tilt, tilting),
+            mode,
+            payloads=payloads(ctx),
         )
         pour = Segment(
             "pour", third, ctx.planner.segment(q_tilt, q_tilt, third), mode, payloads=payloads(ctx)
@@ -293,13 +302,64 @@ def _spilling(ctx: PlanContext, arm: str, q_up: np.ndarray, q_tip: np.ndarray) -
     first passes its :meth:`~yori.engine.context.PlanContext.spill_angle` (food slides out
     then, over the rim lowest at that moment); the fully tipped pose if it never does."""
     held = ctx.state.held[arm]
+    return ctx.tcp(arm, _path(q_up, q_tip, _spill_at(ctx, arm, q_up, q_tip))) @ held.tcp_T_object
+
+
+def _path(q_up: np.ndarray, q_tip: np.ndarray, s: float) -> np.ndarray:
+    return q_up + s * (q_tip - q_up)
+
+
+def _spill_at(
+    ctx: PlanContext, arm: str, q_up: np.ndarray, q_tip: np.ndarray, exact: bool = False
+) -> float:
+    """Where along the tipping path (0: upright, 1: tipped; the segment's joint motion is the
+    straight line between them) the opening first passes the spill angle, at the first of
+    :data:`SPILL_SAMPLES` samples past it (``exact``: the crossing itself, by bisection); 1 if
+    it never does."""
+    held = ctx.state.held[arm]
     spill = np.cos(ctx.spill_angle(held.name))
-    T = ctx.tcp(arm, q_tip) @ held.tcp_T_object
-    for s in np.linspace(0.0, 1.0, SPILL_SAMPLES):
-        T = ctx.tcp(arm, q_up + s * (q_tip - q_up)) @ held.tcp_T_object
-        if float(T[2, 2]) <= spill:
-            return T
-    return T
+
+    def past(s: float) -> bool:
+        return float((ctx.tcp(arm, _path(q_up, q_tip, s)) @ held.tcp_T_object)[2, 2]) <= spill
+
+    samples = np.linspace(0.0, 1.0, SPILL_SAMPLES)
+    for i, s in enumerate(samples):
+        if past(float(s)):
+            if not exact or i == 0:
+                return float(s)
+            lo, hi = float(samples[i - 1]), float(s)
+            for _ in range(20):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (lo, mid) if past(mid) else (mid, hi)
+            return hi
+    return 1.0
+
+
+def tilt_time(ctx: PlanContext, arm: str, q_up: np.ndarray, q_tip: np.ndarray) -> float:
+    """Shortest duration (s) of the min-jerk tipping motion for which the rim the food leaves
+    over moves at most :data:`POUR_RIM_SPEED` when it does: a rim swinging faster flings what
+    leaves it past where :meth:`~yori.engine.context.PlanContext.landing` (which counts the
+    slide, not the container's own motion) has it land."""
+    held = ctx.state.held[arm]
+    s = _spill_at(ctx, arm, q_up, q_tip, exact=True)
+    T = ctx.tcp(arm, _path(q_up, q_tip, s)) @ held.tcp_T_object
+    lip = np.append(ctx.spill_point(held.name, T), 1.0)
+    body_lip = np.linalg.solve(T, lip)  # the rim point, fixed in the container
+    h = 1e-3
+    a, b = max(0.0, s - h), min(1.0, s + h)
+    pa = ctx.tcp(arm, _path(q_up, q_tip, a)) @ held.tcp_T_object @ body_lip
+    pb = ctx.tcp(arm, _path(q_up, q_tip, b)) @ held.tcp_T_object @ body_lip
+    ds = float(np.linalg.norm(pb[:3] - pa[:3])) / (b - a)  # m of rim travel per unit of path
+    # min-jerk: s(u) = 10u^3 - 15u^4 + 6u^5 over u = t / T, ds/du = 30 u^2 (1 - u)^2
+    lo_u, hi_u = 0.0, 1.0
+    for _ in range(40):
+        u = 0.5 * (lo_u + hi_u)
+        if u**3 * (10.0 - 15.0 * u + 6.0 * u * u) < s:
+            lo_u = u
+        else:
+            hi_u = u
+    u = 0.5 * (lo_u + hi_u)
+    return ds * 30.0 * u * u * (1.0 - u) ** 2 / POUR_RIM_SPEED
 
 
 def _lowest(ctx: PlanContext, name: str, T: np.ndarray) -> float:

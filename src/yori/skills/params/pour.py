@@ -22,7 +22,13 @@ class PourParams(SkillParams):
     object: HoldableRef = Field(description="Held container (pot, pan, bowl).")
     into: TargetRef = Field(description="Receiving frame, object or tool (poured from above).")
     angle: Angle = Field(default=2.0944, gt=0.0, le=3.1416, description="Tilt (e.g. 120 deg).")
-    duration: Duration = Field(default=3.0, gt=0.0, le=60.0, description="Time held tilted.")
+    duration: Duration = Field(
+        default=3.0,
+        gt=0.0,
+        le=60.0,
+        description="Tilt, hold and tilt back, a third each; the tilt takes longer where it "
+        "would swing the rim the food leaves over faster than 0.15 m/s (it would fling it).",
+    )
 
     def apply(self, hands: Hands, world: WorldIndex) -> Hands:
         require_holding(hands, self.arm, self.object, "object")
