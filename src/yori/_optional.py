@@ -21,6 +21,7 @@ _EXTRAS: dict[str, tuple[str, str]] = {
     "serial": ("pyserial", "can"),
     "mcap": ("mcap", "mcap"),
     "torch": ("torch", "learning"),
+    "PIL": ("pillow", "learning"),
     "matplotlib": ("matplotlib", "plot"),
     "jsonschema": ("jsonschema", "dev"),
     "imageio": ("imageio", "video"),
