@@ -57,7 +57,9 @@ class Pour(Skill):
         aims: list[_Aim] = []
         best = self._choose(ctx, q_start, approach=False, tried=aims)
         if best is not None and best.error < BLOCKED:
-            best = None  # the best aim the arm gets to (the aims are IK only)
+            # the aims are IK only: the lowest-scoring one the arm gets to (the tipping
+            # directions tried are _choose's, which stops at the first one on target)
+            best = None
             for aim in sorted((a for a in aims if a.error < BLOCKED), key=lambda a: a.error):
                 ctx.state.q = q_start.copy()
                 try:
