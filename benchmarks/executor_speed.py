@@ -29,7 +29,7 @@ steps:
 
 
 def main(argv: list[str]) -> int:
-    from yori.engine.session import Cell
+    from yori.engine.cell import Cell
 
     recipes = [Path(a) for a in argv]
     if not recipes:

@@ -24,11 +24,11 @@ DEFAULT = ROOT / "tests" / "engine" / "recipes" / "receive_catch_zone.yaml"
 
 def run_throw(recipe: Path, seed: int) -> dict[str, Any]:
     """One seeded throw: executes the recipe with the receive skill seeded by ``seed``."""
-    from yori.engine.cell_appliances import CellAppliances
-    from yori.engine.executor import Executor
-    from yori.engine.session import Cell, make_skill
+    from yori.engine.cell import Cell, make_skill
+    from yori.engine.runtime.executor import Executor
     from yori.hardware.sim import MujocoBackend, SimOptions
     from yori.skills.builtin.receive import Receive
+    from yori.world.appliances import CellAppliances
 
     cell = Cell.from_recipe(recipe)
 

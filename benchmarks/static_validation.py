@@ -34,7 +34,7 @@ def main() -> None:
     files = _files()
     code = (
         "import time, sys; t = time.perf_counter();"
-        "from pathlib import Path; from yori.engine.checks import validate_files;"
+        "from pathlib import Path; from yori.engine.validation.checks import validate_files;"
         f"r = validate_files([Path(p) for p in {[str(f) for f in files]!r}], level='static');"
         "print(time.perf_counter() - t, r.exit_code)"
     )
@@ -47,7 +47,7 @@ def main() -> None:
             raise SystemExit("a shipped file failed validation")
         cold.append(float(out[0]))
 
-    from yori.engine.checks import validate_files
+    from yori.engine.validation.checks import validate_files
 
     validate_files(files, level="static")
     warm = []

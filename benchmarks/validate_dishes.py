@@ -44,8 +44,8 @@ def _batch(files: list[Path], repeat: int) -> tuple[list[float], list[float], in
 
 def _timed_levels(seconds: dict[str, dict[str, float]]) -> None:
     """Re-register the static/kinematic/dynamic checks so each records its time per file."""
-    from yori.engine import checks
-    from yori.engine.checks import CheckContext, register_level
+    from yori.engine.validation import checks
+    from yori.engine.validation.checks import CheckContext, register_level
 
     checks._load_providers(("kinematic", "dynamic"))
     for level in ("static", "kinematic", "dynamic"):
@@ -82,7 +82,7 @@ def main() -> None:
 
     os.chdir(ROOT)
     start_cpu, start = time.process_time(), time.perf_counter()
-    from yori.engine.checks import validate_files
+    from yori.engine.validation.checks import validate_files
 
     seconds: dict[str, dict[str, float]] = {}
     _timed_levels(seconds)

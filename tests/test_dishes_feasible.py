@@ -11,8 +11,8 @@ from __future__ import annotations
 import pytest
 from tests.test_dishes_execute import DISHES, RECIPES
 
-from yori.engine.checks import validate_files
-from yori.engine.session import Cell
+from yori.engine.cell import Cell
+from yori.engine.validation.checks import validate_files
 
 
 @pytest.mark.slow

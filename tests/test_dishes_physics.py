@@ -1,6 +1,6 @@
 """The shipped dishes pass the physics level of the check ladder: the whole dish in MuJoCo,
 faster than real time, objects where the recipe says, no unplanned contact, tracking within
-bounds, appliances in the commanded states (``yori.engine.physics_check``).
+bounds, appliances in the commanded states (``yori.engine.validation.physics``).
 
 Each run simulates the whole dish (20-40 minutes of cooking, waits fast-forwarded) in about a
 minute of wall time; the test fails with every finding of a dish that does not pass.
@@ -11,7 +11,7 @@ from __future__ import annotations
 import pytest
 from tests.test_dishes_execute import RECIPES
 
-from yori.engine.checks import validate_files
+from yori.engine.validation.checks import validate_files
 
 DISHES = [
     "steak_frites.yaml",

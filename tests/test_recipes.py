@@ -7,9 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from yori.engine.checks import validate_files
-from yori.engine.compile import compile_or_raise
-from yori.engine.plan import Parallel
+from yori.engine.compiler.compile import compile_or_raise
+from yori.engine.compiler.plan import Parallel
+from yori.engine.validation.checks import validate_files
 
 ROOT = Path(__file__).resolve().parents[1]
 RECIPES = sorted((ROOT / "recipes").rglob("*.yaml"))

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from yori.engine.session import Cell
+from yori.engine.cell import Cell
 
 pytest.importorskip("mujoco")
 ROOT = Path(__file__).resolve().parents[2]

@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from yori.engine.context import GRAVITY, LOOSE_GRIP, SPILL_MARGIN, VESSEL_FLOOR
-from yori.engine.session import Cell
-from yori.skills.builtin.motions import attach, carry_time
+from yori.engine.cell import Cell
+from yori.skills.context import GRAVITY, LOOSE_GRIP, SPILL_MARGIN, VESSEL_FLOOR
+from yori.skills.primitives import attach, carry_time
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -6,7 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from yori.engine.loads import (
+from yori.kitchen.loader import load_default_layout
+from yori.robot.model import RobotModel
+from yori.world.loads import (
     Loads,
     MassProperties,
     body_mass_properties,
@@ -15,8 +17,6 @@ from yori.engine.loads import (
     loads_of,
     payload,
 )
-from yori.kitchen.loader import load_default_layout
-from yori.robot.model import RobotModel
 
 mujoco = pytest.importorskip("mujoco")
 

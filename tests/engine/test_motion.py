@@ -7,9 +7,9 @@ import pickle
 import numpy as np
 import pytest
 
-from yori.engine import motion
-from yori.engine.motion import MotionPlanner, ToolTarget, Unreachable
 from yori.exceptions import NoSolutionFound
+from yori.planning import joint_planner as motion
+from yori.planning.joint_planner import MotionPlanner, ToolTarget, Unreachable
 from yori.planning.limits import JointLimits
 from yori.robot.model import RobotModel
 

@@ -10,9 +10,9 @@ import pytest
 import yaml
 
 from yori.cli import main
-from yori.engine.checks import registered_levels, validate_files
-from yori.engine.compile import compile_or_raise
-from yori.engine.physics_check import (
+from yori.engine.compiler.compile import compile_or_raise
+from yori.engine.validation.checks import registered_levels, validate_files
+from yori.engine.validation.physics import (
     OBJECT_TOLERANCE,
     ObjectCheck,
     appliance_problem,
@@ -68,7 +68,7 @@ def test_contact_free_dish_passes_with_a_time_estimate_per_step() -> None:
     branch = max(by_line[13], by_line[15])
     dish = next(d for d in found if d.code == "P101")
     total = sum(_seconds(n.message, "simulated") for n in per_step) + branch
-    # within one 20 ms stride: waits are fast-forwarded in strides (yori.engine.executor)
+    # within one 20 ms stride: waits are fast-forwarded in strides (yori.engine.runtime.executor)
     assert _seconds(dish.message, "simulated") == pytest.approx(total, abs=0.025)
 
 
@@ -94,8 +94,8 @@ def test_unplanned_contact_names_the_step_that_put_the_arm_there(
 ) -> None:
     # the planner's own collision check would refuse this motion (K001): switch it off so the
     # plan really drives into the vat wall, and the physics level must catch it
-    from yori.engine import motion_checks
-    from yori.engine.session import Cell
+    from yori.engine.cell import Cell
+    from yori.engine.validation import kinematic as motion_checks
 
     monkeypatch.setattr(Cell, "collisions", lambda self: None)
     motion_checks._predicted.cache_clear()
@@ -135,7 +135,7 @@ def test_warmup_passes_physics() -> None:
 def test_physics_level_is_registered_lazily_by_the_ladder() -> None:
     report = validate_files([RECIPES / "physics_ok.yaml"], level="static")
     assert report.ok
-    import yori.engine.physics_check  # noqa: F401 - registering on import
+    import yori.engine.validation.physics  # noqa: F401 - registering on import
 
     assert "physics" in registered_levels()
 

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from yori.engine.checks import validate_files
+from yori.engine.validation.checks import validate_files
 
 RECIPE = Path(__file__).parent / "recipes" / "pour_basket_into_pan.yaml"
 
@@ -43,7 +43,7 @@ def test_a_pour_that_tips_too_little_is_refused_at_plan_time(tmp_path: Path) -> 
 def test_the_rim_the_food_leaves_over_moves_no_faster_than_the_limit() -> None:
     import numpy as np
 
-    from yori.engine.session import Cell
+    from yori.engine.cell import Cell
     from yori.skills.builtin.pour import POUR_RIM_SPEED
 
     cell = Cell.from_recipe(RECIPE)

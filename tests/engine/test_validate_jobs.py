@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from yori.cli import main
-from yori.engine.checks import validate_files
+from yori.engine.validation.checks import validate_files
 from yori.exceptions import EXIT_INFEASIBLE, EXIT_INVALID
 
 HERE = Path(__file__).resolve().parent / "recipes"

@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from yori.engine import motion_checks
-from yori.engine.checks import validate_files
-from yori.engine.collision import CollisionChecker
-from yori.engine.session import Cell
+from yori.engine.cell import Cell
+from yori.engine.validation import kinematic as motion_checks
+from yori.engine.validation.checks import validate_files
+from yori.world.collision import CollisionChecker
 
 ROOT = Path(__file__).resolve().parents[2]
 WARMUP = ROOT / "recipes" / "warmup.yaml"
@@ -85,7 +85,7 @@ def _reference_contacts(
     threshold, exactly one side the robot or what it carries."""
     import mujoco
 
-    from yori.engine.collision import PENETRATION, _name
+    from yori.world.collision import PENETRATION, _name
 
     m, d = checker.model, checker.data
     m.geom_contype[:] = 1

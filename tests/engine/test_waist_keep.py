@@ -7,9 +7,9 @@ from pathlib import Path
 import numpy as np
 
 from yori.cli import main
-from yori.engine.compile import compile_file, compile_or_raise
-from yori.engine.plan import Parallel
-from yori.engine.session import Cell
+from yori.engine.cell import Cell
+from yori.engine.compiler.compile import compile_file, compile_or_raise
+from yori.engine.compiler.plan import Parallel
 
 RECIPE = """yori: 1
 kind: recipe

@@ -7,10 +7,10 @@ from pathlib import Path
 
 import pytest
 
-from yori.engine.checks import validate_files
-from yori.engine.compile import compile_file, compile_or_raise
-from yori.engine.plan import Parallel, Sequence, SkillCall
-from yori.engine.static_checks import static_checks
+from yori.engine.compiler.compile import compile_file, compile_or_raise
+from yori.engine.compiler.plan import Parallel, Sequence, SkillCall
+from yori.engine.validation.checks import validate_files
+from yori.engine.validation.static_checks import static_checks
 from yori.schemas.diagnostics import DiagnosticsError
 from yori.schemas.world import WorldIndex
 from yori.skills.params import ApplianceParams, TossParams
@@ -158,7 +158,7 @@ def test_compile_or_raise_lists_every_error(write: Writer, world: WorldIndex) ->
 def test_levels_above_static_are_reported_unavailable(
     write: Writer, world: WorldIndex, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from yori.engine import checks
+    from yori.engine.validation import checks
 
     monkeypatch.setattr(checks, "_LEVELS", {"static": checks._LEVELS["static"]})
     monkeypatch.setattr(checks, "PROVIDERS", {})

@@ -10,7 +10,7 @@ import yaml
 from jsonschema import Draft202012Validator
 
 from yori.cli import main
-from yori.schemas.json_schema import SCHEMA_KINDS, schema_text
+from yori.engine.compiler.json_schema import SCHEMA_KINDS, schema_text
 
 ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = ROOT / "src" / "yori" / "schemas" / "json"
@@ -79,8 +79,8 @@ def test_schema_accepts_placeholders() -> None:
 
 
 def test_recipes_doc_generated_parts_up_to_date() -> None:
-    from yori.schemas.reference_doc import refresh
+    from yori.engine.compiler.reference_doc import refresh
 
     doc = (ROOT / "docs" / "recipes.md").read_text(encoding="utf-8")
-    assert refresh(doc) == doc, "run: python -m yori.schemas.reference_doc docs/recipes.md"
+    assert refresh(doc) == doc, "run: python -m yori.engine.compiler.reference_doc docs/recipes.md"
     assert "### `transport`" in doc and "| `C002` |" in doc

@@ -8,7 +8,7 @@ from pathlib import Path
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from yori.engine.checks import validate_files
+from yori.engine.validation.checks import validate_files
 from yori.schemas.world import WorldIndex
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from yori.engine.session import Cell
+from yori.engine.cell import Cell
 from yori.skills.builtin.receive import (
     LEAD_MARGIN,
     PolicyUnavailable,

@@ -80,7 +80,7 @@ def _run(args: argparse.Namespace) -> int:
 
         os.environ.setdefault("MUJOCO_GL", "egl")
     from yori.commands._execute_backends import make_backend
-    from yori.engine.session import Cell
+    from yori.engine.cell import Cell
     from yori.telemetry.video import VideoRecorder
     from yori.telemetry.writer import RunLog
 

@@ -65,14 +65,14 @@ def _dot_binary() -> str:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from yori.engine.compile import compile_or_raise
-    from yori.engine.render_tree import estimate, to_dot, to_json, unicode_tree
+    from yori.engine.compiler.compile import compile_or_raise
+    from yori.engine.compiler.render_tree import estimate, to_dot, to_json, unicode_tree
 
     dot_exe = _dot_binary() if args.svg is not None else None
     plan = compile_or_raise(args.file)
     times = None
     if plan.kind == "recipe" and not args.no_estimate:
-        from yori.engine.session import Cell
+        from yori.engine.cell import Cell
 
         cell = Cell.from_recipe(args.file)
         plan = cell.plan

@@ -32,7 +32,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 def _export(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from yori.schemas.json_schema import export_schemas
+    from yori.engine.compiler.json_schema import export_schemas
 
     for path in export_schemas(Path(args.directory)):
         print(path)
@@ -40,7 +40,7 @@ def _export(args: argparse.Namespace) -> int:
 
 
 def _show(args: argparse.Namespace) -> int:
-    from yori.schemas.json_schema import schema_text
+    from yori.engine.compiler.json_schema import schema_text
 
     print(schema_text(args.kind), end="")
     return 0

@@ -52,8 +52,8 @@ def _run(args: argparse.Namespace) -> int:
     import os
     from pathlib import Path
 
-    from yori.engine.checks import validate_files
-    from yori.engine.report_format import render
+    from yori.engine.validation.checks import validate_files
+    from yori.engine.validation.report_format import render
     from yori.exceptions import EXIT_INVALID
 
     if args.jobs < 0:

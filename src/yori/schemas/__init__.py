@@ -1,7 +1,7 @@
 """The recipe language: file models, units, positioned YAML loading, diagnostics, JSON Schema.
 
 Nothing here imports MuJoCo, torch or the planning stack; compiling files into plans lives in
-:mod:`yori.engine.compile`.
+:mod:`yori.engine.compiler.compile`.
 """
 
 from __future__ import annotations

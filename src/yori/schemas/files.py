@@ -1,7 +1,7 @@
 """Pydantic models of the file headers: recipe, motion and robot configuration.
 
 Every file starts with ``yori: 1`` (the file-format version) and ``kind:``. Steps are validated
-step by step by :mod:`yori.engine.compile` (so every error has its own position); here they are
+step by step by :mod:`yori.engine.compiler.compile` (so every error has its own position); here they are
 a list of mappings. The kitchen layout model lives in :mod:`yori.kitchen.layout`.
 """
 

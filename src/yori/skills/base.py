@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from yori.planning.trajectory import Trajectory
 
 if TYPE_CHECKING:
-    from yori.engine.context import PlanContext, Runtime
+    from yori.skills.context import PlanContext, Runtime
     from yori.skills.params.base import SkillParams
 
 __all__ = ["Action", "ControlMode", "Outcome", "Segment", "Skill", "SkillPlan", "Status"]
@@ -95,7 +95,7 @@ class Segment:
     until: Condition | None = None
     idle: bool = False
     """Nothing moves on purpose (a wait): in simulation the executor may fast-forward it while
-    every body is at rest (see :mod:`yori.engine.executor`)."""
+    every body is at rest (see :mod:`yori.engine.runtime.executor`)."""
     check: Check | None = None
     payloads: Mapping[str, float] = field(default_factory=lambda: MappingProxyType({}))
     """Mass each arm carries during the segment (dynamic check, controller model)."""

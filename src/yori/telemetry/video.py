@@ -5,7 +5,7 @@ Rendering uses MuJoCo's offscreen context; on a machine without a display set ``
 Frames are taken every 1/fps of *simulated* time from a free camera looking at the robot, and
 piped as raw RGB into the ffmpeg binary that the ``imageio-ffmpeg`` wheel ships (the ``video``
 extra: no system package needed), encoded as H.264.
-Fast-forwarded waits (see :mod:`yori.engine.executor`) produce no frames: the video shows the
+Fast-forwarded waits (see :mod:`yori.engine.runtime.executor`) produce no frames: the video shows the
 motions back to back, with the simulated time in the progress line.
 """
 

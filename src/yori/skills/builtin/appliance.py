@@ -6,10 +6,10 @@ from dataclasses import replace
 
 import numpy as np
 
-from yori.engine.context import PlanContext
 from yori.skills.base import Action, Skill, SkillPlan
-from yori.skills.builtin.motions import hold
+from yori.skills.context import PlanContext
 from yori.skills.params.appliance import ApplianceParams
+from yori.skills.primitives import hold
 
 __all__ = ["ApplianceSkill"]
 

@@ -6,9 +6,9 @@ from dataclasses import replace
 
 import numpy as np
 
-from yori.engine.context import PlanContext, Runtime
 from yori.skills.base import Action, Skill, SkillPlan
-from yori.skills.builtin.motions import hold, move_tcp
+from yori.skills.context import PlanContext, Runtime
+from yori.skills.primitives import hold, move_tcp
 
 __all__ = ["Dispense"]
 

@@ -11,11 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from yori.engine.context import PlanContext
 from yori.exceptions import InfeasibleError
 from yori.skills.base import Skill, SkillPlan
-from yori.skills.builtin.motions import pick
+from yori.skills.context import PlanContext
 from yori.skills.params.grasp import GraspParams
+from yori.skills.primitives import pick
 
 __all__ = ["GRIPPER_MAX_FORCE", "Grasp", "friction_aware_force"]
 

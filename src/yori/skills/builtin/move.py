@@ -6,11 +6,13 @@ from dataclasses import replace
 
 import numpy as np
 
-from yori.engine.context import PlanContext, tool_rotation
 from yori.exceptions import NoSolutionFound
 from yori.planning.trajectory import concatenate
 from yori.skills.base import ControlMode, Segment, Skill, SkillPlan
-from yori.skills.builtin.motions import (
+from yori.skills.context import PlanContext, tool_rotation
+from yori.skills.params.move import MoveParams
+from yori.skills.primitives import (
+    NAMED_POSES,
     carry_time,
     collision,
     move_tcp,
@@ -18,9 +20,8 @@ from yori.skills.builtin.motions import (
     payloads,
     require_clear,
 )
-from yori.skills.params.move import MoveParams
 
-__all__ = ["NAMED_POSES", "Move"]
+__all__ = ["Move"]
 
 HOVER = 0.08
 """Tool-point height above a tool or object that ``move: {to: <object>}`` goes to, m."""
@@ -32,13 +33,6 @@ BACK_OFFS = ((RISE, 0.0), (0.0, 0.15), (0.08, 0.15), (2 * RISE, 0.0))
 """(up, in towards the waist axis) moves, m, tried in turn when a swing to a named pose hits."""
 NEAR = 0.2
 """Bodies resting this close (m) to a ``move: {to: frame}`` target may be touched on arrival."""
-
-#: Named arm poses (model convention, the five arm joints).
-NAMED_POSES: dict[str, tuple[float, ...]] = {
-    "home": (0.0, 0.0, 0.0, 0.0, 0.0),
-    "ready": (0.0, -0.4, -0.6, 1.0, 0.0),  # tool level in front of the chest, inside the ring
-    "stow": (0.0, 0.0, 1.0, -1.2, 0.0),
-}
 
 
 class Move(Skill):

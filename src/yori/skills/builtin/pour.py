@@ -6,11 +6,11 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from yori.engine.context import PlanContext
 from yori.exceptions import NoSolutionFound
 from yori.skills.base import ControlMode, Segment, Skill, SkillPlan
-from yori.skills.builtin.motions import collision, move_tcp, move_to, offset, payloads
+from yori.skills.context import PlanContext
 from yori.skills.params.pour import PourParams
+from yori.skills.primitives import collision, move_tcp, move_to, offset, payloads
 
 __all__ = ["Pour", "tilt_time"]
 
@@ -301,7 +301,7 @@ def _tip(
 
 def _spilling(ctx: PlanContext, arm: str, q_up: np.ndarray, q_tip: np.ndarray) -> np.ndarray:
     """World pose of the held container when, tipping from ``q_up`` to ``q_tip``, its opening
-    first passes its :meth:`~yori.engine.context.PlanContext.spill_angle` (food slides out
+    first passes its :meth:`~yori.skills.context.PlanContext.spill_angle` (food slides out
     then, over the rim lowest at that moment); the fully tipped pose if it never does."""
     held = ctx.state.held[arm]
     return ctx.tcp(arm, _path(q_up, q_tip, _spill_at(ctx, arm, q_up, q_tip))) @ held.tcp_T_object
@@ -340,7 +340,7 @@ def _spill_at(
 def tilt_time(ctx: PlanContext, arm: str, q_up: np.ndarray, q_tip: np.ndarray) -> float:
     """Shortest duration (s) of the min-jerk tipping motion for which the rim the food leaves
     over moves at most :data:`POUR_RIM_SPEED` when it does: a rim swinging faster flings what
-    leaves it past where :meth:`~yori.engine.context.PlanContext.landing` (which counts the
+    leaves it past where :meth:`~yori.skills.context.PlanContext.landing` (which counts the
     slide, not the container's own motion) has it land."""
     held = ctx.state.held[arm]
     s = _spill_at(ctx, arm, q_up, q_tip, exact=True)

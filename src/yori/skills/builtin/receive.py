@@ -40,12 +40,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from yori.engine.context import Held, PlanContext, Runtime
-from yori.engine.motion import ToolTarget
 from yori.exceptions import InfeasibleError, InvalidInputError, NoSolutionFound
+from yori.planning.joint_planner import ToolTarget
 from yori.skills.base import Action, ControlMode, Segment, Skill, SkillPlan
-from yori.skills.builtin.motions import payloads
+from yori.skills.context import Held, PlanContext, Runtime
 from yori.skills.params.receive import ReceiveParams
+from yori.skills.primitives import payloads
 
 __all__ = [
     "CAPTURE_DISTANCE",

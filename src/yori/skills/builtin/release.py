@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from yori.engine.context import PlanContext
 from yori.skills.base import Skill, SkillPlan
-from yori.skills.builtin.motions import detach, hold, place
+from yori.skills.context import PlanContext
 from yori.skills.params.release import ReleaseParams
+from yori.skills.primitives import detach, hold, place
 
 __all__ = ["Release"]
 

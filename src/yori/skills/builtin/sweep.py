@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from yori.engine.context import PlanContext
 from yori.skills.base import ControlMode, Skill, SkillPlan
-from yori.skills.builtin.motions import hold, move_tcp, offset
+from yori.skills.context import PlanContext
 from yori.skills.params.sweep import SweepParams
+from yori.skills.primitives import hold, move_tcp, offset
 
 __all__ = ["Sweep"]
 

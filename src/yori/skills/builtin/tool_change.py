@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from yori.engine.context import PlanContext
 from yori.skills.base import Skill, SkillPlan
-from yori.skills.builtin.motions import pick, place
+from yori.skills.context import PlanContext
 from yori.skills.params.tool_change import ToolChangeParams
+from yori.skills.primitives import pick, place
 
 __all__ = ["ToolChange"]
 

@@ -14,11 +14,11 @@ from dataclasses import replace
 
 import numpy as np
 
-from yori.engine.context import PlanContext
 from yori.planning.trajectory import Trajectory
 from yori.skills.base import ControlMode, Segment, Skill, SkillPlan
-from yori.skills.builtin.motions import hold, payloads
+from yori.skills.context import PlanContext
 from yori.skills.params.toss import TossParams
+from yori.skills.primitives import hold, payloads
 
 __all__ = ["Toss", "toss_profile"]
 

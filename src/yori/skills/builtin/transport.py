@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from yori.engine.context import PlanContext
 from yori.exceptions import NoSolutionFound
 from yori.skills.base import ControlMode, Skill, SkillPlan
-from yori.skills.builtin.motions import move_tcp
+from yori.skills.context import PlanContext
 from yori.skills.params.transport import TransportParams
+from yori.skills.primitives import move_tcp
 
 __all__ = ["Transport"]
 

@@ -6,10 +6,10 @@ from dataclasses import replace
 
 import numpy as np
 
-from yori.engine.context import PlanContext, Runtime
 from yori.skills.base import Skill, SkillPlan
-from yori.skills.builtin.motions import hold
+from yori.skills.context import PlanContext, Runtime
 from yori.skills.params.wait import WaitParams
+from yori.skills.primitives import hold
 
 __all__ = ["Wait"]
 

@@ -18,14 +18,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from yori.engine.checks import CheckContext, register_level
+from yori.engine.validation.checks import CheckContext, register_level
 from yori.exceptions import EXIT_INFEASIBLE
 from yori.schemas.diagnostics import Diagnostic
 
 FloatArray = np.ndarray
 
 if TYPE_CHECKING:
-    from yori.engine.plan import Plan
+    from yori.engine.compiler.plan import Plan
     from yori.planning.limits import JointLimits
     from yori.planning.trajectory import Trajectory
     from yori.robot.model import RobotModel
@@ -46,7 +46,7 @@ class _Predictions:
         (default: compile it again)."""
         key = (path, mtime)
         if key not in self._cache:
-            from yori.engine.session import Cell
+            from yori.engine.cell import Cell
 
             cell = Cell.from_recipe(path) if plan is None else Cell.from_plan(plan, path)
             if len(self._cache) >= self.size:
@@ -172,8 +172,8 @@ class _Torques:
 
     def model(self, payloads: Any) -> RobotModel:
         """The robot carrying a segment's loads as the executor models them (full mass
-        properties where the segment has them, see :class:`yori.engine.loads.Loads`)."""
-        from yori.engine.loads import loaded_model, loads_of
+        properties where the segment has them, see :class:`yori.world.loads.Loads`)."""
+        from yori.world.loads import loaded_model, loads_of
 
         loads = loads_of(payloads)
         key = tuple(sorted(loads.items()))

@@ -22,13 +22,13 @@ from yori.control.impedance import ArmImpedance, ImpedanceController
 from yori.control.inverse_dynamics import InverseDynamicsController
 from yori.control.reference import Reference
 from yori.control.safety import SafetyGuard, SafetyLimits
-from yori.engine.context import PlanContext, Runtime
-from yori.engine.handover import Handover
-from yori.engine.loads import Payload, loaded_model, payload
-from yori.engine.runners import Runner, hold_all, make_runner
+from yori.engine.runtime.handover import Handover
+from yori.engine.runtime.runners import Runner, hold_all, make_runner
 from yori.hardware.backend import Backend, BackendFault, JointCommand
 from yori.robot.model import RobotModel
 from yori.skills.base import Action, ControlMode, Outcome, Status
+from yori.skills.context import PlanContext, Runtime
+from yori.world.loads import Payload, loaded_model, payload
 
 __all__ = ["ExecutionResult", "Executor"]
 

@@ -16,10 +16,10 @@ from typing import Any
 
 import numpy as np
 
-from yori.engine.context import Runtime
-from yori.engine.plan import Parallel, PlanNode, Sequence, SkillCall
+from yori.engine.compiler.plan import Parallel, PlanNode, Sequence, SkillCall
 from yori.exceptions import YoriError
 from yori.skills.base import Outcome, Segment, Skill, SkillPlan, Status
+from yori.skills.context import Runtime
 
 __all__ = ["Runner", "make_runner"]
 
@@ -107,7 +107,7 @@ class SkillRunner(Runner):
         super().__init__(node, step_id)
         self.extra = extra
         self.key: Any = id(node)
-        """Key of this call's validated plan (see :meth:`yori.engine.session.Cell.execute`)."""
+        """Key of this call's validated plan (see :meth:`yori.engine.cell.Cell.execute`)."""
         """Joints the step owns besides its arms' (the waist turn owns the waist)."""
         self.skill = skill
         self.with_waist = with_waist
@@ -338,7 +338,7 @@ def make_runner(
         if isinstance(node, SkillCall):
             return SkillRunner(node, step_id, factory(node), with_waist=not in_parallel)
         if isinstance(node, Parallel):
-            from yori.skills.builtin.waist_turn import WaistTurn
+            from yori.engine.runtime.waist_turn import WaistTurn
 
             branches = [
                 make_runner(seq, factory, f"{step_id}.{arm}", in_parallel=True)

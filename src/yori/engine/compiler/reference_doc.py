@@ -1,6 +1,6 @@
 """Generated parts of docs/recipes.md: the skill parameter tables and the diagnostic codes.
 
-``python -m yori.schemas.reference_doc docs/recipes.md`` rewrites the text between the
+``python -m yori.engine.compiler.reference_doc docs/recipes.md`` rewrites the text between the
 ``<!-- generated:skills -->`` / ``<!-- generated:codes -->`` markers and their ``<!-- end -->``;
 a test fails when the committed file is out of date.
 """

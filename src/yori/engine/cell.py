@@ -16,25 +16,23 @@ from typing import Any
 
 import numpy as np
 
-from yori.engine.context import PlanContext, WorldState
-from yori.engine.motion import MotionPlanner
-from yori.engine.plan import Parallel, Plan, PlanNode, Sequence, SkillCall
+from yori.engine.compiler.plan import Parallel, Plan, PlanNode, Sequence, SkillCall
 from yori.exceptions import InfeasibleError, UnknownNameError, YoriError
+from yori.planning.joint_planner import MotionPlanner
 from yori.planning.limits import JointLimits
 from yori.robot.model import RobotModel
 from yori.skills.base import Skill, SkillPlan
+from yori.skills.context import PlanContext, WorldState
 
 __all__ = ["Cell", "PredictedStep", "make_skill"]
 
 
 def make_skill(call: SkillCall) -> Skill:
-    """The skill object of a plan node (registry lookup by name, no if/elif)."""
-    from yori.skills.builtin import SKILLS
+    """The skill object of a plan node, from the one skill registry (built-ins and plugins)."""
+    from yori.skills.registry import REGISTRY
 
-    cls = SKILLS.get(call.skill)
-    if cls is None:
-        raise UnknownNameError("skill implementation", call.skill, SKILLS)
-    return cls(call.params)
+    cls = REGISTRY.implementation(call.skill)
+    return cls(call.params)  # type: ignore[no-any-return]
 
 
 @dataclass(frozen=True)
@@ -64,7 +62,7 @@ class Cell:
 
     @classmethod
     def from_recipe(cls, path: str | Path) -> Cell:
-        from yori.engine.compile import compile_or_raise
+        from yori.engine.compiler.compile import compile_or_raise
 
         return cls.from_plan(compile_or_raise(Path(path)), path)
 
@@ -150,9 +148,9 @@ class Cell:
         progress: Callable[[str], None] | None = None,
         predicted: list[PredictedStep] | None = None,
     ) -> Any:
-        """Run the plan; returns :class:`~yori.engine.executor.ExecutionResult`."""
-        from yori.engine.cell_appliances import CellAppliances
-        from yori.engine.executor import Executor
+        """Run the plan; returns :class:`~yori.engine.runtime.executor.ExecutionResult`."""
+        from yori.engine.runtime.executor import Executor
+        from yori.world.appliances import CellAppliances
 
         if backend is None:
             from yori.hardware.sim import MujocoBackend, SimOptions
@@ -204,7 +202,7 @@ def _checker(scene: Path, joints: tuple[str, ...]) -> Any:
     """A collision checker of ``scene``, loaded once per process and file version and shared by
     the cells of that kitchen: each cell gets it reset to the scene's initial state, exactly as
     a fresh one (loading the MuJoCo model is most of its cost)."""
-    from yori.engine.collision import CollisionChecker
+    from yori.world.collision import CollisionChecker
 
     key = (str(scene.resolve()), scene.stat().st_mtime_ns, tuple(joints))
     checker = _CHECKERS.get(key)
@@ -223,8 +221,8 @@ def _calls(node: PlanNode, in_parallel: bool) -> Iterator[tuple[SkillCall, bool,
     if isinstance(node, SkillCall):
         yield node, in_parallel, None
     elif isinstance(node, Parallel):
-        from yori.engine.runners import _turn_call
-        from yori.skills.builtin.waist_turn import WaistTurn
+        from yori.engine.runtime.runners import _turn_call
+        from yori.engine.runtime.waist_turn import WaistTurn
 
         yield _turn_call(node), False, WaistTurn(node)
         for _arm, seq in node.branches:

@@ -1,4 +1,4 @@
-"""Compile a YORI file into a :class:`~yori.engine.plan.Plan`, collecting every diagnostic.
+"""Compile a YORI file into a :class:`~yori.engine.compiler.plan.Plan`, collecting every diagnostic.
 
 ::
 
@@ -13,7 +13,7 @@
 Pipeline: load (positions) -> header model per ``kind`` -> ``${}`` substitution -> ``use:``
 expansion (search path, cycle detection) -> per-step params models -> references bound to the
 kitchen (:class:`~yori.schemas.world.WorldIndex`). Resource and tool-state checks run on the
-plan afterwards (:mod:`yori.engine.static_checks`). A motion file validated on its own is
+plan afterwards (:mod:`yori.engine.validation.static_checks`). A motion file validated on its own is
 compiled *leniently*: its parameters keep their defaults, and fields still holding a
 ``${name}`` are checked only when a recipe uses the motion.
 """
@@ -26,11 +26,11 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
-from yori.engine.errors_map import validation_diagnostics
-from yori.engine.motion_args import bind_arguments
-from yori.engine.plan import Plan, Policy, Sequence
-from yori.engine.steps import StepCompiler
-from yori.engine.substitute import Scope, substitute
+from yori.engine.compiler.errors_map import validation_diagnostics
+from yori.engine.compiler.plan import Plan, Policy, Sequence
+from yori.engine.compiler.steps import StepCompiler
+from yori.engine.compiler.substitute import Scope, substitute
+from yori.engine.compiler.use_args import bind_arguments
 from yori.exceptions import UnknownNameError, YoriError
 from yori.schemas.diagnostics import Diagnostic, DiagnosticsError, Position, Severity
 from yori.schemas.files import MotionFile, RecipeFile, RobotFile

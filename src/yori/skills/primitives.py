@@ -8,11 +8,11 @@ from dataclasses import replace
 import numpy as np
 from numpy.typing import NDArray
 
-from yori.engine.collision import Contact
-from yori.engine.context import APPROACH_CLEARANCE, LIFT, Held, PlanContext
 from yori.exceptions import NoSolutionFound
 from yori.planning.trajectory import Trajectory, concatenate
 from yori.skills.base import Action, ControlMode, Segment
+from yori.skills.context import APPROACH_CLEARANCE, LIFT, Held, PlanContext
+from yori.world.collision import Contact
 
 DETOUR_HEIGHTS = (0.15, 0.08, 0.25)
 """How far above the start and the goal a detour passes, m, in the order tried."""
@@ -20,6 +20,7 @@ LOOSE_SAMPLES = 41
 """Samples of a carrying motion searched for the largest acceleration of loose food."""
 
 __all__ = [
+    "NAMED_POSES",
     "attach",
     "carry_time",
     "collision",
@@ -36,6 +37,13 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
+#: Named arm poses (model convention, the five arm joints).
+NAMED_POSES: dict[str, tuple[float, ...]] = {
+    "home": (0.0, 0.0, 0.0, 0.0, 0.0),
+    "ready": (0.0, -0.4, -0.6, 1.0, 0.0),  # tool level in front of the chest, inside the ring
+    "stow": (0.0, 0.0, 1.0, -1.2, 0.0),
+}
+
 
 def offset(
     T: FloatArray, world_delta: FloatArray | None = None, along_approach: float = 0.0
@@ -50,7 +58,7 @@ def offset(
 
 def payloads(ctx: PlanContext) -> Mapping[str, float]:
     """What each arm carries now (kg, with each load's full mass properties attached)."""
-    from yori.engine.loads import Loads, payload
+    from yori.world.loads import Loads, payload
 
     return Loads({arm: payload(ctx.load_properties(arm)) for arm in ctx.state.held})
 
@@ -58,7 +66,7 @@ def payloads(ctx: PlanContext) -> Mapping[str, float]:
 def carry_time(ctx: PlanContext, q0: FloatArray, q1: FloatArray, slow: float = 1.0) -> float:
     """Duration of the min-jerk joint motion ``q0`` -> ``q1``: ``slow`` times the shortest one
     within the joint limits, or longer where food lies loose on a held pan, plate or tray
-    (:meth:`~yori.engine.context.PlanContext.loose`) and the motion would accelerate it past
+    (:meth:`~yori.skills.context.PlanContext.loose`) and the motion would accelerate it past
     what friction holds. The path is fixed, so the food's acceleration scales with 1/T^2: it
     is found once (finite differences over the path) and the duration stretched to suit."""
     T = ctx.planner.duration_for(q0, q1) * slow

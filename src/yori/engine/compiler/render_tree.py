@@ -25,7 +25,7 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
-from yori.engine.plan import Parallel, Plan, PlanNode, Sequence, SkillCall
+from yori.engine.compiler.plan import Parallel, Plan, PlanNode, Sequence, SkillCall
 
 __all__ = [
     "StepEstimate",

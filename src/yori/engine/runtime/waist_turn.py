@@ -11,12 +11,19 @@ from __future__ import annotations
 
 import numpy as np
 
-from yori.engine.context import PlanContext
-from yori.engine.motion import ToolTarget
-from yori.engine.plan import Parallel, PlanNode, Sequence, SkillCall
+from yori.engine.compiler.plan import Parallel, PlanNode, Sequence, SkillCall
 from yori.exceptions import NoSolutionFound
+from yori.planning.joint_planner import ToolTarget
 from yori.skills.base import Segment, Skill, SkillPlan
-from yori.skills.builtin.motions import carry_time, collision, move_tcp, payloads, require_clear
+from yori.skills.context import PlanContext
+from yori.skills.primitives import (
+    NAMED_POSES,
+    carry_time,
+    collision,
+    move_tcp,
+    payloads,
+    require_clear,
+)
 
 __all__ = ["WaistTurn", "first_location"]
 
@@ -193,8 +200,6 @@ def _plausible(ctx: PlanContext, arm: str, loc: np.ndarray, waist: float) -> boo
 
 def _ready(ctx: PlanContext, arm: str) -> Segment:
     """The joint motion of an empty ``arm`` to its ready pose (see :mod:`...move`)."""
-    from yori.skills.builtin.move import NAMED_POSES
-
     q0 = ctx.state.q.copy()
     q1 = q0.copy()
     q1[list(ctx.robot.description.chain_indices(arm))[1:]] = NAMED_POSES["ready"]

@@ -37,8 +37,14 @@ from typing import Any
 
 import numpy as np
 
-from yori.engine.checks import CheckContext, register_level
-from yori.engine.physics_probe import ProbeStep, Recorder, probe_backend, replay_appliances, settle
+from yori.engine.validation.checks import CheckContext, register_level
+from yori.engine.validation.physics_probe import (
+    ProbeStep,
+    Recorder,
+    probe_backend,
+    replay_appliances,
+    settle,
+)
 from yori.exceptions import EXIT_INFEASIBLE, EXIT_RUNTIME
 from yori.kitchen.geometry import is_disc
 from yori.schemas.diagnostics import Diagnostic, Position, Severity
@@ -143,7 +149,7 @@ def physics(ctx: CheckContext) -> Iterable[Diagnostic]:
 
 @lru_cache(maxsize=8)
 def _physics(path: str, mtime: float) -> tuple[Diagnostic, ...]:
-    from yori.engine.session import Cell
+    from yori.engine.cell import Cell
 
     cell = Cell.from_recipe(path)
     predicted = cell.predict()
@@ -445,7 +451,7 @@ class _Run:
         return out
 
     def _timing(self) -> list[Diagnostic]:
-        from yori.engine.render_tree import estimate
+        from yori.engine.compiler.render_tree import estimate
 
         times = estimate(self.cell.plan, self.predicted)
         out = []

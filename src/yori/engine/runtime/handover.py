@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from yori.control.reference import Reference
 
 if TYPE_CHECKING:
-    from yori.engine.context import Runtime
+    from yori.skills.context import Runtime
 
 __all__ = ["HANDOVER_S", "Handover"]
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from yori.engine.substitute import Scope, substitute
+from yori.engine.compiler.substitute import Scope, substitute
 from yori.exceptions import closest
 from yori.schemas.diagnostics import Diagnostic, Position
 from yori.schemas.files import MotionFile

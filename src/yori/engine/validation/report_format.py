@@ -1,11 +1,11 @@
-"""Render a validation :class:`~yori.engine.checks.Report` as text, JSON or JUnit XML."""
+"""Render a validation :class:`~yori.engine.validation.checks.Report` as text, JSON or JUnit XML."""
 
 from __future__ import annotations
 
 import json
 from xml.etree import ElementTree as ET
 
-from yori.engine.checks import Report
+from yori.engine.validation.checks import Report
 from yori.schemas.diagnostics import CODES
 
 __all__ = ["FORMATS", "render"]

@@ -1,9 +1,9 @@
-"""Step-level compilation: one YAML step mapping -> one :mod:`yori.engine.plan` node.
+"""Step-level compilation: one YAML step mapping -> one :mod:`yori.engine.compiler.plan` node.
 
 A step is a mapping with exactly one *step key* (a registered skill, or ``sequence``,
 ``parallel``, ``use``) plus optional modifiers ``name``, ``retry``, ``timeout``, ``on_failure``
 (and ``with`` next to ``use``). Motions (``use:``) are loaded through the owning
-:class:`~yori.engine.compile.Compiler`, which tracks the include stack for cycle detection.
+:class:`~yori.engine.compiler.compile.Compiler`, which tracks the include stack for cycle detection.
 """
 
 from __future__ import annotations
@@ -12,9 +12,9 @@ from typing import TYPE_CHECKING, Any
 
 from pydantic import ValidationError
 
-from yori.engine.errors_map import locate, validation_diagnostics
-from yori.engine.plan import Parallel, PlanNode, Policy, Sequence, SkillCall
-from yori.engine.substitute import Scope, substitute
+from yori.engine.compiler.errors_map import locate, validation_diagnostics
+from yori.engine.compiler.plan import Parallel, PlanNode, Policy, Sequence, SkillCall
+from yori.engine.compiler.substitute import Scope, substitute
 from yori.exceptions import UnknownNameError, closest
 from yori.schemas.diagnostics import Diagnostic, Position
 from yori.schemas.files import StepPolicy
@@ -22,7 +22,7 @@ from yori.schemas.source import Node
 from yori.schemas.world import ARMS
 
 if TYPE_CHECKING:
-    from yori.engine.compile import Compiler
+    from yori.engine.compiler.compile import Compiler
 
 __all__ = ["MODIFIERS", "StepCompiler"]
 

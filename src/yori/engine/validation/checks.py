@@ -4,7 +4,7 @@ Each level is a function ``CheckContext -> Iterable[Diagnostic]`` registered und
 ``static`` (compile + references + resources + tool state) is built in; the executor work
 registers the higher levels::
 
-    from yori.engine.checks import register_level
+    from yori.engine.validation.checks import register_level
 
     def kinematic(ctx: CheckContext) -> list[Diagnostic]: ...
     register_level("kinematic", kinematic)
@@ -21,9 +21,9 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from yori.engine.compile import CompileResult, compile_file
-from yori.engine.plan import Plan
-from yori.engine.static_checks import static_checks
+from yori.engine.compiler.compile import CompileResult, compile_file
+from yori.engine.compiler.plan import Plan
+from yori.engine.validation.static_checks import static_checks
 from yori.exceptions import EXIT_OK, InvalidInputError, UnknownNameError
 from yori.schemas.diagnostics import Diagnostic, Severity
 from yori.schemas.world import WorldIndex
@@ -56,9 +56,9 @@ class CheckContext:
 CheckFn = Callable[[CheckContext], Iterable[Diagnostic]]
 _LEVELS: dict[str, CheckFn] = {}
 PROVIDERS: dict[str, str] = {
-    "kinematic": "yori.engine.motion_checks",
-    "dynamic": "yori.engine.motion_checks",
-    "physics": "yori.engine.physics_check",
+    "kinematic": "yori.engine.validation.kinematic",
+    "dynamic": "yori.engine.validation.kinematic",
+    "physics": "yori.engine.validation.physics",
 }
 """Level -> module that registers it on import (imported only when that level is asked for,
 so ``--level static`` never imports pinocchio or MuJoCo)."""

@@ -167,7 +167,7 @@ def replay_appliances(
     cell: Any, leaves: list[tuple[ProbeStep, Any]], end: float
 ) -> dict[str, dict[str, Any]]:
     """Appliance statuses at ``end``, the run's commands sent at their simulated times."""
-    from yori.engine.cell_appliances import CellAppliances
+    from yori.world.appliances import CellAppliances
 
     shadow = CellAppliances(cell.layout)
     commands = sorted(

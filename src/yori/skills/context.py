@@ -19,15 +19,15 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from yori.engine.motion import MotionPlanner, ToolTarget
 from yori.exceptions import UnknownNameError
 from yori.kitchen.frames import rot_z
+from yori.planning.joint_planner import MotionPlanner, ToolTarget
 
 if TYPE_CHECKING:
-    from yori.engine.loads import MassProperties
     from yori.hardware.backend import Backend, JointState
     from yori.kitchen.layout import KitchenLayout
     from yori.skills.base import ControlMode
+    from yori.world.loads import MassProperties
 
 __all__ = ["Held", "PlanContext", "Runtime", "WorldState", "tool_rotation"]
 
@@ -121,7 +121,7 @@ class PlanContext:
     with_waist: bool = True
     speed: float = 0.5
     collisions: Any = None
-    """A :class:`~yori.engine.collision.CollisionChecker` (None: no collision checks)."""
+    """A :class:`~yori.world.collision.CollisionChecker` (None: no collision checks)."""
 
     @property
     def robot(self) -> Any:
@@ -191,7 +191,7 @@ class PlanContext:
     def load_properties(self, arm: str) -> MassProperties:
         """Mass properties, in ``arm``'s tool-point frame, of what it carries (what it holds and
         what rests in it), from the geometry the simulation is built from."""
-        from yori.engine.loads import MassProperties, body_mass_properties, combine
+        from yori.world.loads import MassProperties, body_mass_properties, combine
 
         held = self.state.held.get(arm)
         if held is None:

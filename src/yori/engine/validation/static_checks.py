@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-from yori.engine.plan import Parallel, Plan, PlanNode, Sequence, SkillCall
+from yori.engine.compiler.plan import Parallel, Plan, PlanNode, Sequence, SkillCall
 from yori.schemas.diagnostics import Diagnostic, Position
 from yori.schemas.world import WorldIndex
 from yori.skills.params.base import StateError
