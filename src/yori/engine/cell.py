@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from yori.engine.compiler.plan import Parallel, Plan, PlanNode, Sequence, SkillCall
-from yori.exceptions import InfeasibleError, UnknownNameError, YoriError
+from yori.exceptions import InfeasibleError, YoriError
 from yori.planning.joint_planner import MotionPlanner
 from yori.planning.limits import JointLimits
 from yori.robot.model import RobotModel

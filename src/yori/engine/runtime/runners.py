@@ -388,8 +388,8 @@ def _relocate_food(rt: Runtime, node: PlanNode) -> bool:
     belief there when it is more than :data:`RELOCATE_TOLERANCE` off. True when it moved.
     Hardware has no such view: the belief stands."""
     sim = rt.sim
-    name = getattr(getattr(node, "params", None), "object", None)
-    if getattr(node, "skill", None) != "grasp" or sim is None or not isinstance(name, str):
+    name = node.params.picks_up() if isinstance(node, SkillCall) else None
+    if sim is None or name is None:
         return False
     spec = rt.ctx.layout.objects().get(name)
     if spec is None or spec.type != "food" or name not in getattr(sim, "objects", ()):

@@ -30,16 +30,12 @@ __all__ = ["WaistTurn", "first_location"]
 TUCKS = (0.15, 0.25, 0.35)
 """How far (m) a loaded arm pulls its tool point in towards the waist axis (and half that up)
 before a blocked turn, in the order tried."""
-_LOCATION_FIELDS = ("at", "to", "into", "catch_zone", "pan", "dispenser", "object", "tool")
 
 
 def first_location(node: PlanNode, ctx: PlanContext) -> np.ndarray | None:
     """World position of the first frame/tool/object a node's skills refer to."""
     if isinstance(node, SkillCall):
-        for field in _LOCATION_FIELDS:
-            name = getattr(node.params, field, None)
-            if not isinstance(name, str) or name == "none":
-                continue
+        for name in node.params.places():
             if name in ctx.state.poses:  # believed: where it rests, or in the hand
                 return ctx.pose(name)[:3, 3]
             if name in ctx.layout.frames():
@@ -74,8 +70,9 @@ class WaistTurn(Skill):
             if loc is not None:
                 goals.append((arm, loc))
             first = seq.first_call()
-            if first is not None and first.skill == "grasp":
-                grasps[arm] = str(getattr(first.params, "object", ""))
+            picked = first.params.picks_up() if first is not None else None
+            if picked is not None:
+                grasps[arm] = picked
         angle = self._choose(ctx, q_start, goals, grasps) if goals else float(q_start[0])
         turn = self._turn(ctx, angle)
         if collision(ctx, turn.trajectory) is None:  # type: ignore[arg-type]

@@ -311,20 +311,19 @@ class _Run:
             for name in p.call.claims.objects:
                 later[name] = i
         for i, (s, p) in enumerate(self.leaves):
-            params, skill = p.call.params, p.call.skill
-            if skill not in ("release", "transport") or s.xpos_end is None:
+            placed = p.call.params.placement()
+            if placed is None or s.xpos_end is None:
                 continue
-            name = params.object
+            name, target, let_go = placed.object, placed.target, placed.let_go
             if name not in self.bodies:
                 continue
             body = self.bodies[name]
-            target = params.at if skill == "release" else params.to
-            done_with = skill == "release" and later.get(name, i) == i
+            done_with = let_go and later.get(name, i) == i
             # food let go into a container: where the belief finally has it, or -- taken out
             # again later (the steak off the pan) -- where it had it after this step
             settled = (
                 self._settled(name, None if done_with else getattr(p, "after", None))
-                if skill == "release"
+                if let_go
                 else None
             )
             if settled is not None:  # fell into a container: it ends where the belief has it
@@ -337,7 +336,7 @@ class _Run:
                 )
                 top = np.array([0.0, 0.0, float(spec.size[2]) if spec is not None else 0.0])
                 expected, label = s.xpos_end[self.bodies[target]] + top, f"on {target}"
-            elif skill == "transport" and getattr(p, "after", None) is not None:
+            elif not let_go and getattr(p, "after", None) is not None:
                 # carried to a frame: where the plan has it there (with the waist fixed a 5-DoF
                 # arm puts the load's centre on the frame, its orientation as it can; the
                 # kinematic level answers for the plan, this level for the motion)
@@ -431,23 +430,22 @@ class _Run:
         return out
 
     def _appliances(self) -> list[Diagnostic]:
-        last: dict[str, tuple[ProbeStep, Any]] = {}
-        for s, p in self.leaves:
-            if p.call.skill == "appliance":
-                last[p.call.params.device] = (s, p)
+        last: dict[str, tuple[str, dict[str, Any], Any]] = {}
+        for _s, p in self.leaves:
+            sent = p.call.params.appliance_command()
+            if sent is not None:
+                last[sent[0]] = (sent[1], sent[2], p.call)
         statuses = self.rec.appliances or replay_appliances(
             self.cell, self.leaves, self.result.duration
         )
         out = []
-        for device, (_s, p) in last.items():
+        for device, (command, args, call) in last.items():
             status = statuses.get(device)
             if status is None:
                 continue
-            problem = appliance_problem(p.call.params.command, dict(p.call.params.args), status)
+            problem = appliance_problem(command, args, status)
             if problem:
-                out.append(
-                    _diag("P006", p.call, f"{device} after {p.call.params.command}: {problem}")
-                )
+                out.append(_diag("P006", call, f"{device} after {command}: {problem}"))
         return out
 
     def _timing(self) -> list[Diagnostic]:

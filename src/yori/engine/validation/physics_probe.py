@@ -171,9 +171,9 @@ def replay_appliances(
 
     shadow = CellAppliances(cell.layout)
     commands = sorted(
-        (s.started, i, p.call.params)
+        (s.started, i, sent)
         for i, (s, p) in enumerate(leaves)
-        if p.call.skill == "appliance"
+        if (sent := p.call.params.appliance_command()) is not None
     )
     t = 0.0
     for when, _i, params in [*commands, (end, -1, None)]:
@@ -182,7 +182,7 @@ def replay_appliances(
             t += 0.02
         shadow.advance_to(when)
         if params is not None:
-            shadow.command(params.device, params.command, dict(params.args))
+            shadow.command(*params)
     return {
         name: {**st.values, "_error": int(st.error)} for name, st in shadow.manager.statuses.items()
     }

@@ -68,6 +68,9 @@ class ApplianceParams(SkillParams):
             return params, problems
         return self.model_copy(update={"args": resolved}), []
 
+    def appliance_command(self) -> tuple[str, str, dict[str, Any]] | None:
+        return self.device, self.command, dict(self.args)
+
 
 def check_command(
     world: WorldIndex, device: str, command: str, raw: dict[str, Any], field_prefix: tuple = ()

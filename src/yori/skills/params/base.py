@@ -27,12 +27,14 @@ from yori.schemas.world import WorldIndex
 from yori.skills.params.hands import Hands
 
 __all__ = [
+    "PLACE_FIELDS",
     "ApplianceRef",
     "Arm",
     "Claims",
     "FrameRef",
     "HoldableRef",
     "ObjectRef",
+    "Placement",
     "Problem",
     "Ref",
     "SkillParams",
@@ -68,6 +70,30 @@ _REF_CODES = {
     "target": "R001",
 }
 _REF_WORDS = {"holdable": "object or tool", "target": "frame, object or tool"}
+
+
+@dataclass(frozen=True)
+class Placement:
+    """Where a call leaves an object, for the physics check (``let_go``: released there, so
+    food may settle into a container; otherwise carried there and still held)."""
+
+    object: str
+    target: str | None
+    let_go: bool
+
+
+PLACE_FIELDS: tuple[str, ...] = (
+    "at",
+    "to",
+    "into",
+    "catch_zone",
+    "pan",
+    "dispenser",
+    "object",
+    "tool",
+)
+"""Default order in which :meth:`SkillParams.places` reads a call's reference fields: where it
+goes before what it handles."""
 
 
 @dataclass(frozen=True)
@@ -192,6 +218,34 @@ class SkillParams(BaseModel):
         """What each arm holds after this call; raise :class:`StateError` if it cannot run."""
         del world
         return hands
+
+    # -- facts the engine asks of a call (hooks with defaults; a skill overrides what differs) --
+
+    def places(self) -> tuple[str, ...]:
+        """Frames, objects, tools or appliances the call works at, first the one it goes to
+        first (the waist turn faces it). Default: the values of the fields named in
+        :data:`PLACE_FIELDS`, in that order; a skill whose places live in other fields
+        overrides this."""
+        out: list[str] = []
+        for field in PLACE_FIELDS:
+            value = getattr(self, field, None)
+            if isinstance(value, str) and value != "none":
+                out.append(value)
+        return tuple(out)
+
+    def picks_up(self) -> str | None:
+        """The object the call closes the gripper on (looked at before the call plans, and
+        its pose checked when the waist is chosen for it). Default: none."""
+        return None
+
+    def placement(self) -> Placement | None:
+        """Where the call leaves an object, judged by the physics level. Default: nowhere."""
+        return None
+
+    def appliance_command(self) -> tuple[str, str, dict[str, Any]] | None:
+        """``(device, command, args)`` when the call commands an appliance (its final state is
+        judged by the physics level). Default: none."""
+        return None
 
     def summary(self) -> str:
         """One line for plan displays, e.g. ``transport left fry_basket -> deep_fryer.mount``."""

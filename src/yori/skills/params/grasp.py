@@ -8,7 +8,14 @@ from pydantic import Field
 
 from yori.schemas.units import Force, Stiffness
 from yori.schemas.world import WorldIndex
-from yori.skills.params.base import Arm, FrameRef, ObjectRef, SkillParams, StateError, ToolRef
+from yori.skills.params.base import (
+    Arm,
+    FrameRef,
+    ObjectRef,
+    SkillParams,
+    StateError,
+    ToolRef,
+)
 from yori.skills.params.hands import Hands, Holding
 from yori.skills.params.rules import require_no_item
 
@@ -61,3 +68,6 @@ class GraspParams(SkillParams):
                 ("tool",),
             )
         return hands.set(self.arm, Holding(tool=worn, item=self.object))
+
+    def picks_up(self) -> str | None:
+        return self.object

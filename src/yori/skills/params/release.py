@@ -5,7 +5,7 @@ from __future__ import annotations
 from pydantic import Field
 
 from yori.schemas.world import WorldIndex
-from yori.skills.params.base import Arm, ObjectRef, SkillParams, TargetRef
+from yori.skills.params.base import Arm, ObjectRef, Placement, SkillParams, TargetRef
 from yori.skills.params.hands import Hands, Holding
 from yori.skills.params.rules import require_holding
 
@@ -29,3 +29,6 @@ class ReleaseParams(SkillParams):
         require_holding(hands, self.arm, self.object, "object")
         held = hands.of(self.arm)
         return hands.set(self.arm, Holding(tool=held.tool, item=None))
+
+    def placement(self) -> Placement | None:
+        return Placement(self.object, self.at, let_go=True)

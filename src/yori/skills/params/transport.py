@@ -8,7 +8,15 @@ from pydantic import Field
 
 from yori.schemas.units import Duration, Mass
 from yori.schemas.world import WorldIndex
-from yori.skills.params.base import Arm, FrameRef, HoldableRef, Problem, SkillParams, TargetRef
+from yori.skills.params.base import (
+    Arm,
+    FrameRef,
+    HoldableRef,
+    Placement,
+    Problem,
+    SkillParams,
+    TargetRef,
+)
 from yori.skills.params.hands import Hands
 from yori.skills.params.rules import require_holding
 
@@ -46,3 +54,6 @@ class TransportParams(SkillParams):
     def apply(self, hands: Hands, world: WorldIndex) -> Hands:
         require_holding(hands, self.arm, self.object, "object")
         return hands
+
+    def placement(self) -> Placement | None:
+        return Placement(self.object, self.to, let_go=False)
