@@ -33,6 +33,7 @@ __all__ = [
     "EXIT_TERMINATED",
     "HardwareError",
     "InfeasibleError",
+    "InternalError",
     "InvalidInputError",
     "MissingExtraError",
     "NoSolutionFound",
@@ -55,6 +56,20 @@ class YoriError(Exception):
     """Root of every YORI error. ``exit_code`` is what ``yori-cli`` exits with."""
 
     exit_code: int = EXIT_RUNTIME
+
+
+class InternalError(YoriError):
+    """A bug in YORI (or in a plugin skill), not a problem of the user's input: exit 1, with
+    the original exception named so it can be reported."""
+
+    exit_code = EXIT_RUNTIME
+
+    def __init__(self, where: str, exc: BaseException) -> None:
+        self.original = exc
+        super().__init__(
+            f"internal error in {where}: {type(exc).__name__}: {exc} "
+            "(a bug, not a problem of the recipe: please report it with the recipe file)"
+        )
 
 
 class InvalidInputError(YoriError):

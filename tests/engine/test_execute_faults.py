@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -69,6 +71,11 @@ def test_injected_actuator_fault_ends_in_a_safe_stop_with_a_complete_log(tmp_pat
     assert "step_cancelled" in kinds  # the running steps are closed, not left open
     fault_t = data.faults[0].t
     assert 1.0 <= fault_t < 1.01  # detected within 10 ticks of the node going silent
+    # the reason names the step that was running (a leaf), not the recipe's top-level sequence
+    report = json.loads(log.with_suffix(".report.json").read_text())
+    running = [s for s in report["steps"] if s["started"] <= fault_t and s["step"].count(".") >= 1]
+    assert re.match(r"during step 1\.\d+(\.\d+)* '", report["reason"]), report["reason"]
+    assert f"'{running[-1]['name']}'" in report["reason"]
 
 
 def test_bad_injection_is_invalid_input(capsys: pytest.CaptureFixture[str]) -> None:

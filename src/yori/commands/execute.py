@@ -19,7 +19,14 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from yori.exceptions import EXIT_FAULT, EXIT_INFEASIBLE, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUNTIME
+from yori.exceptions import (
+    EXIT_FAULT,
+    EXIT_INFEASIBLE,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_RUNTIME,
+    InternalError,
+)
 
 __all__ = ["register"]
 
@@ -64,14 +71,18 @@ def register(sub: Any) -> None:
 
 
 def _print_infeasible(problems: list[Any]) -> None:
+    from yori.engine.cell import SkippedStep
+
+    failed = 0
     for step in problems:
+        skipped = isinstance(step.error, SkippedStep)
+        failed += not skipped
+        tag = "note[K002]" if skipped else "error[K001]"
         print(
-            f"{step.call.pos}: error[K001]: {step.call.skill} ({'/'.join(step.call.arms) or '-'}): {step.error}",
+            f"{step.call.pos}: {tag}: {step.call.skill} ({'/'.join(step.call.arms) or '-'}): {step.error}",
             file=sys.stderr,
         )
-    print(
-        f"refusing to execute: {len(problems)} infeasible step(s); nothing moved", file=sys.stderr
-    )
+    print(f"refusing to execute: {failed} infeasible step(s); nothing moved", file=sys.stderr)
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -90,6 +101,9 @@ def _run(args: argparse.Namespace) -> int:
     if not args.skip_check:
         predicted = cell.predict()
         bad = [s for s in predicted if s.error is not None]
+        bug = next((s.error for s in bad if isinstance(s.error, InternalError)), None)
+        if bug is not None:
+            raise bug
         if bad:
             _print_infeasible(bad)
             return EXIT_INFEASIBLE

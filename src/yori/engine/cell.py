@@ -17,14 +17,14 @@ from typing import Any
 import numpy as np
 
 from yori.engine.compiler.plan import Parallel, Plan, PlanNode, Sequence, SkillCall
-from yori.exceptions import InfeasibleError, YoriError
+from yori.exceptions import InfeasibleError, InternalError, YoriError
 from yori.planning.joint_planner import MotionPlanner
 from yori.planning.limits import JointLimits
 from yori.robot.model import RobotModel
 from yori.skills.base import Skill, SkillPlan
 from yori.skills.context import PlanContext, WorldState
 
-__all__ = ["Cell", "PredictedStep", "make_skill"]
+__all__ = ["Cell", "PredictedStep", "SkippedStep", "make_skill"]
 
 
 def make_skill(call: SkillCall) -> Skill:
@@ -33,6 +33,22 @@ def make_skill(call: SkillCall) -> Skill:
 
     cls = REGISTRY.implementation(call.skill)
     return cls(call.params)  # type: ignore[no-any-return]
+
+
+class SkippedStep(InfeasibleError):
+    """A step not planned because an earlier step it depends on failed."""
+
+    def __init__(self, cause: SkillCall) -> None:
+        self.cause = cause
+        super().__init__(
+            f"skipped: follows the failure of step {cause.label!r} ({cause.pos}), "
+            "whose result it needs"
+        )
+
+
+def _resources(call: SkillCall) -> tuple[str, ...]:
+    """What a call needs from the steps before it: its arms, tools and objects."""
+    return tuple(f"{kind}:{name}" for kind, name in call.claims.items() if kind != "appliance")
 
 
 @dataclass(frozen=True)
@@ -102,10 +118,24 @@ class Cell:
     # prediction ------------------------------------------------------------------------------
     def predict(self) -> list[PredictedStep]:
         """Plan every skill in order (parallel branches one after the other: their joints are
-        disjoint, so the result is the same as planning them together)."""
+        disjoint, so the result is the same as planning them together).
+
+        A step that fails leaves the belief as it was before it; a later step that needs what
+        the failed one would have done (it shares an arm, tool or object with it) is not planned
+        but reported as :class:`SkippedStep` naming the failed step -- its own failure would be a
+        knock-on effect, not a new problem. An exception that is not a :class:`YoriError` is a
+        bug: it becomes an :class:`~yori.exceptions.InternalError` (exit 1), never "infeasible"."""
         ctx = self.context()
         out: list[PredictedStep] = []
+        blocked: dict[str, SkillCall] = {}
+        """Resource (``kind:name``) -> the failed call whose result it was waiting for."""
         for call, in_parallel, given in _calls(self.plan.root, False):
+            needs = _resources(call)
+            cause = next((blocked[r] for r in needs if r in blocked), None)
+            if cause is not None:
+                out.append(PredictedStep(call, None, SkippedStep(cause)))
+                blocked.update(dict.fromkeys(needs, cause))
+                continue
             ctx.with_waist = not in_parallel
             before = ctx.state.copy()
             try:
@@ -114,14 +144,14 @@ class Cell:
                 ctx.state.q = plan.q_end.copy()
                 key = ("turn", id(given.block)) if given is not None else id(call)  # type: ignore[attr-defined]
                 out.append(PredictedStep(call, plan, None, key, ctx.state.copy()))
+                continue
             except YoriError as exc:
-                ctx.state = before
-                out.append(PredictedStep(call, None, exc))
-            except Exception as exc:  # a bug must not crash validation: report it as infeasible
-                ctx.state = before
-                out.append(
-                    PredictedStep(call, None, InfeasibleError(f"{type(exc).__name__}: {exc}"))
-                )
+                error: YoriError = exc
+            except Exception as exc:  # a bug: surface it as one (exit 1), not as infeasible
+                error = InternalError(f"planning step {call.label!r} ({call.skill})", exc)
+            ctx.state = before
+            out.append(PredictedStep(call, None, error))
+            blocked.update(dict.fromkeys(needs, call))
         return out
 
     # execution -------------------------------------------------------------------------------

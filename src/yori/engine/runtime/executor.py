@@ -315,6 +315,7 @@ class Executor:
             raise
         finally:
             if status != "completed":
+                reason = _during(tree, reason) if status == "faulted" else reason
                 tree.cancel(rt, f"run {status}: {reason}")
                 if status != "interrupted":
                     self._safe_stop(rt, reason)
@@ -436,6 +437,16 @@ class Executor:
             self.backend.safe_stop(reason)
             if main:
                 signal.signal(signal.SIGINT, previous)
+
+
+def _during(tree: Runner, reason: str) -> str:
+    """``reason`` prefixed with the steps that were running when the run faulted (the leaves,
+    not the recipe's top-level sequence)."""
+    steps = [r for r in tree.running() if r is not tree] or tree.running()
+    if not steps:
+        return reason
+    names = ", ".join(f"{r.step_id} {r.node.label!r} ({r.node.pos})" for r in steps)
+    return f"during step {names}: {reason}"
 
 
 def _throw(backend: Any, name: str, position: Any, velocity: Any) -> None:

@@ -92,6 +92,10 @@ class Runner(abc.ABC):
         """This node's outcome and its children's (depth first)."""
         return [(self.step_id, self.node, self.outcome)] if self.outcome else []
 
+    def running(self) -> list[Runner]:
+        """The innermost nodes running now (the steps a fault interrupts)."""
+        return [self] if self.status is Status.RUNNING else []
+
 
 class SkillRunner(Runner):
     """Runs one skill's segments (see module docstring)."""
@@ -244,6 +248,10 @@ class SequenceRunner(Runner):
             out += child.outcomes()
         return out
 
+    def running(self) -> list[Runner]:
+        inner = [leaf for child in self.children for leaf in child.running()]
+        return inner or super().running()
+
 
 class ParallelRunner(SequenceRunner):
     def idle_for(self, rt: Runtime) -> float:
@@ -326,6 +334,10 @@ class PolicyRunner(Runner):
 
     def outcomes(self) -> list[tuple[str, PlanNode, Outcome]]:
         return self.inner.outcomes() + (self.recovery.outcomes() if self.recovery else [])
+
+    def running(self) -> list[Runner]:
+        current = self.recovery if self.failure and self.recovery is not None else self.inner
+        return current.running() or super().running()
 
 
 def make_runner(

@@ -24,7 +24,7 @@ from pathlib import Path
 from yori.engine.compiler.compile import CompileResult, compile_file
 from yori.engine.compiler.plan import Plan
 from yori.engine.validation.static_checks import static_checks
-from yori.exceptions import EXIT_OK, InvalidInputError, UnknownNameError
+from yori.exceptions import EXIT_OK, EXIT_RUNTIME, InvalidInputError, UnknownNameError
 from yori.schemas.diagnostics import Diagnostic, Severity
 from yori.schemas.world import WorldIndex
 
@@ -104,6 +104,15 @@ def _static(ctx: CheckContext) -> list[Diagnostic]:
 register_level("static", _static)
 
 
+def worst_exit(codes: Iterable[tuple[int, str]]) -> int:
+    """The exit code of a set of errors ``(exit code, diagnostic code)``: an internal error
+    (``X`` code, exit 1) outranks every other, else the highest code wins (0 when none)."""
+    pairs = list(codes)
+    if any(code.startswith("X") for _, code in pairs):
+        return EXIT_RUNTIME
+    return max((exit_code for exit_code, _ in pairs), default=EXIT_OK)
+
+
 @dataclass(frozen=True)
 class FileReport:
     """The outcome of validating one file."""
@@ -124,8 +133,14 @@ class FileReport:
         return not self.errors
 
     @property
+    def internal(self) -> bool:
+        """Whether an error is a bug of YORI's (``X`` codes), not of the file."""
+        return any(d.code.startswith("X") for d in self.errors)
+
+    @property
     def exit_code(self) -> int:
-        return max((d.exit_code for d in self.errors), default=EXIT_OK)
+        """The worst error's code; an internal error (a bug, ``X`` codes) outranks the rest."""
+        return worst_exit((d.exit_code, d.code) for d in self.errors)
 
 
 @dataclass(frozen=True)
@@ -137,7 +152,7 @@ class Report:
 
     @property
     def exit_code(self) -> int:
-        return max((f.exit_code for f in self.files), default=EXIT_OK)
+        return worst_exit((f.exit_code, "X" if f.internal else "") for f in self.files)
 
     @property
     def ok(self) -> bool:

@@ -18,9 +18,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from yori.engine.cell import SkippedStep
 from yori.engine.validation.checks import CheckContext, register_level
-from yori.exceptions import EXIT_INFEASIBLE
-from yori.schemas.diagnostics import Diagnostic
+from yori.exceptions import EXIT_INFEASIBLE, EXIT_RUNTIME, InternalError
+from yori.schemas.diagnostics import Diagnostic, Severity
 
 FloatArray = np.ndarray
 
@@ -71,14 +72,23 @@ def _steps(ctx: CheckContext) -> tuple:  # type: ignore[type-arg]
 def kinematic(ctx: CheckContext) -> Iterable[Diagnostic]:
     _cell, steps = _steps(ctx)
     for step in steps:
-        if step.error is not None:
-            yield Diagnostic(
-                "K001",
-                f"step {step.call.label!r} ({step.call.skill}, arm {'/'.join(step.call.arms) or '-'}): {step.error}",
-                step.call.pos,
-                via=step.call.via,
-                exit_code=EXIT_INFEASIBLE,
-            )
+        if step.error is None:
+            continue
+        who = f"step {step.call.label!r} ({step.call.skill}, arm {'/'.join(step.call.arms) or '-'})"
+        if isinstance(step.error, InternalError):
+            code, severity, exit_code = "X001", Severity.ERROR, EXIT_RUNTIME
+        elif isinstance(step.error, SkippedStep):
+            code, severity, exit_code = "K002", Severity.NOTE, EXIT_INFEASIBLE
+        else:
+            code, severity, exit_code = "K001", Severity.ERROR, EXIT_INFEASIBLE
+        yield Diagnostic(
+            code,
+            f"{who}: {step.error}",
+            step.call.pos,
+            severity=severity,
+            via=step.call.via,
+            exit_code=exit_code,
+        )
 
 
 def _joint_violations(
