@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from yori.engine.cell import Cell
-from yori.skills.context import GRAVITY, LOOSE_GRIP, SPILL_MARGIN, VESSEL_FLOOR
+from yori.world.food import GRAVITY, LOOSE_GRIP, SPILL_MARGIN, VESSEL_FLOOR
 from yori.skills.primitives import attach, carry_time
 
 ROOT = Path(__file__).resolve().parents[2]

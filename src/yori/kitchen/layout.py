@@ -163,6 +163,10 @@ class KitchenLayout(Model):
         """Every movable object by name."""
         return MappingProxyType({o.name: o for o in self.object_specs})
 
+    def body(self, name: str) -> ToolSpec | ObjectSpec | None:
+        """The tool or movable object ``name`` (tool and object names are distinct), or None."""
+        return self.tools().get(name) or self.objects().get(name)
+
     def module(self, name: str) -> ModuleSpec:
         """The module ``name`` or :class:`UnknownNameError`."""
         found = self.appliances().get(name)
@@ -190,7 +194,7 @@ class KitchenLayout(Model):
 
     def body_pose(self, name: str) -> NDArray[np.float64]:
         """4x4 initial world pose of tool or object ``name`` (bottom centre, resting)."""
-        body = self.tools().get(name) or self.objects().get(name)
+        body = self.body(name)
         if body is None:
             raise UnknownNameError("tool or object", name, [*self.tools(), *self.objects()])
         owner, local = body.at.split(".", 1)

@@ -224,7 +224,7 @@ def attach(ctx: PlanContext, arm: str, name: str) -> Action:
     """Belief update + action: ``arm`` now holds ``name`` rigidly at its current relative pose."""
     T_tcp = ctx.tcp(arm)
     tcp_T_obj = np.asarray(np.linalg.solve(T_tcp, ctx.pose(name)), dtype=float)
-    spec = ctx.layout.tools().get(name) or ctx.layout.objects().get(name)
+    spec = ctx.layout.body(name)
     mass = float(spec.mass) if spec is not None else 0.0
     ctx.state.inside.pop(name, None)  # taken out of the container it rested in
     ctx.state.held[arm] = Held(name, tcp_T_obj, mass)

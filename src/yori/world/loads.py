@@ -15,6 +15,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from yori.world.geometry import CellGeometry
+
 if TYPE_CHECKING:
     from yori.kitchen.geometry import Prim
     from yori.kitchen.layout import KitchenLayout
@@ -67,7 +69,7 @@ def body_mass_properties(layout: KitchenLayout, name: str, mass: float) -> MassP
     ``mass`` split over its colliding primitives by volume as the simulation does."""
     from yori.kitchen.geometry import body_prims
 
-    spec = layout.tools().get(name) or layout.objects().get(name)
+    spec = layout.body(name)
     if spec is None:
         return MassProperties(mass, np.zeros(3), np.zeros((3, 3)))
     approach = layout.body_pose(name)[:3, :3].T @ layout.frame(f"{name}.grasp").approach
@@ -160,3 +162,33 @@ def loads_of(payloads: Any) -> dict[str, Payload | float]:
     """The most detailed description a segment's ``payloads`` carries (see :class:`Loads`)."""
     props = getattr(payloads, "properties", None)
     return dict(props) if props is not None else dict(payloads)
+
+
+class CarriedLoads(CellGeometry):
+    """What each arm carries under the belief (a base of the planning context)."""
+
+    def load(self, arm: str) -> float:
+        """Mass (kg) ``arm`` carries: what it holds plus what rests in it."""
+        held = self.state.held.get(arm)
+        if held is None:
+            return 0.0
+        return held.mass + sum(self._mass(n) for n in self.state.contents(held.name))
+
+    def load_properties(self, arm: str) -> MassProperties:
+        """Mass properties, in ``arm``'s tool-point frame, of what it carries (what it holds and
+        what rests in it), from the geometry the simulation is built from."""
+        from yori.world.loads import MassProperties, body_mass_properties, combine
+
+        held = self.state.held.get(arm)
+        if held is None:
+            return MassProperties(0.0, np.zeros(3), np.zeros((3, 3)))
+        parts = [body_mass_properties(self.layout, held.name, held.mass).moved(held.tcp_T_object)]
+        for name in self.state.contents(held.name):
+            rel = self.state.inside[name][1]
+            food = body_mass_properties(self.layout, name, self._mass(name))
+            parts.append(food.moved(held.tcp_T_object @ rel))
+        return combine(parts)
+
+    def _mass(self, name: str) -> float:
+        spec = self.layout.body(name)
+        return float(spec.mass) if spec is not None else 0.0

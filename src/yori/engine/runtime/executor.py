@@ -380,7 +380,7 @@ class Executor:
         for arm, held in self.ctx.state.held.items():
             if held.name == name:
                 return payload(self.ctx.load_properties(arm))
-        spec = self.ctx.layout.tools().get(name) or self.ctx.layout.objects().get(name)
+        spec = self.ctx.layout.body(name)
         return (float(spec.mass) if spec is not None else 0.0), (0.0, 0.0, 0.0), (0.0,) * 6
 
     def _fault(self, t: float, fault: BackendFault) -> None:

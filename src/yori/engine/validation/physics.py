@@ -331,9 +331,7 @@ class _Run:
             elif target is None:  # released in place: it must stay where it was let go
                 expected, label = s.xpos_end[body], "where it was released"
             elif target in self.bodies:  # onto a tool or object: on top of it
-                spec = self.cell.layout.tools().get(target) or self.cell.layout.objects().get(
-                    target
-                )
+                spec = self.cell.layout.body(target)
                 top = np.array([0.0, 0.0, float(spec.size[2]) if spec is not None else 0.0])
                 expected, label = s.xpos_end[self.bodies[target]] + top, f"on {target}"
             elif not let_go and getattr(p, "after", None) is not None:
@@ -373,7 +371,7 @@ class _Run:
         """Where ``food``'s centre of mass must be at the end to rest in ``container``: over
         its footprint, between its floor and its top plus the food's largest extent."""
         layout = self.cell.layout
-        c = layout.tools().get(container) or layout.objects().get(container)
+        c = layout.body(container)
         f = layout.objects()[food]
         size = c.size if c is not None else (0.0, 0.0, 0.0)
         pose = at.pose(self.bodies[container])

@@ -45,7 +45,7 @@ class Grasp(Skill):
                 "latches one body at a time (grasping with a worn tool such as the tongs is not "
                 "modelled yet: park the tool and grasp with the bare gripper)"
             )
-        spec = ctx.layout.tools().get(p.object) or ctx.layout.objects().get(p.object)
+        spec = ctx.layout.body(p.object)
         mu = float(spec.material.friction) if spec is not None else 0.5
         mass = float(spec.mass) if spec is not None else 0.0
         force = (

@@ -47,7 +47,7 @@ class Move(Skill):
             if p.to in ctx.state.poses:  # a tool or object: hover above it, tool pointing down
                 T = np.eye(4)
                 T[:3, :3] = tool_rotation(np.array([0.0, 0.0, -1.0]))
-                spec = ctx.layout.tools().get(p.to) or ctx.layout.objects().get(p.to)
+                spec = ctx.layout.body(p.to)
                 height = float(spec.size[2]) if spec is not None else 0.0
                 T[:3, 3] = ctx.pose(p.to)[:3, 3] + [0.0, 0.0, height + HOVER]
             else:

@@ -366,7 +366,7 @@ def tilt_time(ctx: PlanContext, arm: str, q_up: np.ndarray, q_tip: np.ndarray) -
 
 def _lowest(ctx: PlanContext, name: str, T: np.ndarray) -> float:
     """Lowest world height of ``name``'s bounding box at world pose ``T``."""
-    spec = ctx.layout.tools().get(name) or ctx.layout.objects().get(name)
+    spec = ctx.layout.body(name)
     if spec is None:
         return float(T[2, 3])
     sx, sy, sz = (float(v) for v in spec.size)
