@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from yori.engine.cell import Cell
-from yori.world.food import GRAVITY, LOOSE_GRIP, SPILL_MARGIN, VESSEL_FLOOR
 from yori.skills.primitives import attach, carry_time
+from yori.world.food import GRAVITY, LOOSE_GRIP, SPILL_MARGIN, VESSEL_FLOOR
 
 ROOT = Path(__file__).resolve().parents[2]
 
