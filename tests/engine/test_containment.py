@@ -46,12 +46,12 @@ def test_food_let_go_beside_a_container_stays_where_it_was_let_go(ctx) -> None: 
 def test_food_in_a_held_basket_moves_with_it_and_weighs_in_the_load(ctx) -> None:  # type: ignore[no-untyped-def]
     ctx.settle("chicken", _above(ctx, "fry_basket", 0.2))
     q = ctx.state.q.copy()
-    ctx.state.q = ctx.reach("left", ctx.grasp_pose("fry_basket"), "grasp", q)
+    ctx.state = ctx.state.with_q(ctx.reach("left", ctx.grasp_pose("fry_basket"), "grasp", q))
     attach(ctx, "left", "fry_basket")
     rel0 = np.linalg.solve(ctx.pose("fry_basket"), ctx.pose("chicken"))
     q1 = ctx.state.q.copy()
     q1[2] -= 0.3  # lift the shoulder: basket and chicken go up together
-    ctx.state.q = q1
+    ctx.state = ctx.state.with_q(q1)
     rel1 = np.linalg.solve(ctx.pose("fry_basket"), ctx.pose("chicken"))
     np.testing.assert_allclose(rel1, rel0, atol=1e-12)
     carried = ctx.carried(q1)
@@ -145,7 +145,7 @@ def test_food_slides_out_along_the_wall_and_falls_from_the_rim(ctx) -> None:  # 
 
 def test_carrying_loose_food_on_a_pan_is_slowed_to_what_friction_holds(ctx) -> None:  # type: ignore[no-untyped-def]
     q = ctx.state.q.copy()
-    ctx.state.q = ctx.reach("left", ctx.grasp_pose("induction_pan"), "grasp", q)
+    ctx.state = ctx.state.with_q(ctx.reach("left", ctx.grasp_pose("induction_pan"), "grasp", q))
     attach(ctx, "left", "induction_pan")
     q0 = ctx.state.q.copy()
     q1 = q0.copy()
@@ -183,7 +183,7 @@ def test_food_let_go_onto_food_on_a_plate_rests_on_top_of_it(ctx) -> None:  # ty
 def test_placing_onto_an_object_puts_the_load_on_top_of_what_is_in_it(ctx) -> None:  # type: ignore[no-untyped-def]
     ctx.settle("fries", _above(ctx, "plate_2", 0.1))
     q = ctx.state.q.copy()
-    ctx.state.q = ctx.reach("left", ctx.grasp_pose("steak"), "grasp", q)
+    ctx.state = ctx.state.with_q(ctx.reach("left", ctx.grasp_pose("steak"), "grasp", q))
     attach(ctx, "left", "steak")
     held = ctx.state.held["left"]
     T = ctx.place_pose("left", "plate_2", lift=0.01) @ held.tcp_T_object
@@ -200,7 +200,7 @@ def test_relocating_food_in_a_container_moves_it_there_and_keeps_it_in(ctx) -> N
     # it still moves with the pan
     T = ctx.state.poses["induction_pan"].copy()
     T[0, 3] += 0.2
-    ctx.state.poses["induction_pan"] = T
+    ctx.state = ctx.state.with_pose("induction_pan", T)
     np.testing.assert_allclose(ctx.centre("penne"), seen + [0.2, 0.0, 0.0], atol=1e-12)
 
 

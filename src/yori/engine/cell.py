@@ -141,7 +141,7 @@ class Cell:
             try:
                 skill = given or make_skill(call)
                 plan = skill.plan(ctx, ctx.state.q.copy())
-                ctx.state.q = plan.q_end.copy()
+                ctx.state = ctx.state.with_q(plan.q_end.copy())
                 key = ("turn", id(given.block)) if given is not None else id(call)  # type: ignore[attr-defined]
                 out.append(PredictedStep(call, plan, None, key, ctx.state.copy()))
                 continue

@@ -134,7 +134,7 @@ def move_to(
         modes={arm: mode},
         payloads=payloads(ctx),
     )
-    ctx.state.q = q1
+    ctx.state = ctx.state.with_q(q1)
     return seg
 
 
@@ -226,15 +226,16 @@ def attach(ctx: PlanContext, arm: str, name: str) -> Action:
     tcp_T_obj = np.asarray(np.linalg.solve(T_tcp, ctx.pose(name)), dtype=float)
     spec = ctx.layout.body(name)
     mass = float(spec.mass) if spec is not None else 0.0
-    ctx.state.inside.pop(name, None)  # taken out of the container it rested in
-    ctx.state.held[arm] = Held(name, tcp_T_obj, mass)
+    # taken out of the container it rested in
+    ctx.state = ctx.state.with_inside(name, None).with_held(arm, Held(name, tcp_T_obj, mass))
     return Action("attach", arm=arm, target=name)
 
 
 def detach(ctx: PlanContext, arm: str) -> Action:
     """Belief update + action: ``arm`` lets go; the object stays where the tool point put it
     (food falls into the container below it, see :meth:`PlanContext.settle`)."""
-    held = ctx.state.held.pop(arm)
+    held = ctx.state.held[arm]
+    ctx.state = ctx.state.with_held(arm, None)
     ctx.settle(held.name, ctx.tcp(arm) @ held.tcp_T_object)
     return Action("detach", arm=arm, target=held.name)
 

@@ -53,8 +53,7 @@ class FoodModel(CellGeometry):
         """Belief update for food let go at ``world_T``: it comes to rest in the container
         below it (on its floor, or on top of a plate or tray -- or on top of food already
         there that it overlaps), or stays where it was let go."""
-        self.state.inside.pop(name, None)
-        self.state.poses[name] = world_T
+        self.state = self.state.with_inside(name, None).with_pose(name, world_T)
         spec = self.layout.objects().get(name)
         if spec is None or spec.type != "food":
             return
@@ -73,8 +72,8 @@ class FoodModel(CellGeometry):
                 rel = np.asarray(np.linalg.solve(T_c, world_T), dtype=float)
                 rel[:3, :3] = rot_z(float(np.arctan2(rel[1, 0], rel[0, 0])))  # lies flat
                 rel[2, 3] = self._stack(other, name, rel, floor)
-                self.state.inside[name] = (other, rel)
-                self.state.poses[name] = T_c @ rel
+                self.state = self.state.with_inside(name, (other, rel))
+                self.state = self.state.with_pose(name, T_c @ rel)
                 return
 
     def relocate(self, name: str, centre: FloatArray) -> None:
@@ -86,12 +85,12 @@ class FoodModel(CellGeometry):
             container, rel = self.state.inside[name]
             rel = rel.copy()
             rel[:3, 3] += self.pose(container)[:3, :3].T @ delta
-            self.state.inside[name] = (container, rel)
-            self.state.poses[name] = self.pose(name).copy()
+            self.state = self.state.with_inside(name, (container, rel))
+            self.state = self.state.with_pose(name, self.pose(name))
             return
         T = self.pose(name).copy()
         T[:3, 3] += delta
-        self.state.poses[name] = T
+        self.state = self.state.with_pose(name, T)
 
     def _stack(self, container: str, name: str, rel: FloatArray, floor: float) -> float:
         """Height in ``container``'s frame that food ``name`` (its pose ``rel`` there) comes to

@@ -60,7 +60,7 @@ class WaistTurn(Skill):
         self.feedback_message = ""
 
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         goals: list[tuple[str, np.ndarray]] = []
         if self.block.keep_waist:
             return SkillPlan((), ctx.state.q.copy())
@@ -83,7 +83,7 @@ class WaistTurn(Skill):
         # (empty arms stay where they are on a first try: parked low, at home, they are out
         # of the way of the other arm's load and inside the ring)
         for tuck, empty_too in [(t, e) for t in TUCKS for e in (False, True)]:
-            ctx.state.q = q_start.copy()
+            ctx.state = ctx.state.with_q(q_start.copy())
             segments = self._tuck(ctx, tuck, empty_too)
             turn = self._turn(ctx, angle)
             if collision(ctx, turn.trajectory) is None:  # type: ignore[arg-type]
@@ -121,7 +121,7 @@ class WaistTurn(Skill):
         q1[0] = angle
         T = carry_time(ctx, q0, q1)
         seg = Segment("turn waist", T, ctx.planner.segment(q0, q1, T), payloads=payloads(ctx))
-        ctx.state.q = q1
+        ctx.state = ctx.state.with_q(q1)
         return seg
 
     @staticmethod
@@ -201,5 +201,5 @@ def _ready(ctx: PlanContext, arm: str) -> Segment:
     q1 = q0.copy()
     q1[list(ctx.robot.description.chain_indices(arm))[1:]] = NAMED_POSES["ready"]
     T = carry_time(ctx, q0, q1)
-    ctx.state.q = q1
+    ctx.state = ctx.state.with_q(q1)
     return Segment(f"{arm} arm to ready", T, ctx.planner.segment(q0, q1, T), payloads=payloads(ctx))

@@ -20,7 +20,7 @@ class ApplianceSkill(Skill):
 
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         seg = hold(ctx, (), 0.05, f"{p.device}.{p.command}")
         action = Action("appliance", target=p.device, command=p.command, args=dict(p.args))
         return SkillPlan((replace(seg, start=(action,)),), ctx.state.q.copy())

@@ -21,7 +21,7 @@ class Dispense(Skill):
 
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params  # DispenseParams
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         segments = []
         if p.arm is not None and p.container is not None:  # type: ignore[attr-defined]
             at = p.at or f"{p.dispenser}.outlet"  # type: ignore[attr-defined]

@@ -37,7 +37,7 @@ class Grasp(Skill):
 
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         holding = ctx.state.held.get(p.arm)
         if holding is not None:
             raise InfeasibleError(

@@ -42,7 +42,7 @@ class Move(Skill):
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
         mode = ControlMode.compliant() if p.controller == "impedance" else ControlMode.stiff()
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         if p.to is not None:
             if p.to in ctx.state.poses:  # a tool or object: hover above it, tool pointing down
                 T = np.eye(4)
@@ -65,13 +65,13 @@ class Move(Skill):
         low = ctx.tcp(p.arm)[2, 3] < LOW_TCP  # down among the modules: rise before swinging
         # when the swing hits (e.g. a basket just emptied over a plate): up first, or back in
         for up, back in ((RISE, 0.0),) if low else ((0.0, 0.0), *BACK_OFFS):
-            ctx.state.q = start.copy()
+            ctx.state = ctx.state.with_q(start.copy())
             segments = _back_off(ctx, p.arm, mode, up, back) if up or back else []
             seg, q1 = self._swing(ctx, mode)
             if collision(ctx, seg.trajectory) is None:  # type: ignore[arg-type]
                 break
         segments.append(require_clear(ctx, seg, f"{p.arm} arm"))
-        ctx.state.q = q1
+        ctx.state = ctx.state.with_q(q1)
         return SkillPlan(tuple(segments), ctx.state.q.copy())
 
     def _swing(self, ctx: PlanContext, mode: ControlMode) -> tuple[Segment, np.ndarray]:

@@ -51,7 +51,7 @@ class Pour(Skill):
 
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         # tipping swings the load: aim so that what slides out of the tipped container lands
         # on the target -- damped fixed-point steps, tipping whichever way lands nearest
         aims: list[_Aim] = []
@@ -61,7 +61,7 @@ class Pour(Skill):
             # directions tried are _choose's, which stops at the first one on target)
             best = None
             for aim in sorted((a for a in aims if a.error < BLOCKED), key=lambda a: a.error):
-                ctx.state.q = q_start.copy()
+                ctx.state = ctx.state.with_q(q_start.copy())
                 try:
                     above = move_to(ctx, p.arm, aim.q_aim, aim.T_above, f"above {p.into}")
                 except NoSolutionFound:
@@ -71,14 +71,14 @@ class Pour(Skill):
             if best is None:  # aim again, each aim with its way there
                 best = self._choose(ctx, q_start, approach=True, tried=[])
         if best is None:  # the plain approach above the target, to name the problem
-            ctx.state.q = q_start.copy()
+            ctx.state = ctx.state.with_q(q_start.copy())
             move_tcp(ctx, p.arm, ctx.place_pose(p.arm, p.into, lift=POUR_HEIGHT), f"above {p.into}")
             raise NoSolutionFound(f"{p.arm} arm: cannot tip the load above {p.into}")
         if best.error >= BLOCKED or best.above is None:
             raise NoSolutionFound(f"{p.arm} arm: pour into {p.into}: {self.blocked}")
         above = best.above
         q_up, q_tilt = best.q_aim, best.q_tip
-        ctx.state.q = q_up.copy()
+        ctx.state = ctx.state.with_q(q_up.copy())
         third = p.duration / 3.0
         mode: dict[str, ControlMode] = {p.arm: ControlMode.stiff()}
         tilting = max(third, tilt_time(ctx, p.arm, q_up, q_tilt))
@@ -99,7 +99,7 @@ class Pour(Skill):
             mode,
             payloads=payloads(ctx),
         )
-        ctx.state.q = q_up
+        ctx.state = ctx.state.with_q(q_up)
         held = ctx.state.held[p.arm]
         _check_empties(ctx, p.arm, p.into, q_tilt)
         tilted = _spilling(ctx, p.arm, q_up, q_tilt)
@@ -127,7 +127,7 @@ class Pour(Skill):
                 best = aim
             if best is not None and best.error < POUR_AIM_TOLERANCE:
                 break  # on target: no other way of tipping can beat it by the tolerance
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         return best
 
     def _aim(
@@ -153,7 +153,7 @@ class Pour(Skill):
         relaxed = 0  # the aims are centimetres apart: what the first one relaxed, all do
         name = ctx.state.held[p.arm].name
         for _ in range(POUR_AIM_STEPS):
-            ctx.state.q = q_start.copy()
+            ctx.state = ctx.state.with_q(q_start.copy())
             above = None
             try:
                 if approach:
@@ -170,7 +170,7 @@ class Pour(Skill):
                 T_above = last[0].copy()
                 T_above[:3, 3] += gain * last[1]
                 continue
-            ctx.state.q = q_aim.copy()
+            ctx.state = ctx.state.with_q(q_aim.copy())
             q_tip = _tip(ctx, p.arm, q_aim, joint, sign, p.angle)
             tipped = _spilling(ctx, p.arm, q_aim, q_tip)
             miss = target_xy - ctx.landing(name, tipped, top)[:2]
@@ -194,7 +194,7 @@ class Pour(Skill):
             T_above = T_above.copy()
             T_above[:2, 3] += gain * miss
             T_above[2, 3] += rise
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         return best
 
 
@@ -223,18 +223,18 @@ def _retreat(
     q_up = ctx.state.q.copy()
     direct = ctx.planner.segment(q_up, q_start, duration)
     if collision(ctx, direct, (), arm) is None:
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         return [Segment("retreat", duration, direct, mode, payloads=payloads(ctx))]
     try:
         rise = move_tcp(ctx, arm, offset(ctx.tcp(arm), np.array([0.0, 0.0, RISE])), "rise")
     except NoSolutionFound:
-        ctx.state.q = q_up
+        ctx.state = ctx.state.with_q(q_up)
         return []
     back = ctx.planner.segment(ctx.state.q, q_start, duration)
     if collision(ctx, back, (), arm) is not None:
-        ctx.state.q = q_up
+        ctx.state = ctx.state.with_q(q_up)
         return []
-    ctx.state.q = q_start.copy()
+    ctx.state = ctx.state.with_q(q_start.copy())
     return [rise, Segment("retreat", duration, back, mode, payloads=payloads(ctx))]
 
 

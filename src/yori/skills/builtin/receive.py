@@ -243,7 +243,7 @@ class Receive(Skill):
                 f"receive policy {p.policy!r} ({POLICIES[p.policy]}) is not available; "
                 "available: 'mpc' (model-based intercept planner)"
             )
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         spec = ctx.layout.objects().get(p.object)
         box_half = float(spec.size[2]) / 2.0 if spec is not None else 0.06
         mass = float(spec.mass) if spec is not None else 0.2
@@ -283,7 +283,7 @@ class Receive(Skill):
             ),
             payloads=carried,
         )
-        ctx.state.q = icpt.q.copy()
+        ctx.state = ctx.state.with_q(icpt.q.copy())
         near, missed, still_held = _conditions(p.arm, p.object, box_half)
         wait = icpt.lead + CATCH_SLACK
         catch = Segment(
@@ -298,9 +298,9 @@ class Receive(Skill):
         # belief: the box is held with its centre at the tool point, upright
         T_box = np.eye(4)
         T_box[:3, 3] = icpt.tcp - np.array([0.0, 0.0, box_half])
-        ctx.state.poses[p.object] = T_box
+        ctx.state = ctx.state.with_pose(p.object, T_box)
         tcp_box = np.asarray(np.linalg.solve(ctx.tcp(p.arm, icpt.q), T_box), dtype=np.float64)
-        ctx.state.held[p.arm] = Held(p.object, tcp_box, mass)
+        ctx.state = ctx.state.with_held(p.arm, Held(p.object, tcp_box, mass))
         hold_for = max(float(p.hold), 0.02)
         hold_seg = Segment(
             label=f"hold {p.object} {p.hold:g} s",

@@ -18,7 +18,7 @@ class Release(Skill):
 
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         if p.arm not in ctx.state.held:
             from yori.exceptions import InfeasibleError
 

@@ -26,7 +26,7 @@ class Sweep(Skill):
 
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         waist = ctx.with_waist
         ctx.with_waist = False  # the pan arm must not move: the waist stays put
         try:

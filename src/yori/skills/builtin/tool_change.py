@@ -18,14 +18,14 @@ class ToolChange(Skill):
 
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         segments = []
         current = ctx.state.tool.get(p.arm)
         if current is not None and current != p.tool:
             home = p.at or ctx.layout.tools()[current].at  # where to leave it (default: its home)
             segments += place(ctx, p.arm, home, 600.0)
-            ctx.state.tool.pop(p.arm)
+            ctx.state = ctx.state.with_tool(p.arm, None)
         if p.tool != "none" and current != p.tool:
             segments += pick(ctx, p.arm, p.tool, 600.0)
-            ctx.state.tool[p.arm] = p.tool
+            ctx.state = ctx.state.with_tool(p.arm, p.tool)
         return SkillPlan(tuple(segments), ctx.state.q.copy())

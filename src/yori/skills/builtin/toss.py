@@ -47,7 +47,7 @@ class Toss(Skill):
 
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         idx = ctx.planner.owned(p.arm, ctx.with_waist)
         frame = f"{p.arm}_tcp"
         T = ctx.robot.fk(q_start, frame)

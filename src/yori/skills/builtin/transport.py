@@ -7,6 +7,8 @@ check sees (and the feed-forward the controller sends) include it.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from yori.exceptions import NoSolutionFound
@@ -29,10 +31,10 @@ class Transport(Skill):
 
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         held = ctx.state.held.get(p.arm)
         if held is not None and p.payload is not None:
-            held.mass = float(p.payload)
+            ctx.state = ctx.state.with_held(p.arm, replace(held, mass=float(p.payload)))
         mode = ControlMode.compliant(1500.0) if p.controller == "impedance" else ControlMode.stiff()
         segments = []
         slow = 1.0 + ctx.load(p.arm) / LOAD_SLOWDOWN_KG  # gentler with a heavier load
@@ -62,7 +64,6 @@ class Transport(Skill):
         if p.duration is not None:
             total = sum(s.duration for s in segments)
             scale = p.duration / total
-            from dataclasses import replace
 
             retimed = []
             for s in segments:

@@ -20,7 +20,7 @@ class Wait(Skill):
 
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         if p.duration is not None:
             seg = hold(ctx, (), float(p.duration), f"wait {p.duration:g} s")
             return SkillPlan((replace(seg, idle=True),), q_start.copy())

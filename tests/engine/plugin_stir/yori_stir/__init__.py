@@ -40,7 +40,7 @@ class Stir(Skill):
 
     def plan(self, ctx, q_start):  # type: ignore[no-untyped-def]
         p = self.params
-        ctx.state.q = q_start.copy()
+        ctx.state = ctx.state.with_q(q_start.copy())
         centre = ctx.frame(p.at)[:3, 3] - np.array([0.0, 0.0, p.depth])
         R = tool_rotation(np.array([0.0, 0.0, -1.0]))
         segments = []
