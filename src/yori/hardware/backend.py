@@ -24,11 +24,18 @@ from __future__ import annotations
 
 import abc
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["Backend", "BackendFault", "JointCommand", "JointState"]
+__all__ = [
+    "Backend",
+    "BackendFault",
+    "JointCommand",
+    "JointState",
+    "SimulatedCell",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -93,6 +100,59 @@ class BackendFault:
     details: dict[str, float] = field(default_factory=dict)
 
 
+class SimulatedCell(abc.ABC):
+    """What only a simulation of the cell can do: see every free body (tools, objects, food),
+    latch and free them, throw one, tell whether everything is at rest.
+
+    Hardware has no such view (it would need perception): its backend declares none
+    (:meth:`Backend.cell` is None). The MuJoCo backend is one; an emulated BEAR backend on a
+    MuJoCo plant offers its plant's.
+    """
+
+    @property
+    @abc.abstractmethod
+    def objects(self) -> tuple[str, ...]:
+        """Names of the free bodies (what the arms can hold)."""
+
+    @abc.abstractmethod
+    def object_pose(self, name: str) -> FloatArray:
+        """World pose (4x4) of body ``name``."""
+
+    @abc.abstractmethod
+    def object_centre(self, name: str) -> FloatArray:
+        """World position of body ``name``'s centre of mass."""
+
+    @abc.abstractmethod
+    def held(self, arm: str) -> str | None:
+        """The body ``arm`` has latched, if any."""
+
+    @abc.abstractmethod
+    def attach(self, arm: str, name: str) -> None:
+        """Latch body ``name`` to ``arm``'s tool point where it is now."""
+
+    @abc.abstractmethod
+    def detach(self, arm: str) -> None:
+        """Free what ``arm`` holds."""
+
+    @abc.abstractmethod
+    def throw(self, name: str, position: ArrayLike, velocity: ArrayLike) -> None:
+        """Put free body ``name`` at ``position`` (upright) flying at ``velocity`` (world)."""
+
+    @abc.abstractmethod
+    def at_rest(self, velocity: float) -> bool:
+        """Whether every degree of freedom moves slower than ``velocity``."""
+
+    @property
+    @abc.abstractmethod
+    def model(self) -> Any:
+        """The ``mujoco.MjModel`` (for renderers)."""
+
+    @property
+    @abc.abstractmethod
+    def data(self) -> Any:
+        """The ``mujoco.MjData`` (for renderers)."""
+
+
 class Backend(abc.ABC):
     """Where joint commands go and joint states come from (MuJoCo, BEAR bus, ...).
 
@@ -125,9 +185,16 @@ class Backend(abc.ABC):
     def close(self) -> None:
         """Release the resource. Idempotent."""
 
+    #: Whether the robot itself is simulated (waits may then be fast-forwarded).
+    simulated: bool = False
+
     def faults(self) -> list[BackendFault]:
         """Faults detected since the last call (and clears them). Default: none."""
         return []
+
+    def cell(self) -> SimulatedCell | None:
+        """The simulated cell behind this backend, if any. Default: none (hardware)."""
+        return None
 
     @property
     def n(self) -> int:

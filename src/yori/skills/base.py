@@ -31,7 +31,17 @@ if TYPE_CHECKING:
     from yori.skills.context import PlanContext, Runtime
     from yori.skills.params.base import SkillParams
 
-__all__ = ["Action", "ControlMode", "Outcome", "Segment", "Skill", "SkillPlan", "Status"]
+__all__ = [
+    "Action",
+    "ActionKind",
+    "ControlKind",
+    "ControlMode",
+    "Outcome",
+    "Segment",
+    "Skill",
+    "SkillPlan",
+    "Status",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -45,6 +55,25 @@ class Status(enum.StrEnum):
     FAILURE = "failure"
 
 
+class ControlKind(enum.StrEnum):
+    """How a segment controls an arm's joints."""
+
+    STIFF = "stiff"
+    COMPLIANT = "compliant"
+
+
+class ActionKind(enum.StrEnum):
+    """A discrete effect at a segment boundary."""
+
+    ATTACH = "attach"
+    """Latch a body to the arm's tool point (weld in simulation; the tool changer on hardware)."""
+    DETACH = "detach"
+    APPLIANCE = "appliance"
+    """Send a command to a kitchen module."""
+    THROW = "throw"
+    """Launch a free body (the receive experiment's thrower; simulation only)."""
+
+
 @dataclass(frozen=True)
 class ControlMode:
     """How an arm is controlled during a segment (seed 3.2: stiff transport, compliant grasp).
@@ -53,25 +82,25 @@ class ControlMode:
     impedance with the given Cartesian stiffness (N/m) at the tool point.
     """
 
-    kind: str = "stiff"
+    kind: ControlKind = ControlKind.STIFF
     stiffness: float = 3000.0
     press_force: float = 0.0
     """Constant downward force (N) at the tool point, e.g. the squeegee pressing on the pan."""
 
     @classmethod
     def stiff(cls) -> ControlMode:
-        return cls("stiff")
+        return cls(ControlKind.STIFF)
 
     @classmethod
     def compliant(cls, stiffness: float = 400.0, press_force: float = 0.0) -> ControlMode:
-        return cls("compliant", float(stiffness), float(press_force))
+        return cls(ControlKind.COMPLIANT, float(stiffness), float(press_force))
 
 
 @dataclass(frozen=True)
 class Action:
     """A discrete effect at a segment boundary."""
 
-    kind: str  # attach | detach | appliance | throw
+    kind: ActionKind
     arm: str | None = None
     target: str = ""
     command: str = ""

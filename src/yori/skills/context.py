@@ -22,9 +22,10 @@ from yori.world.loads import CarriedLoads
 from yori.world.state import Held, WorldState
 
 if TYPE_CHECKING:
-    from yori.hardware.backend import Backend, JointState
+    from yori.hardware.backend import Backend, JointState, SimulatedCell
     from yori.kitchen.layout import KitchenLayout
-    from yori.skills.base import ControlMode
+    from yori.skills.base import Action, ControlMode, SkillPlan
+    from yori.world.loads import Payload
 
 __all__ = ["Held", "PlanContext", "Runtime", "WorldState", "tool_rotation"]
 
@@ -178,15 +179,34 @@ class Runtime:
     appliances: Any = None
     events: Callable[..., None] | None = None
     t: float = 0.0
-    extras: dict[str, Any] = field(default_factory=dict)
+    act: Callable[[Action], None] | None = None
+    """Carries out a segment action (set by the executor)."""
+    validated: dict[Any, tuple[SkillPlan, WorldState]] = field(default_factory=dict)
+    """Plans the checks validated, by call, with the belief after each (the executor runs a
+    validated plan as it is when the robot is where it was planned from)."""
+    payloads: dict[str, Payload] = field(default_factory=dict)
+    """What each arm carries now (the controller's model)."""
+    stop: str | None = None
+    """Why the run must stop at the end of this tick (an appliance fault, a throw without a
+    simulation); None while all is well."""
+    tracked: FloatArray | None = None
+    """The reference the stiff controller tracked this tick (compliant joints excluded)."""
+    catch_closest: dict[str, float] = field(default_factory=dict)
+    """Closest approach (m) of each thrown body to the catching gripper so far."""
+    caught: list[str] = field(default_factory=list)
+    """Bodies caught and still held."""
 
     @property
-    def sim(self) -> Any:
-        """The simulation of the cell: the backend itself (MuJoCo) or the physics behind an
-        emulated hardware backend (``backend.plant``); None on real hardware."""
-        if hasattr(self.backend, "object_pose"):
-            return self.backend
-        return getattr(self.backend, "plant", None)
+    def cell(self) -> SimulatedCell | None:
+        """The simulated cell behind the backend (MuJoCo, or an emulated BEAR backend's
+        plant); None on real hardware."""
+        return self.backend.cell()
+
+    def perform(self, action: Action) -> None:
+        """Carry out a segment action through the executor."""
+        if self.act is None:
+            raise RuntimeError("Runtime.act is not set: only an executor performs actions")
+        self.act(action)
 
     def emit(self, kind: str, **fields: Any) -> None:
         if self.events is not None:

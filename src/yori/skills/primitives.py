@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 
 from yori.exceptions import NoSolutionFound
 from yori.planning.trajectory import Trajectory, concatenate
-from yori.skills.base import Action, ControlMode, Segment
+from yori.skills.base import Action, ActionKind, ControlMode, Segment
 from yori.skills.context import APPROACH_CLEARANCE, LIFT, Held, PlanContext
 from yori.world.collision import Contact
 
@@ -228,7 +228,7 @@ def attach(ctx: PlanContext, arm: str, name: str) -> Action:
     mass = float(spec.mass) if spec is not None else 0.0
     # taken out of the container it rested in
     ctx.state = ctx.state.with_inside(name, None).with_held(arm, Held(name, tcp_T_obj, mass))
-    return Action("attach", arm=arm, target=name)
+    return Action(ActionKind.ATTACH, arm=arm, target=name)
 
 
 def detach(ctx: PlanContext, arm: str) -> Action:
@@ -237,7 +237,7 @@ def detach(ctx: PlanContext, arm: str) -> Action:
     held = ctx.state.held[arm]
     ctx.state = ctx.state.with_held(arm, None)
     ctx.settle(held.name, ctx.tcp(arm) @ held.tcp_T_object)
-    return Action("detach", arm=arm, target=held.name)
+    return Action(ActionKind.DETACH, arm=arm, target=held.name)
 
 
 def pick(ctx: PlanContext, arm: str, name: str, stiffness: float) -> list[Segment]:

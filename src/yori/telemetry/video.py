@@ -69,7 +69,7 @@ class VideoRecorder:
         )  # fmt: skip
 
     def __call__(self, rt: Any) -> None:
-        sim = rt.sim
+        sim = rt.cell
         if sim is None or rt.t + 1e-9 < self._next:
             return
         if self._renderer is None:

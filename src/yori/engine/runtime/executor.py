@@ -10,6 +10,7 @@ channels) to the end.
 
 from __future__ import annotations
 
+import enum
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -23,6 +24,7 @@ from yori.control.inverse_dynamics import InverseDynamicsController
 from yori.control.reference import Reference
 from yori.control.safety import SafetyGuard, SafetyLimits
 from yori.engine.runtime.handover import Handover
+from yori.engine.runtime.log_sink import LogSink
 from yori.engine.runtime.runners import Runner, hold_all, make_runner
 from yori.hardware.backend import Backend, BackendFault, JointCommand
 from yori.robot.model import RobotModel
@@ -45,11 +47,22 @@ OBJECT_LOG_KEEP = 1.0
 """... or this long (s) after: a resting object costs the log one message a second."""
 
 
+class RunStatus(enum.StrEnum):
+    """How a run ended."""
+
+    COMPLETED = "completed"
+    FAILED = "failed"
+    """A step failed (or the run exceeded its time limit)."""
+    FAULTED = "faulted"
+    """The safety guard, the backend or an appliance stopped the run."""
+    INTERRUPTED = "interrupted"
+
+
 @dataclass
 class ExecutionResult:
     """How a run ended."""
 
-    status: str  # completed | failed | faulted | interrupted
+    status: RunStatus
     duration: float
     outcomes: list[tuple[str, Any, Outcome]] = field(default_factory=list)
     reason: str = ""
@@ -72,7 +85,7 @@ class Executor:
         factory: Callable[[Any], Any],
         *,
         appliances: Any = None,
-        log: Any = None,
+        log: LogSink | None = None,
         realtime: bool = False,
         fast_forward: bool = True,
         observers: tuple[Callable[[Runtime], None], ...] = (),
@@ -122,11 +135,11 @@ class Executor:
     def _log_objects(self, backend: Backend, t: float) -> None:
         """Object poses of a simulated cell (a backend with ``objects``: hardware has no such
         view), each when it moved (:data:`OBJECT_LOG_MOVE`) or every :data:`OBJECT_LOG_KEEP`."""
-        pose_of: Callable[[str], Any] | None = getattr(backend, "object_pose", None)
-        if pose_of is None:
+        cell = backend.cell()
+        if cell is None or self.log is None:
             return
-        for name in getattr(backend, "objects", ()):
-            T: np.ndarray = np.array(pose_of(name), dtype=np.float64)
+        for name in cell.objects:
+            T: np.ndarray = np.array(cell.object_pose(name), dtype=np.float64)
             last = self._objects_logged.get(name)
             if (
                 last is not None
@@ -162,30 +175,28 @@ class Executor:
     def _act(self, rt: Runtime, action: Action) -> None:
         """Carry out a segment action. Latching and releasing are the tool changer's own
         mechanics on hardware (nothing to send); in simulation they weld / free the body."""
-        sim: Any = rt.sim
-        if action.kind == "attach":
-            if sim is not None:
-                sim.attach(action.arm, action.target)
-            rt.extras.setdefault("payload", {})[action.arm] = self._payload(action.target)
-        elif action.kind == "detach":
-            if sim is not None:
-                sim.detach(action.arm)
-            loads = rt.extras.setdefault("payload", {})
+        cell = rt.cell
+        if action.kind == "attach" and action.arm is not None:
+            if cell is not None:
+                cell.attach(action.arm, action.target)
+            rt.payloads[action.arm] = self._payload(action.target)
+        elif action.kind == "detach" and action.arm is not None:
+            if cell is not None:
+                cell.detach(action.arm)
+            loads = rt.payloads
             loads.pop(action.arm, None)
             held = self.ctx.state.held
             for arm in [a for a in loads if a in held]:  # let go into a held container
                 loads[arm] = self._payload(held[arm].name)
         elif action.kind == "throw":
-            if sim is None:
-                rt.extras["fault"] = (
-                    "receive needs the simulated box: no perception on hardware yet"
-                )
+            if cell is None:
+                rt.stop = "receive needs the simulated box: no perception on hardware yet"
             else:
-                _throw(sim, action.target, action.args["position"], action.args["velocity"])
+                cell.throw(action.target, action.args["position"], action.args["velocity"])
         elif action.kind == "appliance" and self.appliances is not None:
             problem = self.appliances.command(action.target, action.command, action.args)
             if problem:
-                rt.extras["fault"] = problem
+                rt.stop = problem
         self._emit("action", rt.t, name=f"{action.kind} {action.target}", message=action.command)
 
     def _command(self, rt: Runtime, controllers: dict[Any, Any]) -> JointCommand:
@@ -196,11 +207,11 @@ class Executor:
         apparent inertia matches the light BEAR wrist (Koala) so the damping stays stable at
         1 kHz (a larger apparent inertia drives the wrist roll unstable).
         """
-        payloads = rt.extras.get("payload", {})
+        payloads = rt.payloads
         pkey = tuple(sorted(payloads.items()))
         model = self._model(payloads)
         ref = self._handover.reference(rt)
-        rt.extras["tracked"] = ref.q
+        rt.tracked = ref.q
         stiff = controllers.get(("id", pkey))
         if stiff is None:
             stiff = controllers[("id", pkey)] = InverseDynamicsController(
@@ -243,14 +254,14 @@ class Executor:
             appliances=self.appliances,
             events=lambda kind, t=0.0, **f: self._emit(kind, t, **f),
         )
-        rt.extras["act"] = lambda action: self._act(rt, action)
-        rt.extras["validated"] = self.validated
+        rt.act = lambda action: self._act(rt, action)
+        rt.validated = self.validated
         tree: Runner = make_runner(self.root, self.factory)
         guard = SafetyGuard(SafetyLimits.from_description(tracking_error=0.35), backend.joint_names)
         controllers: dict[Any, Any] = {}
         dt = backend.dt
         k = 0
-        status, reason, fault = "completed", "", None
+        status, reason, fault = RunStatus.COMPLETED, "", None
         max_err = 0.0
         next_appliance = 0.0
         self._emit("run_started", 0.0, name=self.root.label)
@@ -268,13 +279,13 @@ class Executor:
                 for bf in backend_faults:
                     self._fault(rt.t, bf)
                 f = guard.check(rt.state, command, ref, backend_faults)
-                if f is None and "fault" in rt.extras:
-                    reason = str(rt.extras.pop("fault"))
-                    status = "faulted"
+                if f is None and rt.stop is not None:
+                    reason, rt.stop = rt.stop, None
+                    status = RunStatus.FAULTED
                     self._fault(rt.t, BackendFault(None, reason, "appliance"))
                     break
                 if f is not None:
-                    fault, reason, status = f, f.reason, "faulted"
+                    fault, reason, status = f, f.reason, RunStatus.FAULTED
                     if not backend_faults:  # the guard's own finding (limits, tracking, stale)
                         self._fault(rt.t, BackendFault(f.joint, f.reason, str(f.code)))
                     break
@@ -295,11 +306,11 @@ class Executor:
                     observe(rt)
                 if tree_status is not Status.RUNNING:
                     if tree_status is Status.FAILURE:
-                        status = "failed"
+                        status = RunStatus.FAILED
                         reason = tree.outcome.reason if tree.outcome else "failed"
                     break
                 if rt.t > self.max_duration:
-                    status, reason = "failed", f"run exceeded {self.max_duration:g} s"
+                    status, reason = RunStatus.FAILED, f"run exceeded {self.max_duration:g} s"
                     break
                 if self.realtime:
                     lag = wall0 + (k + 1) * dt - time.perf_counter()
@@ -309,15 +320,15 @@ class Executor:
                     k = self._fast_forward(rt, tree, k)
                 k += 1
         except KeyboardInterrupt:
-            status, reason = "interrupted", "interrupted by SIGINT"
+            status, reason = RunStatus.INTERRUPTED, "interrupted by SIGINT"
             self._emit("interrupted", rt.t, message=reason)
             self._safe_stop(rt, reason)
             raise
         finally:
-            if status != "completed":
-                reason = _during(tree, reason) if status == "faulted" else reason
+            if status is not RunStatus.COMPLETED:
+                reason = _during(tree, reason) if status is RunStatus.FAULTED else reason
                 tree.cancel(rt, f"run {status}: {reason}")
-                if status != "interrupted":
+                if status is not RunStatus.INTERRUPTED:
                     self._safe_stop(rt, reason)
             else:
                 hold_all(rt)
@@ -336,7 +347,8 @@ class Executor:
     def _stiff_error(self, rt: Runtime) -> float:
         """Largest |q_ref - q| over the joints under stiff control (a compliant arm gives way
         by design: tossing, pressing, absorbing a catch)."""
-        err = np.abs(rt.extras.get("tracked", rt.q_ref) - rt.state.q)
+        tracked = rt.q_ref if rt.tracked is None else rt.tracked
+        err = np.abs(tracked - rt.state.q)
         for arm, mode in rt.modes.items():
             if mode.kind == "compliant":
                 err[self._arm_joints[arm]] = 0.0
@@ -353,7 +365,7 @@ class Executor:
         soon as a step ends or something else starts. Off with ``--realtime`` or
         ``fast_forward=False``; hardware backends never fast-forward.
         """
-        if not getattr(self.backend, "simulated", False):
+        if not self.backend.simulated:
             return k
         idle = tree.idle_for(rt)
         if idle < FAST_FORWARD_MIN or not self._at_rest(rt):
@@ -404,18 +416,17 @@ class Executor:
         appliances = self.appliances
         appliances.advance_to(rt.t)
         for f in appliances.faults():
-            rt.extras["fault"] = f"appliance {f.device}: {f.reason}"
+            rt.stop = f"appliance {f.device}: {f.reason}"
         if self.log is not None:
             for name, status in appliances.statuses().items():
                 if status is not None:
                     self.log.appliance(rt.t, name, status.type_name, dict(status.values))
 
     def _at_rest(self, rt: Runtime) -> bool:
-        data = getattr(self.backend, "data", None)
-        if data is None:
+        cell = self.backend.cell()
+        if cell is None:
             return False
-        moving = float(np.max(np.abs(data.qvel))) if data.qvel.size else 0.0
-        return moving < REST_VELOCITY and float(np.max(np.abs(rt.q_ref - rt.state.q))) < 2e-3
+        return cell.at_rest(REST_VELOCITY) and float(np.max(np.abs(rt.q_ref - rt.state.q))) < 2e-3
 
     def _safe_stop(self, rt: Runtime, reason: str) -> None:
         """Damping for ``STOP_TICKS`` ticks, then the backend's own safe stop."""
@@ -447,15 +458,3 @@ def _during(tree: Runner, reason: str) -> str:
         return reason
     names = ", ".join(f"{r.step_id} {r.node.label!r} ({r.node.pos})" for r in steps)
     return f"during step {names}: {reason}"
-
-
-def _throw(backend: Any, name: str, position: Any, velocity: Any) -> None:
-    """Launch a free body in the simulation (the receive experiment's thrower)."""
-    model, data = backend.model, backend.data
-    body = backend.body_id(name)
-    jnt = int(model.body_jntadr[body])
-    qadr, vadr = int(model.jnt_qposadr[jnt]), int(model.jnt_dofadr[jnt])
-    data.qpos[qadr : qadr + 3] = position
-    data.qpos[qadr + 3 : qadr + 7] = [1.0, 0.0, 0.0, 0.0]
-    data.qvel[vadr : vadr + 3] = velocity
-    data.qvel[vadr + 3 : vadr + 6] = 0.0

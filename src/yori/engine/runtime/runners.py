@@ -125,14 +125,14 @@ class SkillRunner(Runner):
     def initialise(self, rt: Runtime) -> None:
         ctx = rt.ctx
         ctx.with_waist = self.with_waist
-        stored = rt.extras.get("validated", {}).pop(self.key, None)
+        stored = rt.validated.pop(self.key, None)
         # the food about to be grasped (by this step, or by a branch of the block this waist
         # turn starts) is not where the checks planned the grasp: plan afresh
         block = getattr(self.skill, "block", None)
         grasps = [self.node] if block is None else [seq.first_call() for _a, seq in block.branches]
         for node in [n for n in grasps if n is not None and _relocate_food(rt, n)]:
             stored = None
-            rt.extras.get("validated", {}).pop(id(node), None)  # the grasp plans afresh too
+            rt.validated.pop(id(node), None)  # the grasp plans afresh too
         owned: set[int] = set(self.extra)
         for arm in self.arms:
             owned.update(ctx.planner.owned(arm, self.with_waist))
@@ -166,7 +166,7 @@ class SkillRunner(Runner):
             self.table = seg.trajectory.sample(grid)
         rt.modes.update(seg.modes)
         for action in seg.start:
-            rt.extras["act"](action)
+            rt.perform(action)
 
     def update(self, rt: Runtime) -> tuple[Status, str]:
         if self.plan is None:
@@ -190,7 +190,7 @@ class SkillRunner(Runner):
             rt.dq_ref[self.owned] = 0.0
             rt.ddq_ref[self.owned] = 0.0
             for action in seg.end:
-                rt.extras["act"](action)
+                rt.perform(action)
             self.index += 1
             seg = self._segment()
             if seg is not None:
@@ -399,14 +399,14 @@ def _relocate_food(rt: Runtime, node: PlanNode) -> bool:
     food poured or tossed slides and tumbles where the belief cannot follow it) and move the
     belief there when it is more than :data:`RELOCATE_TOLERANCE` off. True when it moved.
     Hardware has no such view: the belief stands."""
-    sim = rt.sim
+    cell = rt.cell
     name = node.params.picks_up() if isinstance(node, SkillCall) else None
-    if sim is None or name is None:
+    if cell is None or name is None:
         return False
     spec = rt.ctx.layout.objects().get(name)
-    if spec is None or spec.type != "food" or name not in getattr(sim, "objects", ()):
+    if spec is None or spec.type != "food" or name not in cell.objects:
         return False
-    seen = np.asarray(sim.data.xipos[sim.body_id(name)], dtype=float)
+    seen = cell.object_centre(name)
     if float(np.linalg.norm(seen - rt.ctx.centre(name))) <= RELOCATE_TOLERANCE:
         return False
     rt.ctx.relocate(name, seen)

@@ -20,7 +20,14 @@ from typing import Any
 import numpy as np
 
 from yori.exceptions import InvalidInputError
-from yori.hardware.backend import Backend, BackendFault, FloatArray, JointCommand, JointState
+from yori.hardware.backend import (
+    Backend,
+    BackendFault,
+    FloatArray,
+    JointCommand,
+    JointState,
+    SimulatedCell,
+)
 from yori.hardware.bear.driver import BearBusDriver, BusStatus, NodeSpec
 from yori.hardware.bear.faults import FaultLimits
 from yori.hardware.bear.topology import BusConfig, default_topology, validate_topology
@@ -134,6 +141,11 @@ class BearBackend(Backend):
     def plant(self) -> Backend | None:
         """The physics behind the emulated actuators (None on real hardware)."""
         return self._plant if self.emulate else None
+
+    def cell(self) -> SimulatedCell | None:
+        """The emulated plant's simulated cell (a MuJoCo plant); none on real hardware."""
+        plant = self.plant
+        return plant.cell() if plant is not None else None
 
     def close(self) -> None:
         for d in self.drivers:

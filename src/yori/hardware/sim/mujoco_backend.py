@@ -29,7 +29,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from yori._optional import require
 from yori.exceptions import HardwareError, InvalidInputError, UnknownNameError
-from yori.hardware.backend import Backend, BackendFault, JointCommand, JointState
+from yori.hardware.backend import (
+    Backend,
+    BackendFault,
+    JointCommand,
+    JointState,
+    SimulatedCell,
+)
 from yori.hardware.sim.options import SimOptions
 from yori.hardware.sim.scene import CompiledScene, compile_scene
 from yori.robot.description import ARMS, RobotDescription, load_description
@@ -52,7 +58,7 @@ class _Wrench:
     ticks_left: int | None
 
 
-class MujocoBackend(Backend):
+class MujocoBackend(Backend, SimulatedCell):
     """The robot (and whatever the scene holds) in MuJoCo, one control period per command."""
 
     simulated = True
@@ -259,6 +265,29 @@ class MujocoBackend(Backend):
     def held(self, arm: str) -> str | None:
         """The object ``arm`` holds, if any."""
         return self._held.get(arm)
+
+    def cell(self) -> SimulatedCell:
+        return self
+
+    def object_centre(self, name: str) -> FloatArray:
+        """World position of body ``name``'s centre of mass."""
+        _, data = self._require()
+        return np.array(data.xipos[self.body_id(name)], dtype=float)
+
+    def throw(self, name: str, position: ArrayLike, velocity: ArrayLike) -> None:
+        """Launch free body ``name`` from ``position`` (upright) at ``velocity``."""
+        scene, data = self._require()
+        model = scene.model
+        jnt = int(model.body_jntadr[self.body_id(name)])
+        qadr, vadr = int(model.jnt_qposadr[jnt]), int(model.jnt_dofadr[jnt])
+        data.qpos[qadr : qadr + 3] = position
+        data.qpos[qadr + 3 : qadr + 7] = [1.0, 0.0, 0.0, 0.0]
+        data.qvel[vadr : vadr + 3] = velocity
+        data.qvel[vadr + 3 : vadr + 6] = 0.0
+
+    def at_rest(self, velocity: float) -> bool:
+        _, data = self._require()
+        return not data.qvel.size or float(np.max(np.abs(data.qvel))) < velocity
 
     def attach(self, arm: str, body_name: str) -> None:
         """Hold free body ``body_name`` rigidly at ``arm``'s flange, in its current pose."""

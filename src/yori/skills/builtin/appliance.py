@@ -6,7 +6,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from yori.skills.base import Action, Skill, SkillPlan
+from yori.skills.base import Action, ActionKind, Skill, SkillPlan
 from yori.skills.context import PlanContext
 from yori.skills.params.appliance import ApplianceParams
 from yori.skills.primitives import hold
@@ -22,5 +22,5 @@ class ApplianceSkill(Skill):
         p = self.params
         ctx.state = ctx.state.with_q(q_start.copy())
         seg = hold(ctx, (), 0.05, f"{p.device}.{p.command}")
-        action = Action("appliance", target=p.device, command=p.command, args=dict(p.args))
+        action = Action(ActionKind.APPLIANCE, target=p.device, command=p.command, args=dict(p.args))
         return SkillPlan((replace(seg, start=(action,)),), ctx.state.q.copy())

@@ -6,7 +6,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from yori.skills.base import Action, Skill, SkillPlan
+from yori.skills.base import Action, ActionKind, Skill, SkillPlan
 from yori.skills.context import PlanContext, Runtime
 from yori.skills.primitives import hold, move_tcp
 
@@ -28,7 +28,7 @@ class Dispense(Skill):
             segments.append(move_tcp(ctx, p.arm, ctx.place_pose(p.arm, at), f"container to {at}"))  # type: ignore[attr-defined]
         grams = float(p.amount) * 1000.0  # type: ignore[attr-defined]
         action = Action(
-            "appliance",
+            ActionKind.APPLIANCE,
             target=p.dispenser,  # type: ignore[attr-defined]
             command="dispense",
             args={"spice": p.spice, "amount": float(p.amount)},  # type: ignore[attr-defined]

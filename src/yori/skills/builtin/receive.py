@@ -40,9 +40,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from yori.exceptions import InfeasibleError, InvalidInputError, NoSolutionFound
+from yori.exceptions import HardwareError, InfeasibleError, InvalidInputError, NoSolutionFound
 from yori.planning.joint_planner import ToolTarget
-from yori.skills.base import Action, ControlMode, Segment, Skill, SkillPlan
+from yori.skills.base import Action, ActionKind, ControlMode, Segment, Skill, SkillPlan
 from yori.skills.context import Held, PlanContext, Runtime
 from yori.skills.params.receive import ReceiveParams
 from yori.skills.primitives import payloads
@@ -276,7 +276,7 @@ class Receive(Skill):
             modes={p.arm: ControlMode.stiff()},
             start=(
                 Action(
-                    "throw",
+                    ActionKind.THROW,
                     target=p.object,
                     args={"position": flight.launch.copy(), "velocity": flight.velocity.copy()},
                 ),
@@ -307,7 +307,7 @@ class Receive(Skill):
             duration=hold_for,
             trajectory=ctx.planner.segment(icpt.q, icpt.q, hold_for),
             modes={p.arm: soft},
-            start=(Action("attach", arm=p.arm, target=p.object),),
+            start=(Action(ActionKind.ATTACH, arm=p.arm, target=p.object),),
             check=still_held,
             payloads=payloads(ctx),
         )
@@ -362,8 +362,10 @@ def _facing(ctx: PlanContext, arm: str, q: FloatArray, p_body: FloatArray) -> Fl
 
 
 def _pose(rt: Runtime, name: str) -> FloatArray:
-    backend: Any = rt.sim  # the simulation of the cell (object poses)
-    return np.asarray(backend.object_pose(name), dtype=np.float64)
+    cell = rt.cell  # the simulated cell (object poses); the throw refuses to run without one
+    if cell is None:
+        raise HardwareError("receive needs the simulated box: no perception on hardware yet")
+    return np.asarray(cell.object_pose(name), dtype=np.float64)
 
 
 def _box_centre(rt: Runtime, name: str, box_half: float) -> FloatArray:
@@ -381,8 +383,7 @@ def _conditions(arm: str, name: str, box_half: float) -> tuple[Any, Any, Any]:
 
     def near(rt: Runtime) -> bool:
         d = gap(rt)
-        closest = rt.extras.setdefault("receive_closest", {})
-        closest[name] = min(closest.get(name, np.inf), d)
+        rt.catch_closest[name] = min(rt.catch_closest.get(name, np.inf), d)
         if d < CAPTURE_DISTANCE:
             tcp = rt.ctx.tcp(arm, rt.state.q)
             latched["tcp_box"] = np.asarray(np.linalg.solve(tcp, _pose(rt, name)), dtype=np.float64)
@@ -392,18 +393,18 @@ def _conditions(arm: str, name: str, box_half: float) -> tuple[Any, Any, Any]:
     def missed(rt: Runtime) -> str | None:
         if "tcp_box" in latched:
             return None
-        closest = rt.extras.get("receive_closest", {}).get(name, np.inf)
+        closest = rt.catch_closest.get(name, np.inf)
         return f"{name} was not caught (closest {closest:.3f} m, capture {CAPTURE_DISTANCE} m)"
 
     def still_held(rt: Runtime) -> str | None:
-        holder = getattr(rt.sim, "held", None)
-        if holder is not None and holder(arm) != name:
+        cell = rt.cell
+        if cell is not None and cell.held(arm) != name:
             return f"{name} is no longer latched by the {arm} arm"
         tcp_box = np.linalg.solve(rt.ctx.tcp(arm, rt.state.q), _pose(rt, name))
         drift = float(np.linalg.norm(tcp_box[:3, 3] - latched["tcp_box"][:3, 3]))
         if drift > DROP_DISTANCE:
             return f"{name} slipped {drift:.3f} m in the {arm} gripper"
-        rt.extras.setdefault("receive_caught", []).append(name)
+        rt.caught.append(name)
         return None
 
     return near, missed, still_held
