@@ -63,7 +63,7 @@ def main() -> None:
         rows = found[dish] = fingerprint(ROOT / "recipes" / f"{dish}.yaml")
         took = time.perf_counter() - t0
         old = saved.get(dish)
-        same = "-" if old is None else f"{sum(a == b for a, b in zip(old, rows))}/{len(old)}"
+        same = "-" if old is None else f"{sum(a == b for a, b in zip(old, rows, strict=False))}/{len(old)}"
         print(f"| {dish} | {len(rows)} | {took:.1f} | {same} |")
     if args.save:
         args.save.write_text(json.dumps(found, indent=1))
