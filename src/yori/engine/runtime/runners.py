@@ -20,6 +20,7 @@ from yori.engine.compiler.plan import Parallel, PlanNode, Sequence, SkillCall
 from yori.exceptions import YoriError
 from yori.skills.base import Outcome, Segment, Skill, SkillPlan, Status
 from yori.skills.context import Runtime
+from yori.skills.params.base import SkillParams
 
 __all__ = ["Runner", "make_runner"]
 
@@ -436,6 +437,15 @@ def hold_all(rt: Runtime) -> None:
     rt.ddq_ref[:] = np.zeros_like(rt.ddq_ref)
 
 
+class WaistTurnParams(SkillParams):
+    """The waist turn the executor adds before a parallel block (not written in recipes)."""
+
+    skill_name = "waist_turn"
+
+    def summary(self) -> str:
+        return "waist_turn"
+
+
 def _turn_call(block: Parallel) -> SkillCall:
     """A synthetic plan node for the waist turn before ``block`` (for events and reports)."""
     from yori.skills.params.base import Claims
@@ -445,7 +455,7 @@ def _turn_call(block: Parallel) -> SkillCall:
         pos=block.pos,
         via=block.via,
         skill="waist_turn",
-        params=None,  # type: ignore[arg-type]
+        params=WaistTurnParams(),
         arms=(),
         claims=Claims(),
     )
