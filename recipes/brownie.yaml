@@ -1,34 +1,9 @@
 # yaml-language-server: $schema=../src/yori/schemas/json/recipe.schema.json
-# Brownie (seed Fig. 3.1): batter sweetened under the dispenser and mixed in the rotating
-# mixer's detachable pot, poured into the tray, baked in the convection oven, served on the
-# trolley.
-#
-# Re-fitted to plan-time collision checking (the spicy fried chicken's pattern): each place an
-# arm works at is a `parallel` block, so the waist turns once before it and stays put inside.
-# What changed in the choreography, and why:
-# - The LEFT arm does all the pot work. The right arm cannot reach the dispenser outlet (it is
-#   on the robot's left) nor pour over the tray on the trolley behind the robot (the waist
-#   stops at 150 deg; the left arm reaches the tray from there, the right one cannot).
-# - The pot is carried level, low and near the chest between places (waypoints
-#   rotating_pot.pot_carry, spice_dispenser.pot_clear, trolley.pot_return) instead of
-#   through `pose: ready`: the ready pose tilts a held pot by 30 deg and holds it 0.88 m out,
-#   where a waist turn sweeps it through the dispenser head, the pasta cooker or the oven.
-#   pot_clear sits to the dispenser's left so the turn back to the mixer stops the pot short
-#   of the salamander.
-# - Under the dispenser the pot goes in level from spice_dispenser.pot_approach to
-#   spice_dispenser.pot_outlet, 4 cm lower than `outlet` (the pot is 16 cm tall: at `outlet`
-#   its rim would touch the nozzles).
-# - The pot pours from trolley.tray_pour, high above the tray: a direct move from the chest
-#   sweeps the pot through the box standing beside the tray. After pouring the pot goes back to
-#   the mixer (the tray is the right arm's next).
-# - The RIGHT arm carries the tray: trolley.tray_carry (in front of the processor) brings it,
-#   after the waist turn, right before the oven, and it is pushed in under the salamander from
-#   oven.tray_front. The left arm's empty move to rotating_pot.hand_rest at the start of the
-#   oven blocks only fixes the waist angle (-80 deg, between mixer and oven): from the oven's
-#   own bearing the right arm cannot push the tray in without its path arcing into the cavity
-#   top, and at -90 deg its forearm grazes the cavity's side wall. Taken out, the tray goes
-#   to oven.tray_out (the same place relative to the chest as tray_carry) before the turn back
-#   to the trolley: from tray_front the turn needs a tuck that shakes the wrist roll 0.3 rad.
+# Brownie (seed Fig. 3.1): batter sweetened under the spice dispenser and mixed in the rotating
+# mixer's pot, poured into the tray on the trolley, baked in the convection oven, served on the
+# trolley. The left arm does the pot work, the right arm carries the tray; each place an arm
+# works at is a `parallel` block (one waist turn before it). Why the waypoint frames are where
+# they are: their descriptions (`yori-cli kitchen frames`) and docs/limitations.md.
 yori: 1
 kind: recipe
 name: brownie

@@ -1,10 +1,8 @@
 # yaml-language-server: $schema=../src/yori/schemas/json/recipe.schema.json
 # Spicy Fried Chicken (seed Fig. 3.1): breaded chicken fried in the basket, then seasoned with
-# chili, cajun spice and salt from the dispenser while the left arm tosses compliantly.
-#
-# The left arm does the cooking: the shelf, the fryer and the spice dispenser are on its side.
-# Each place it works at is a `parallel` block: the waist turns once to face that place (both
-# arms turn with it) and stays put while the arm works there.
+# chili, cajun spice and salt from the dispenser while the left arm tosses compliantly, and
+# poured onto the plate on the trolley. The left arm does the cooking (shelf, fryer and
+# dispenser are on its side); each place it works at is a `parallel` block (one waist turn).
 yori: 1
 kind: recipe
 name: spicy_fried_chicken
@@ -78,8 +76,6 @@ steps:
         - move: {arm: left, pose: ready}
           name: basket back in front of the chest
     name: chicken onto the plate
-  # The basket stays in the left hand: parking it back on the fryer lift is refused at plan
-  # time (the dropped chicken is believed to float at deep_fryer.drop, right above the seat, and
-  # the basket's way down onto the seat sweeps through it; see tests/test_dishes_feasible.py).
+  # The basket stays in the left hand (docs/limitations.md, item 14).
   - appliance: {device: deep_fryer, command: "off"}
   - appliance: {device: trolley, command: advance}

@@ -1,53 +1,10 @@
 # yaml-language-server: $schema=../src/yori/schemas/json/recipe.schema.json
-# Steak Frites (seed chapter 3, Fig. 3.7): fries into the fry basket, basket into the deep
-# fryer, steak seared on the induction pan while the fries cook, fries seasoned under the spice
-# dispenser with a compliant toss, the dual-arm squeegee sweep of the steak in the pan (pan arm
-# stiff, squeegee arm compliant), plating on the dish trolley, and the trolley presenting it.
-#
-# Who works where: the left arm does the cooking (shelf, fryer, dispenser and the pan are on its
-# side); the right arm wears the squeegee for the sweep. Each place an arm works at is a
-# `parallel` block: the waist turns once to face it and stays put while the arm works there
-# (the pattern of spicy_fried_chicken.yaml).
-#
-# Choreography changed from the seed's version, to fit plan-time collision checking:
-# - The steak is picked with the bare gripper and let go over the pan on the cooktop (the tool
-#   changer latches one body per arm: tongs-then-grasp is not modelled). Food let go above a
-#   container rests in it (and moves with it).
-# - The fries (one rigid paper tray in the model) are poured symbolically over the basket on the
-#   fryer lift and let go into it (the chicken's drop), so they go into the oil with the basket;
-#   the tray is not put back on the shelf (it would take the fries with it). The pour takes 3 s
-#   (2 s jerks the wrist roll past its limit).
-# - The basket waits for the fries on the fryer lift (seed: the left arm wears it first).
-# - The sweep is done in the pan, not across the ring onto the plate: the plates live on the
-#   trolley, behind the robot, out of the squeegee arm's reach while the pan arm holds the pan.
-#   The steak is let go at cooktop.steak_spot (10.5 cm in from the pan centre) and the right arm
-#   strokes the squeegee (compliant, 6 N, 3 x 10 cm) over the free half of the pan toward
-#   cooktop.sweep_end: in the MuJoCo scene the pan is a solid cylinder, so the steak lies 4.5 cm
-#   above where the belief puts it, and a squeegee landing on it jams the held pan (left wrist
-#   pitch 10.75 N m > 10.5 in the first physics run); see /work/notes/blockers.md.
-#   The squeegee arm waits at ready while the left arm takes the pan, then goes to
-#   cooktop.squeegee_wait (high over the pan) through spice_dispenser.squeegee_face (a first place
-#   at the dispenser's bearing, so the block's waist stays at 60 deg): straight from ready its
-#   forearm sweeps through the held pan (plan-time checks do not test one arm against the other
-#   arm's load). After the sweep the pan waits 1.5 s for the squeegee to lift off.
-#   The left arm takes the pan at the pasta dish's 60 deg waist angle (spice_dispenser.pan_face)
-#   while the squeegee arm (after 3.6 s still, so the waist turn has settled) goes over it.
-# - Plating (changed in session 4): the pan tipped about its handle (a 5-DoF arm holding it on
-#   its 0.30 m handle) pours ~0.2 m sideways of its centre, and no pan pose the left arm reaches
-#   over the trolley puts that rim over plate_2 (the steak slid onto the floor). So after the
-#   sweep the squeegee rises off the pan and the pan is parked back on the cooktop from the
-#   sweep's waist angle (`waist: keep`: no turn with the pan held), the squeegee goes back to
-#   the rack, and the left arm lifts the steak out of the pan with the bare gripper (as it put
-#   it in) and lets it go on the fries on plate_2 (`release at: plate_2`: on top of what is in
-#   it).
-# - Both fries and steak go onto plate_2 (the left arm's side of the trolley), not plate_1.
-# - The basket turns to the trolley from deep_fryer.basket_carry and back from
-#   trolley.basket_return (frames added for this dish: from the ready pose the held basket
-#   sweeps into the dispenser head / the rack's squeegee during the turn), and is parked back on
-#   the fryer lift before the left arm takes the pan.
-# - The pan's grasp axis points along its handle, 26 deg below horizontal (layout, shared with
-#   the pasta dish).
-# Passes every level of the check ladder, physics included (tests/test_dishes_physics.py).
+# Steak Frites (seed chapter 3, Fig. 3.7): fries into the fry basket and the deep fryer, the
+# steak seared on the induction pan while the fries cook, the fries seasoned under the spice
+# dispenser with a compliant toss, the dual-arm squeegee sweep in the pan (pan arm stiff,
+# squeegee arm compliant), fries and steak plated on the trolley. The left arm cooks, the right
+# arm wears the squeegee; each place an arm works at is a `parallel` block (one waist turn).
+# Where it departs from the seed's choreography, and why: docs/limitations.md.
 yori: 1
 kind: recipe
 name: steak_frites

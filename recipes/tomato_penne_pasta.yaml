@@ -1,43 +1,10 @@
 # yaml-language-server: $schema=../src/yori/schemas/json/recipe.schema.json
 # Tomato Penne Pasta (seed Fig. 3.1): penne boiled in the pasta cooker's basket, the tomato
-# sauce mixed in the rotating pot and poured into the induction pan, the drained pasta poured
-# into the sauce, seasoned with oregano and salt from the dispenser while the pan is tossed,
-# and plated on the trolley.
-#
-# Who works where: the left arm handles the penne (the shelf is on its side) and the pan; the
-# right arm the pot and the pasta basket (the pot, the pasta cooker and the cooktop are on its
-# side). Each place an arm works at is a `parallel` block: the waist turns once to face it and
-# stays put while the arm works there (the pattern of spicy_fried_chicken.yaml).
-#
-# Choreography changed from the seed's version, to fit plan-time collision checking:
-# - The oregano and salt go into the sauce in the pot under the dispenser (the LEFT arm carries
-#   the pot there through the brownie's frames rotating_pot.pot_carry, spice_dispenser.
-#   pot_approach/pot_outlet/pot_clear), the pot goes back on the mixer and spins to mix them in,
-#   then the right arm pours the sauce into the pan. Seasoning the pan under the dispenser (the
-#   earlier fit) held the 1.2 kg pan on its 0.30 m handle long enough to exceed the left wrist
-#   pitch's 15 s continuous rating (D002) once the held pan's true mass properties were modelled.
-# - The cup of penne is tipped over the basket and let go there (the penne is one body in the
-#   model: letting it go over the basket is what puts it in the basket; putting the cup back on
-#   the shelf would take the penne with it).
-# - Pot and basket each do their pour from one waist angle (set by an empty-arm stop at
-#   pasta_cooker.drop, between the mixer and the cooktop; the cooker is next to the cooktop), so
-#   neither turns with the waist while held. The basket pour's tilt passes the 55 deg spill
-#   angle (the plan's belief puts the penne in the pan).
-# - The pan is tossed right after it is lifted off the cooktop (the seed's "toss the pasta in the
-#   pan"; 1.4 Hz: 1.5 Hz exceeds the elbow jerk limit at this pose; the toss ends with a short
-#   stiff hold, so the soft arm is back on its plan before the pan is set down).
-# - The right arm is stowed after parking the basket: left over the cooktop/fryer (or at
-#   `ready`) it is in the way of the pan's handle on the way from the cooktop to the dispenser.
-# - Plating (session 4): the pan tipped about its handle pours ~0.2 m sideways of its centre
-#   and no pan pose the left arm reaches over the trolley puts that rim over plate_2 (the
-#   penne slid off beside it). So the tossed pan goes back on the cooktop from the toss's
-#   waist angle, and the left arm lifts the penne (one rigid body in the model) out of it with
-#   the bare gripper and lets it go on plate_2 (the left arm's side of the trolley).
-# - The pan's grasp axis points along its handle, 26 deg below horizontal (layout).
-# - The penne lands in the pan ~5 cm from (and upside down to) where the plan's landing model
-#   puts it: before the gripper takes it out, the executor looks where it is (in the
-#   simulation) and plans the waist turn and the grasp afresh there.
-# Passes every level of the check ladder, physics included (tests/test_dishes_physics.py).
+# sauce seasoned under the dispenser and mixed in the rotating pot, poured into the induction
+# pan, the drained pasta poured into the sauce, the pan tossed, the pasta plated on the trolley.
+# The left arm handles the penne and the pan, the right arm the pot and the pasta basket; each
+# place an arm works at is a `parallel` block (one waist turn). Where it departs from the seed's
+# choreography, and why: docs/limitations.md.
 yori: 1
 kind: recipe
 name: tomato_penne_pasta
