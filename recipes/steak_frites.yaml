@@ -115,7 +115,7 @@ steps:
     name: fetch the squeegee
 
   # 7. The dual-arm sweep in the pan: pan stiff in the left arm, squeegee compliant in the right.
-  #    The right branch names no place, so the left arm's first stop alone sets the waist (60 deg).
+  #    Both branches' first places (pan_face, squeegee_face) face the dispenser: waist 60 deg.
   - wait: {until: cooktop.timer_done, timeout: 300 s}
   - appliance: {device: cooktop, command: "off"}
   - parallel:

@@ -1,0 +1,44 @@
+"""The worked two-arm example of docs/recipes.md is the test recipe, and it plans.
+
+The dish (``tests/engine/recipes/two_arm_sweep.yaml``) has the shipped dishes' structure: one
+``parallel`` block per place, a two-branch block where the left arm takes the pan while the
+right arm brings the squeegee over it, the two-arm ``sweep`` between blocks, ``waist: keep``
+blocks while the pan is held.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+from yori.cli import main
+from yori.engine.compiler.compile import compile_or_raise
+from yori.engine.compiler.plan import Parallel
+
+ROOT = Path(__file__).resolve().parents[2]
+RECIPE = ROOT / "tests" / "engine" / "recipes" / "two_arm_sweep.yaml"
+
+
+def test_the_doc_shows_the_test_recipe() -> None:
+    doc = (ROOT / "docs" / "recipes.md").read_text(encoding="utf-8")
+    section = doc.split("## Writing a two-arm dish", 1)[1]
+    (block,) = re.findall(r"```yaml\n(.*?)```", section.split("Step by step", 1)[0], re.S)
+    text = RECIPE.read_text(encoding="utf-8")
+    assert block == text[text.index("yori: 1") :]
+
+
+def test_the_example_has_a_two_branch_block_and_a_two_arm_step() -> None:
+    plan = compile_or_raise(RECIPE)
+    blocks = [n for n in plan.root.walk() if isinstance(n, Parallel)]
+    assert [dict(b.branches).keys() >= {"left", "right"} for b in blocks].count(True) == 1
+    assert [c.skill for c in plan.skill_calls() if set(c.arms) == {"left", "right"}] == ["sweep"]
+
+
+def test_the_example_passes_static_kinematic_dynamic(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["validate", str(RECIPE), "--level", "dynamic", "--format", "json"]) == 0
+    (report,) = json.loads(capsys.readouterr().out)["files"]
+    assert report["levels_run"] == ["static", "kinematic", "dynamic"]
+    assert report["diagnostics"] == []
