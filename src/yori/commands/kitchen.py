@@ -23,13 +23,11 @@ from typing import Any
 
 __all__ = ["arm_reach", "register"]
 
-ROLLS = 36
-"""Rolls about the tool axis tried for a full-pose reach (10 deg apart)."""
-WAIST_STEP = math.radians(5.0)
-"""Waist step of the position-only scan, rad."""
+WAIST_STEP = math.radians(10.0)
+"""Waist step of the position-only scan, rad (the grid the executor's waist choice tries)."""
 WRIST_PITCHES = 7
 """Wrist-pitch values (evenly over its range) of the position-only scan."""
-SPAN_GAP_DEG = 20.0
+SPAN_GAP_DEG = 15.0
 """Waist angles further apart than this (deg) are reported as separate spans."""
 
 
@@ -228,10 +226,10 @@ def arm_reach(layout: Any, frame: Any, arm: str) -> dict[str, Any]:
     exact = solve_analytic(arm, ee, "model", lower=lo, upper=hi).feasible
     longest = math.hypot(A3 + A4 + TCP_OFFSET, D3 + D5)  # shoulder centre to tool point
     waists: list[float] = []
-    for waist in np.arange(lo[0], hi[0] + 1e-9, WAIST_STEP):
+    for waist in np.arange(math.ceil(lo[0] / WAIST_STEP), hi[0] / WAIST_STEP + 1e-9) * WAIST_STEP:
         if np.linalg.norm(T[:3, 3] - shoulder_centre(arm, float(waist))) > longest:
             continue  # no joint values put the tool point that far from the shoulder
-        for pitch in np.linspace(lo[4], hi[4], WRIST_PITCHES):
+        for pitch in sorted(np.linspace(lo[4], hi[4], WRIST_PITCHES), key=abs):
             hold = np.array([waist, 0.0, 0.0, 0.0, pitch, 0.0])
             if solve_analytic_position(
                 arm, T[:3, 3], hold, TCP_OFFSET, lower=lo, upper=hi
@@ -258,9 +256,9 @@ def _spans(waists: list[float]) -> list[list[float]]:
     spans: list[list[float]] = []
     for w in sorted(math.degrees(v) for v in waists):
         if spans and w - spans[-1][1] <= SPAN_GAP_DEG:
-            spans[-1][1] = round(w, 1)
+            spans[-1][1] = round(w, 1) + 0.0  # + 0.0: no "-0"
         else:
-            spans.append([round(w, 1), round(w, 1)])
+            spans.append([round(w, 1) + 0.0, round(w, 1) + 0.0])
     return spans
 
 
