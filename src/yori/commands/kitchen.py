@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import textwrap
 from pathlib import Path
 from typing import Any
 
@@ -179,7 +180,11 @@ def _print_frames(rows: list[dict[str, Any]]) -> None:
             f"{left:22s} {right:22s}".rstrip()
         )
         if row["description"]:
-            print(f"    {row['description']}")
+            print(
+                textwrap.fill(
+                    row["description"], 100, initial_indent=" " * 4, subsequent_indent=" " * 4
+                )
+            )
     print(
         "\narms: the arms whose tool point gets onto the frame with the tool axis along its "
         "approach (in\nparentheses: only with the axis relaxed); analytic IK, every joint within"
