@@ -40,6 +40,23 @@ def test_1_a_block_cannot_name_its_waist_angle(
     assert "parallel 'waist' must be 'keep'" not in out, out
 
 
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason="docs/limitations.md item 2")
+def test_2_a_waist_turn_carries_a_held_pot_around_the_modules(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    steps = (
+        "  - parallel:\n"
+        "      left:\n"
+        "        - tool_change: {arm: left, tool: pot}\n"
+        "        - move: {arm: left, pose: ready}\n"
+        "  - parallel:\n"
+        "      left:\n"
+        "        - transport: {arm: left, object: pot, to: spice_dispenser.pot_approach}\n"
+    )
+    out = _validate(tmp_path, steps, "kinematic", capsys)
+    assert "turn waist collides" not in out, out
+
+
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason="docs/limitations.md item 5")
 def test_5_a_worn_tool_cannot_grasp(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     steps = (

@@ -51,7 +51,7 @@ modules:
     pose: {ring: 2}
     size: [0.45, 0.40, 0.80]
     frames:
-      - {name: outlet, kind: outlet, position: [0.20, 0.0, 1.12], description: "hold the container centre here (nozzles 0.16 m above)"}
+      - {name: outlet, kind: outlet, position: [0.20, 0.0, 1.12], description: "hold a container's base here (the nozzles 0.16 m above: a low container such as the basket; a tall one has its own outlet frame)"}
       - {name: tray, kind: slot, position: [0.20, 0.0, 0.80], description: "drip tray under the outlet"}
       - {name: pan_face, kind: work, position: [0.0, -0.20, 1.15], description: "empty-arm waypoint at the dispenser's fryer-side front corner: a block starting here turns the waist to 60 deg, from where the left arm takes the pan off the cooktop and holds it under the nozzles"}
       - {name: pan_outlet, kind: outlet, position: [0.20, 0.04, 1.05], description: "hold a pan here (its bottom; lower than outlet: the pan's 0.30 m handle keeps the arm stretched); the left arm at waist 60 deg holds it ~8 cm toward the fryer side, its centre under nozzle_0"}
