@@ -39,8 +39,6 @@ RULES: dict[str, re.Pattern[str]] = {
 PENDING: dict[str, str] = {
     "src/yori/learning/smdra.py": "sibling ../shared",
     "src/yori/commands/friction.py": "sibling ../shared",
-    "src/yori/planning/ik/cli_support.py": "lead talk",
-    "src/yori/planning/ik/limits.py": "notes file outside the repository",
 }
 """Known hits in files other people are changing now: file -> the one rule it still breaks.
 An entry must still be needed (``test_pending_entries_are_still_needed``): delete it with the fix."""

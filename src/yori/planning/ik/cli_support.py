@@ -1,6 +1,6 @@
 """What ``yori-cli robot ik`` prints: JSON-able dicts of analytic IK branches.
 
-The lead's ``commands/robot.py`` parses the options and calls :func:`ik_command`; this module
+``yori.commands.robot`` parses the options and calls :func:`ik_command`; this module
 does no I/O. The pose is the "ee" frame (DH frame 6, wrist centre) in the body frame, like
 ``yori-cli robot fk`` prints it.
 """

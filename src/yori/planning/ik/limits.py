@@ -2,7 +2,7 @@
 
 Limits are in the *model* convention (zero = the Table 2.2 home pose, see :mod:`yori.robot.dh`).
 The defaults come from :func:`yori.robot.description.load_description` when it is available and
-otherwise from the assumed limits of ``notes/ROBOT_API.md`` (the same numbers; none are published).
+otherwise from the fallback table below (the same numbers: assumed, none are published).
 """
 
 from __future__ import annotations
@@ -45,7 +45,7 @@ JOINT_NAMES: tuple[str, ...] = (
 #: Wrist centre ("ee") -> tool point ("tcp") along the tool axis z, m (seed eq. 2.1, HG = 150 mm).
 TCP_OFFSET = 0.15
 
-# Fallback limits (model convention, rad), ROBOT_API.md; the waist is shared by both chains.
+# Fallback limits (model convention, rad) (assumed: none are published); the waist is shared by both chains.
 _ARM_LOWER = (-1.57, -2.9, -1.0, -1.9, -3.0)
 _ARM_UPPER = (1.57, 0.8, 1.65, 1.9, 3.0)
 _FALLBACK_LOWER = np.array([-2.62, *_ARM_LOWER, *_ARM_LOWER])
@@ -119,7 +119,7 @@ class JointLimits:
 
 @cache
 def default_limits() -> JointLimits:
-    """The robot description's limits (fallback: the assumed ROBOT_API.md limits)."""
+    """The robot description's limits (fallback: the assumed limits above)."""
     try:
         from yori.robot.description import load_description
     except ImportError:
