@@ -38,6 +38,17 @@ from typing import Any
 import numpy as np
 
 from yori.engine.validation.checks import CheckContext, register_level
+from yori.engine.validation.physics_findings import (
+    OBJECT_TOLERANCE,
+    Final,
+    ObjectCheck,
+    Region,
+    appliance_problem,
+    check_objects,
+    compliant_at,
+    diag,
+    who,
+)
 from yori.engine.validation.physics_probe import (
     ProbeStep,
     Recorder,
@@ -45,9 +56,9 @@ from yori.engine.validation.physics_probe import (
     replay_appliances,
     settle,
 )
-from yori.exceptions import EXIT_INFEASIBLE, EXIT_RUNTIME
+from yori.exceptions import EXIT_RUNTIME
 from yori.kitchen.geometry import is_disc
-from yori.schemas.diagnostics import Diagnostic, Position, Severity
+from yori.schemas.diagnostics import Diagnostic, Severity
 
 __all__ = [
     "OBJECT_TOLERANCE",
@@ -60,82 +71,12 @@ __all__ = [
     "physics",
 ]
 
-OBJECT_TOLERANCE = 0.05
-"""How far (m) an object may end from its target frame."""
 TRACKING_BOUND = 0.05
 """Largest joint tracking error (rad) allowed during the run."""
 SETTLE_BOUND = 0.02
 """Largest joint error (rad) of a step's arm against its planned final configuration."""
 SETTLE_S = 0.3
 """Simulated seconds after a completed run before the final object poses are read."""
-
-
-@dataclass(frozen=True)
-class ObjectCheck:
-    """One object expectation of one step: where it should be and where it ended (world, m)."""
-
-    node: Any
-    object: str
-    target: str
-    expected: np.ndarray
-    observed: np.ndarray
-    region: Region | None = None
-    """Food judged by where it rests, not by a point: the container it must be in."""
-
-
-@dataclass(frozen=True)
-class Region:
-    """A container's inside at the end of the run: its world pose (bottom centre) and the box
-    (half widths, height range, m) in its frame that the food's centre of mass must be in."""
-
-    pose: np.ndarray
-    half: tuple[float, float]
-    heights: tuple[float, float]
-    round: bool = False
-    """A disc (plate, pan) of radius ``half[0]`` rather than a box."""
-
-    def outside(self, point: np.ndarray) -> float:
-        """How far (m) ``point`` (world) is outside the box; 0 inside it."""
-        p = np.linalg.solve(self.pose, np.append(point, 1.0))[:3]
-        lo, hi = self.heights
-        if self.round:
-            across = [max(0.0, float(np.hypot(p[0], p[1])) - self.half[0])]
-        else:
-            across = [max(0.0, abs(float(p[i])) - self.half[i]) for i in (0, 1)]
-        out = [*across, max(0.0, lo - float(p[2]), float(p[2]) - hi)]
-        return float(np.linalg.norm(out))
-
-
-def check_objects(
-    checks: Iterable[ObjectCheck], tolerance: float = OBJECT_TOLERANCE
-) -> list[Diagnostic]:
-    """``P003`` for every object farther than ``tolerance`` from where its step put it, and
-    for food whose centre of mass is outside the container it should rest in."""
-    out = []
-    for c in checks:
-        if c.region is not None:
-            miss = c.region.outside(c.observed)
-            if miss > 0.0:
-                out.append(
-                    _diag(
-                        "P003",
-                        c.node,
-                        f"{c.object} ended {miss * 100:.1f} cm outside {c.target.removeprefix('in ')}: "
-                        f"its centre at {_xyz(c.observed)}, the container at {_xyz(c.region.pose[:3, 3])}",
-                    )
-                )
-            continue
-        miss = float(np.linalg.norm(c.observed - c.expected))
-        if miss > tolerance:
-            out.append(
-                _diag(
-                    "P003",
-                    c.node,
-                    f"{c.object} ended {miss * 100:.1f} cm from {c.target} (tolerance "
-                    f"{tolerance * 100:.0f} cm): at {_xyz(c.observed)}, expected {_xyz(c.expected)}",
-                )
-            )
-    return out
 
 
 # -- the probe ---------------------------------------------------------------------------------
@@ -167,7 +108,7 @@ def _physics(path: str, mtime: float) -> tuple[Diagnostic, ...]:
             )
         except Exception as exc:
             return (
-                _diag(
+                diag(
                     "P000",
                     cell.plan.root,
                     f"the simulation could not run: {type(exc).__name__}: {exc}",
@@ -186,21 +127,6 @@ def _physics(path: str, mtime: float) -> tuple[Diagnostic, ...]:
         backend.shutdown()
     run = _Run(cell, predicted, recorder, result, final, bodies)
     return tuple(run.diagnostics())
-
-
-@dataclass(frozen=True)
-class Final:
-    """Body poses at the end of the run (MuJoCo ``xpos``, ``xmat``, ``xipos``)."""
-
-    xpos: np.ndarray
-    xmat: np.ndarray
-    xipos: np.ndarray
-
-    def pose(self, body: int) -> np.ndarray:
-        T = np.eye(4)
-        T[:3, :3] = self.xmat[body]
-        T[:3, 3] = self.xpos[body]
-        return T
 
 
 class _Run:
@@ -254,18 +180,16 @@ class _Run:
             node = p.call if p is not None else self.cell.plan.root
             at = f" at t={s.finished:.2f} s" if s is not None and s.finished is not None else ""
             return [
-                _diag(
+                diag(
                     "P001",
                     node,
-                    f"{_who(node)}: failed in simulation{at}: {s.reason if s else reason}",
+                    f"{who(node)}: failed in simulation{at}: {s.reason if s else reason}",
                 )
             ]
         running = [(s, p) for s, p in self.leaves if s.step_id in self.rec.active]
         t = self.rec.fault_at[0] if self.rec.fault_at else self.result.duration
         nodes = [p.call for _s, p in running] or [self.cell.plan.root]
-        return [
-            _diag("P002", n, f"{_who(n)}: run {status} at t={t:.2f} s: {reason}") for n in nodes
-        ]
+        return [diag("P002", n, f"{who(n)}: run {status} at t={t:.2f} s: {reason}") for n in nodes]
 
     def _contacts(self) -> list[Diagnostic]:
         """Each touching tick counts against the step driving that arm then (or the last step
@@ -278,7 +202,7 @@ class _Run:
                 s is None
                 or p is None
                 or (s.finished is not None and t > s.finished + 1e-9)
-                or not _compliant(p, t - s.started)
+                or not compliant_at(p, t - s.started)
             ):
                 bad[i].append((t, pair))
         out = []
@@ -286,10 +210,10 @@ class _Run:
             node = self.leaves[i][1].call if i >= 0 else self.cell.plan.root
             t0, pair = ticks[0]
             out.append(
-                _diag(
+                diag(
                     "P004",
                     node,
-                    f"{_who(node)}: unplanned contact in {len({t for t, _ in ticks})} tick(s) from t={t0:.3f} s, first {pair}",
+                    f"{who(node)}: unplanned contact in {len({t for t, _ in ticks})} tick(s) from t={t0:.3f} s, first {pair}",
                 )
             )
         return out
@@ -396,7 +320,7 @@ class _Run:
         out = []
         if self.result.max_tracking_error > TRACKING_BOUND:
             out.append(
-                _diag(
+                diag(
                     "P005",
                     self.cell.plan.root,
                     f"largest joint tracking error {self.result.max_tracking_error:.3f} rad, bound {TRACKING_BOUND:g} rad",
@@ -419,10 +343,10 @@ class _Run:
             if err[j] > SETTLE_BOUND:
                 joint = self.cell.robot.joint_names[idx[j]]
                 out.append(
-                    _diag(
+                    diag(
                         "P005",
                         p.call,
-                        f"{_who(p.call)}: {joint} ended {err[j]:.3f} rad from its planned position (bound {SETTLE_BOUND:g} rad)",
+                        f"{who(p.call)}: {joint} ended {err[j]:.3f} rad from its planned position (bound {SETTLE_BOUND:g} rad)",
                     )
                 )
         return out
@@ -443,7 +367,7 @@ class _Run:
                 continue
             problem = appliance_problem(command, args, status)
             if problem:
-                out.append(_diag("P006", call, f"{device} after {command}: {problem}"))
+                out.append(diag("P006", call, f"{device} after {command}: {problem}"))
         return out
 
     def _timing(self) -> list[Diagnostic]:
@@ -457,16 +381,16 @@ class _Run:
             )
             ran = (s.finished if s.finished is not None else self.result.duration) - s.started
             out.append(
-                _diag(
+                diag(
                     "P100",
                     p.call,
-                    f"{_who(p.call)}: planned {planned:.2f} s, simulated {ran:.2f} s",
+                    f"{who(p.call)}: planned {planned:.2f} s, simulated {ran:.2f} s",
                     severity=Severity.NOTE,
                 )
             )
         speed = self.result.duration / max(self.result.wall_time, 1e-9)
         out.append(
-            _diag(
+            diag(
                 "P101",
                 self.cell.plan.root,
                 f"dish {self.cell.plan.name!r}: planned {times.seconds(self.cell.plan.root):.2f} s, simulated {self.result.duration:.2f} s ({self.result.status}) in {self.result.wall_time:.1f} s wall ({speed:.1f}x real time)",
@@ -484,65 +408,8 @@ class _Unplanned:
     plan: Any = None
 
 
-def _compliant(p: Any, elapsed: float) -> bool:
-    if p.plan is None:
-        return False
-    t = 0.0
-    for seg in p.plan.segments:
-        t += seg.duration
-        if elapsed <= t + 1e-9:
-            return any(m.kind == "compliant" for m in seg.modes.values())
-    return False
-
-
-def appliance_problem(command: str, args: dict[str, Any], status: dict[str, Any]) -> str:
-    """Why ``status`` is not what ``command`` asks for ('' when it is)."""
-    if status.get("_error"):
-        return f"module error 0x{int(status['_error']):02x}"
-    if command == "heat" and "setpoint" in args and "setpoint" in status:
-        if abs(float(status["setpoint"]) - float(args["setpoint"])) > 1.0:
-            return f"setpoint {float(status['setpoint']):.1f} K, commanded {float(args['setpoint']):.1f} K"
-        if not status.get("at_temperature") and float(status.get("heater_power", 0.0)) <= 0.0:
-            return "not heating (heater off, not at temperature)"
-    if command == "off" and float(status.get("heater_power", 0.0)) > 0.0:
-        return f"still heating ({float(status['heater_power']):.0f} W)"
-    flags = {
-        "lower_basket": ("basket_down", True),
-        "raise_basket": ("basket_down", False),
-        "open_door": ("door_open", True),
-        "close_door": ("door_open", False),
-    }
-    if command in flags and status.get("ready", True):
-        key, want = flags[command]
-        if key in status and bool(status[key]) != want:
-            return f"{key} is {bool(status[key])}, expected {want}"
-    return ""
-
-
 def _end(step: ProbeStep) -> float:
     return float("inf") if step.finished is None else step.finished
-
-
-def _who(node: Any) -> str:
-    arms = "/".join(getattr(node, "arms", ())) or "-"
-    return f"step {node.label!r} ({getattr(node, 'skill', 'sequence')}, arm {arms})"
-
-
-def _xyz(v: np.ndarray) -> str:
-    return "(" + ", ".join(f"{x:.3f}" for x in v) + ")"
-
-
-def _diag(
-    code: str,
-    node: Any,
-    message: str,
-    exit_code: int = EXIT_INFEASIBLE,
-    severity: Severity = Severity.ERROR,
-) -> Diagnostic:
-    pos = node.pos if isinstance(node.pos, Position) else Position(str(node.pos))
-    return Diagnostic(
-        code, message, pos, severity=severity, via=tuple(node.via), exit_code=exit_code
-    )
 
 
 register_level("physics", physics, replace=True)
