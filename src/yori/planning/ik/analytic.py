@@ -37,7 +37,9 @@ arm is solved as the left arm at the mirrored pose and the waist is negated.
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
 
@@ -144,9 +146,11 @@ def _wrap(x: NDArray[np.float64]) -> NDArray[np.float64]:
     return (x + math.pi) % _TWO_PI - math.pi
 
 
-def _phi_from_t6(R: NDArray[np.float64], t6: float) -> float:
-    b = math.sin(t6) * R[:, 0] + math.cos(t6) * R[:, 1]  # = (s_phi, -c_phi, 0)
-    return math.atan2(b[0], -b[1])
+def _phi_from_t6(R: list[list[float]], t6: float) -> float:
+    s6, c6 = math.sin(t6), math.cos(t6)
+    b0 = s6 * R[0][0] + c6 * R[0][1]  # R Rz(-t6) e_y = (s_phi, -c_phi, 0)
+    b1 = s6 * R[1][0] + c6 * R[1][1]
+    return math.atan2(b0, -b1)
 
 
 def _clip_unit(x: float, tol: float) -> float | None:
@@ -156,11 +160,11 @@ def _clip_unit(x: float, tol: float) -> float | None:
 
 
 #: (left-arm DH theta, wrist sign, shoulder sign, elbow sign, singular)
-_Raw = tuple[NDArray[np.float64], int, int, int, bool]
+_Raw = tuple[tuple[float, ...] | NDArray[np.float64], int, int, int, bool]
 
 
 def _position_branches(
-    p: NDArray[np.float64],
+    p: list[float],
     sigma: int,
     psi: float,
     t6: float,
@@ -197,7 +201,7 @@ def _position_branches(
             t4 = elbow * math.acos(c4)
             t3 = math.atan2(Z, X) - math.atan2(A4 * math.sin(t4), A3 + A4 * c4)
             t2 = tt2 + THETA_OFFSET
-            th = np.array([phi - t2, t2, t3, t4, psi - t3 - t4, t6])
+            th = (phi - t2, t2, t3, t4, psi - t3 - t4, t6)
             sols.append((th, sigma, shoulder, elbow, singular))
     return sols
 
@@ -211,7 +215,8 @@ def _left_dh_branches(
     T: NDArray[np.float64], reach_tol: float, singular_tol: float, singular_t6: float
 ) -> tuple[list[_Raw], str]:
     """Left-arm DH solutions of ``0T6 = T`` and, if none, why."""
-    R, p = T[:3, :3], T[:3, 3]
+    R = T[:3, :3].tolist()
+    p = T[:3, 3].tolist()
     r31, r32, r33 = R[2]
     rho = math.hypot(r31, r32)
     reasons: list[str] = []
@@ -235,14 +240,26 @@ def _left_dh_branches(
     return sols, "; ".join(dict.fromkeys(reasons))
 
 
-def _into_limits(q: NDArray[np.float64], lo: NDArray[np.float64], hi: NDArray[np.float64]) -> None:
-    """Wrap each angle to (-pi, pi], then by +-2 pi into [lo, hi] where that is possible."""
-    q[:] = _wrap(q)
-    for i in range(q.size):
+def _same(a: list[float], b: list[float], tol: float) -> bool:
+    """Whether two joint vectors are equal to ``tol`` (angle-wrapped)."""
+    for x, y in zip(a, b, strict=True):  # noqa: SIM110 - a plain loop: no generator overhead
+        if abs((x - y + math.pi) % _TWO_PI - math.pi) >= tol:
+            return False
+    return True
+
+
+def _into_limits(q: list[float], lo: list[float], hi: list[float]) -> list[float]:
+    """Wrap each angle to (-pi, pi], then by +-2 pi into [lo, hi] where that is possible.
+    (Plain floats: for six numbers Python's math beats numpy's per-call overhead ~10x.)"""
+    out = []
+    for x, a, b in zip(q, lo, hi, strict=True):
+        x = (x + math.pi) % _TWO_PI - math.pi
         for shift in (0.0, _TWO_PI, -_TWO_PI):
-            if lo[i] - 1e-12 <= q[i] + shift <= hi[i] + 1e-12:
-                q[i] += shift
+            if a - 1e-12 <= x + shift <= b + 1e-12:
+                x += shift
                 break
+        out.append(x)
+    return out
 
 
 def solve_analytic(
@@ -280,15 +297,23 @@ def chain_limits(
     arm: str, lower: ArrayLike | None, upper: ArrayLike | None
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The 6 chain limits (model convention), defaulting to the robot's."""
-    dlo, dhi = default_limits().chain(arm)
+    dlo, dhi = _default_chain(arm)
     lo = dlo if lower is None else np.asarray(lower, dtype=float)
     hi = dhi if upper is None else np.asarray(upper, dtype=float)
     return lo, hi
 
 
+@functools.lru_cache(maxsize=2)
+def _default_chain(arm: str) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    lo, hi = default_limits().chain(arm)
+    lo.setflags(write=False)
+    hi.setflags(write=False)
+    return lo, hi
+
+
 def build_solution(
     arm: str,
-    raw: list[_Raw],
+    raw: Sequence[_Raw],
     reason: str,
     convention: str,
     lo: NDArray[np.float64],
@@ -297,25 +322,28 @@ def build_solution(
 ) -> AnalyticSolution:
     """Left-arm DH solutions -> ``arm``'s branches in ``convention``, flagged against limits."""
     names = tuple(JOINT_NAMES[i] for i in chain_indices(arm))
+    lo_l, hi_l = [float(x) for x in lo], [float(x) for x in hi]
+    offset = [float(x) for x in MODEL_TO_DH]
     branches: list[IKBranch] = []
-    seen: list[NDArray[np.float64]] = []
+    seen: list[list[float]] = []
     for th, sigma, shoulder, elbow, singular in raw:
+        t = [float(x) for x in th]
         if arm == "right":
-            th = th.copy()
-            th[0] = -th[0]
-        qm = th - MODEL_TO_DH
-        _into_limits(qm, lo, hi)
-        if any(np.max(np.abs(_wrap(qm - s))) < dedupe_tol for s in seen):
+            t[0] = -t[0]
+        qm = _into_limits([x - o for x, o in zip(t, offset, strict=True)], lo_l, hi_l)
+        if any(_same(qm, s, dedupe_tol) for s in seen):
             continue
         seen.append(qm)
-        bad = (qm < lo - 1e-12) | (qm > hi + 1e-12)
-        q_out = qm if convention == "model" else qm + MODEL_TO_DH
+        bad = [i for i, x in enumerate(qm) if x < lo_l[i] - 1e-12 or x > hi_l[i] + 1e-12]
+        q_out = np.array(
+            qm if convention == "model" else [x + o for x, o in zip(qm, offset, strict=True)]
+        )
         branches.append(
             IKBranch(
                 q=q_out,
                 convention="model" if convention == "model" else "dh",
-                within_limits=not bool(np.any(bad)),
-                violations=tuple(names[i] for i in np.flatnonzero(bad)),
+                within_limits=not bad,
+                violations=tuple(names[i] for i in bad),
                 wrist=sigma,
                 shoulder=shoulder,
                 elbow=elbow,
