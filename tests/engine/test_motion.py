@@ -1,4 +1,4 @@
-"""MotionPlanner.reach: the stall exit of its WDLS starts changes no answer and no message."""
+"""JointPlanner.reach: the stall exit of its WDLS starts changes no answer and no message."""
 
 from __future__ import annotations
 
@@ -9,17 +9,17 @@ import pytest
 
 from yori.exceptions import NoSolutionFound
 from yori.planning import joint_planner as motion
-from yori.planning.joint_planner import MotionPlanner, ToolTarget, Unreachable
+from yori.planning.joint_planner import JointPlanner, ToolTarget, Unreachable
 from yori.planning.limits import JointLimits
 from yori.robot.model import RobotModel
 
 
 @pytest.fixture(scope="module")
-def planner() -> MotionPlanner:
-    return MotionPlanner(RobotModel.load(), JointLimits.from_description())
+def planner() -> JointPlanner:
+    return JointPlanner(RobotModel.load(), JointLimits.from_description())
 
 
-def _targets(planner: MotionPlanner, tilt: float) -> list[ToolTarget]:
+def _targets(planner: JointPlanner, tilt: float) -> list[ToolTarget]:
     """Tool poses of random right-arm configurations (waist fixed), the axis tilted by ``tilt``
     rad about body x (0: reachable exactly; 4 mrad: within the 10 mrad axis tolerance but not
     exactly, so WDLS stalls short of its own tolerance yet the answer counts; 1 rad: the 5-DoF
@@ -38,7 +38,7 @@ def _targets(planner: MotionPlanner, tilt: float) -> list[ToolTarget]:
     return out
 
 
-def _answer(planner: MotionPlanner, target: ToolTarget) -> tuple[str, object]:
+def _answer(planner: JointPlanner, target: ToolTarget) -> tuple[str, object]:
     try:
         return "reached", planner.reach("right", target, np.zeros(11), with_waist=False).q
     except NoSolutionFound as exc:
@@ -47,7 +47,7 @@ def _answer(planner: MotionPlanner, target: ToolTarget) -> tuple[str, object]:
 
 @pytest.mark.parametrize("tilt", [0.0, 0.004, 1.0])
 def test_stall_exit_gives_the_answers_and_messages_of_full_starts(
-    planner: MotionPlanner, tilt: float, monkeypatch: pytest.MonkeyPatch
+    planner: JointPlanner, tilt: float, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     targets = _targets(planner, tilt)
     fast = [_answer(planner, t) for t in targets]
@@ -65,7 +65,7 @@ def test_stall_exit_gives_the_answers_and_messages_of_full_starts(
             assert a == b and "best residual" in str(a)
 
 
-def test_unreachable_message_is_computed_once_when_read(planner: MotionPlanner) -> None:
+def test_unreachable_message_is_computed_once_when_read(planner: JointPlanner) -> None:
     target = _targets(planner, 1.0)[3]
     planner.forget()  # not the error an earlier test read
     with pytest.raises(Unreachable) as info:
@@ -79,7 +79,7 @@ def test_unreachable_message_is_computed_once_when_read(planner: MotionPlanner) 
     assert type(copy) is NoSolutionFound and str(copy) == text
 
 
-def test_reach_remembers_its_answers_and_hands_out_copies(planner: MotionPlanner) -> None:
+def test_reach_remembers_its_answers_and_hands_out_copies(planner: JointPlanner) -> None:
     planner.forget()
     reached = next(t for t in _targets(planner, 0.0))
     first = planner.reach("right", reached, np.zeros(11), with_waist=False)

@@ -1,7 +1,7 @@
 """Build a runnable cell from a recipe: plan, kitchen, robot, planner, backend, appliances.
 
 ``Cell.from_recipe(path)`` compiles the recipe (exit 2 on invalid input), loads its kitchen
-layout, and prepares the motion planner and the initial belief. ``predict()`` plans every skill
+layout, and prepares the joint planner and the initial world. ``predict()`` plans every skill
 in order against that belief without a backend (what the kinematic and dynamic checks need);
 ``execute()`` runs the plan on the MuJoCo kitchen (or any backend).
 """
@@ -18,7 +18,7 @@ import numpy as np
 
 from yori.engine.compiler.plan import Parallel, Plan, PlanNode, Sequence, SkillCall
 from yori.exceptions import InfeasibleError, InternalError, YoriError
-from yori.planning.joint_planner import MotionPlanner
+from yori.planning.joint_planner import JointPlanner
 from yori.planning.limits import JointLimits
 from yori.robot.model import RobotModel
 from yori.skills.base import Skill, SkillPlan
@@ -73,7 +73,7 @@ class Cell:
         self.recipe = recipe
         self.robot = RobotModel.load()
         self.limits = JointLimits.from_description()
-        self.planner = MotionPlanner(self.robot, self.limits)
+        self.planner = JointPlanner(self.robot, self.limits)
         self._collisions: Any = None
 
     @classmethod

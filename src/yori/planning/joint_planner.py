@@ -30,7 +30,7 @@ from yori.planning.min_jerk import min_jerk
 from yori.planning.trajectory import Trajectory
 from yori.robot.model import RobotModel
 
-__all__ = ["MotionPlanner", "Reach", "ToolTarget", "Unreachable"]
+__all__ = ["JointPlanner", "Reach", "ToolTarget", "Unreachable"]
 
 FloatArray = NDArray[np.float64]
 
@@ -140,7 +140,7 @@ class Unreachable(NoSolutionFound):
         return NoSolutionFound, (str(self),)
 
 
-class MotionPlanner:
+class JointPlanner:
     """IK + minimum-jerk segments on the robot model (pure: no backend, no I/O)."""
 
     def __init__(self, robot: RobotModel, limits: JointLimits, speed: float = 0.5) -> None:

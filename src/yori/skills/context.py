@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from yori.exceptions import NoSolutionFound
-from yori.planning.joint_planner import MotionPlanner, ToolTarget
+from yori.planning.joint_planner import JointPlanner, ToolTarget
 from yori.world.food import FoodModel
 from yori.world.geometry import tool_rotation
 from yori.world.loads import CarriedLoads
@@ -46,7 +46,7 @@ tried (it needs 0.6 deg)."""
 class PlanContext(FoodModel, CarriedLoads):
     """Everything a skill needs to plan (pure: no backend)."""
 
-    planner: MotionPlanner
+    planner: JointPlanner
     layout: KitchenLayout
     state: WorldState
     with_waist: bool = True
