@@ -119,7 +119,9 @@ def _open_front(prefix: str, d: float, w: float, z0: float, z1: float, mat: str)
 
 def module_prims(m: ModuleSpec) -> list[Prim]:
     """Primitives of module ``m`` in its module frame (a stepped module's rear step is as
-    high as the frames things rest on there; waypoints in the air do not shape it)."""
+    high as the frames things rest on there; waypoints in the air do not shape it).
+
+    Long because it is one table of module types, a few primitives each."""
     d, w, h = m.size
     cabinet = _box("cabinet", (0.0, -w / 2, 0.0), (d, w / 2, h), "cabinet")
     kind = m.type

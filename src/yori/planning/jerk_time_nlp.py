@@ -115,6 +115,9 @@ def optimize_jerk_time(
 
     ``vias``: (time fraction in [0, 1], configuration) pairs held as equalities at the nearest
     sample. Raises :class:`NLPInfeasibleError` when no T in the search range is feasible.
+
+    Long because the outer search on T and the inner SQP share the warm start and the
+    best-so-far bookkeeping.
     """
     t0 = time.perf_counter()
     s = settings or JerkTimeSettings()

@@ -207,6 +207,10 @@ class JointPlanner:
         with_waist: bool,
         tolerance: float,
     ) -> Reach:
+        """Multi-start WDLS with its stall test, memo and axis refinement.
+
+        Long because the restarts, the stall test and the result memo share the closure state of
+        one solve (the residual, the best answer so far); split, they would pass it all around."""
         idx = self.owned(arm, with_waist)
         frame = f"{arm}_tcp"
         lo, hi = self.limits.lower[idx] + LIMIT_MARGIN, self.limits.upper[idx] - LIMIT_MARGIN

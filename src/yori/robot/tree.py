@@ -110,7 +110,9 @@ def _link_mass(desc: RobotDescription, link: str) -> MassProperties:
 
 
 def build_tree(desc: RobotDescription) -> list[LinkNode]:
-    """All links in parent-before-child order: base, waist_link, then each arm."""
+    """All links in parent-before-child order: base, waist_link, then each arm.
+
+    Long because it spells out the kinematic tree link by link, as the DH table does."""
     base_geoms = (
         Geom(
             "pedestal",

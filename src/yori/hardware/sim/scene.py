@@ -59,7 +59,9 @@ def _last_link(spec: Any, arm: str) -> Any:
 
 
 def compile_scene(options: SimOptions, description: RobotDescription) -> CompiledScene:
-    """Build the ``MjModel`` for ``options`` (see the module docstring)."""
+    """Build the ``MjModel`` for ``options`` (see the module docstring).
+
+    Long because the scene is assembled in one pass of MjSpec edits, in file order."""
     mujoco = require("mujoco")
     path = options.scene or default_scene()
     try:

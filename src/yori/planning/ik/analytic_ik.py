@@ -52,6 +52,10 @@ class AnalyticIK(IKSolver):
     def solve_from(
         self, targets: Sequence[IKTarget], q0: FloatArray, limits: JointLimits
     ) -> IKAttempt:
+        """The closed-form branches for ``target`` as an ``IKResult``, the one nearest ``q0`` first.
+
+        Long because it handles the backend protocol's every case in one place (full pose,
+        position + axis, each arm, both arms with a shared waist)."""
         arms = [t.arm for t in targets]
         if len(set(arms)) != len(arms):
             raise InvalidInputError("the analytic IK backend takes at most one target per arm")

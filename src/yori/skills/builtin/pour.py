@@ -50,6 +50,11 @@ class Pour(Skill):
     """Why the last aim tried could not tip (a contact), for the error message."""
 
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
+        """Tip the held container over its target: aim where what slides out lands, go above
+        the target, tilt (no faster than the rim-speed limit), pour, tip back, retreat.
+
+        Long because it is the pour's one sequence of phases, each a few lines, in the order
+        they run."""
         p = self.params
         ctx.state = ctx.state.with_q(q_start.copy())
         # tipping swings the load: aim so that what slides out of the tipped container lands
@@ -143,7 +148,9 @@ class Pour(Skill):
         direction; None when the arm cannot reach even the first aim. ``approach``: each aim
         with its way there (an aim the arm cannot get to counts as out of reach); else the
         aims are IK only and ``plan`` plans the way to the chosen one (most often clear: the
-        detour search per aim was most of a dish's planning time)."""
+        detour search per aim was most of a dish's planning time).
+
+        Long because the two passes (IK only, then with the approach) share the scoring loop."""
         p = self.params
         target_xy = ctx.location(p.into)[:2, 3]
         T_above = ctx.place_pose(p.arm, p.into, lift=POUR_HEIGHT)
