@@ -1,0 +1,49 @@
+"""The built wheel, installed with no extras into a fresh virtual environment outside the
+repository, validates and executes a dish: the kitchen layouts, the motion library and the
+robot/kitchen models are package data, and the core dependency set imports (pinocchio's
+native libraries included)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+import venv
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _run(cmd: list[str], cwd: Path, timeout: float = 900) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.mark.slow
+def test_plain_wheel_install_executes_a_dish(tmp_path: Path) -> None:
+    dist = tmp_path / "dist"
+    built = _run(
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(dist), str(ROOT)],
+        tmp_path,
+    )
+    assert built.returncode == 0, built.stderr
+    (wheel,) = dist.glob("yori-*.whl")
+    env_dir = tmp_path / "venv"
+    venv.create(env_dir, with_pip=True)
+    bin_dir = env_dir / ("Scripts" if sys.platform == "win32" else "bin")
+    installed = _run([str(bin_dir / "python"), "-m", "pip", "install", "-q", str(wheel)], tmp_path)
+    assert installed.returncode == 0, installed.stderr[-3000:]
+
+    work = tmp_path / "work"  # outside the repository: only the installed package is there
+    work.mkdir()
+    shutil.copy(ROOT / "recipes" / "warmup.yaml", work / "warmup.yaml")
+    cli = str(bin_dir / "yori-cli")
+    checked = _run([cli, "validate", "warmup.yaml", "--level", "dynamic"], work)
+    assert checked.returncode == 0, checked.stdout + checked.stderr
+    ran = _run([cli, "execute", "warmup.yaml", "--record", "warmup.mcap", "--quiet"], work)
+    assert ran.returncode == 0, ran.stdout + ran.stderr
+    report = json.loads((work / "warmup.report.json").read_text())
+    assert report["status"] == "completed"
+    assert (work / "warmup.mcap").stat().st_size > 10_000
