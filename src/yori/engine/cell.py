@@ -251,10 +251,10 @@ def _calls(node: PlanNode, in_parallel: bool) -> Iterator[tuple[SkillCall, bool,
     if isinstance(node, SkillCall):
         yield node, in_parallel, None
     elif isinstance(node, Parallel):
-        from yori.engine.runtime.runners import _turn_call
+        from yori.engine.runtime.composites import turn_call
         from yori.engine.runtime.waist_turn import WaistTurn
 
-        yield _turn_call(node), False, WaistTurn(node)
+        yield turn_call(node), False, WaistTurn(node)
         for _arm, seq in node.branches:
             yield from _calls(seq, True)
     elif isinstance(node, Sequence):

@@ -23,9 +23,10 @@ from yori.control.impedance import ArmImpedance, ImpedanceController
 from yori.control.inverse_dynamics import InverseDynamicsController
 from yori.control.reference import Reference
 from yori.control.safety import SafetyGuard, SafetyLimits
+from yori.engine.runtime.composites import make_runner
 from yori.engine.runtime.handover import Handover
 from yori.engine.runtime.log_sink import LogSink
-from yori.engine.runtime.runners import Runner, hold_all, make_runner
+from yori.engine.runtime.runners import Runner, hold_all
 from yori.hardware.backend import Backend, BackendFault, JointCommand
 from yori.robot.model import RobotModel
 from yori.skills.base import Action, ControlMode, Outcome, Status
