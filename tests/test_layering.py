@@ -33,6 +33,7 @@ LAYERS: dict[str, int] = {
     "engine.runtime": 8,
     "engine": 9,
     "engine.validation": 10,
+    "scheduling": 10,
     "commands": 11,
     "cli": 12,
 }
