@@ -279,14 +279,14 @@ def _holds(
     res: Sequence[frozenset[str]],
     direct: Sequence[frozenset[str]],
 ) -> list[Hold]:
-    """An order holds a shared resource from its first direct use to its last (with whatever
-    of the order works at it in between); an arm from loading it to parking it."""
+    """An order holds a shared resource it uses directly (a command, a wait, a claim) from its
+    first use of it to its last, working at it included (the trolley from the fries going on
+    the plate to the trolley moving on); an arm from loading it to parking it."""
     units, own = dish.units, [i for i in range(len(dish.units)) if i not in dish.service]
     holds: list[Hold] = []
     shared = sorted({r for i in own for r in direct[i] if not r.startswith("object:")})
     for r in shared:
-        uses = [i for i in own if r in direct[i]]
-        members = [i for i in own if r in res[i] and uses[0] <= i <= uses[-1]]
+        members = [i for i in own if r in res[i]]
         if len(members) > 1:
             holds.append(Hold(r, tuple(ids[i] for i in members)))
     for arm in ARMS:

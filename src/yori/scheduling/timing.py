@@ -32,11 +32,26 @@ class StepTiming:
     """For a wait: time from the end of ``trigger`` until the condition held (s)."""
 
 
+class _Direct:
+    """Conditions read from the modules' own state: the executor polls the bus every control
+    tick, so it sees a change within milliseconds; polling the bus once per clock step here
+    would see it up to a round robin later."""
+
+    def __init__(self, appliances: Any) -> None:
+        self.appliances = appliances
+
+    def condition(self, device: str, name: str) -> bool:
+        value = self.appliances.kitchen.module(device).values().get(name)
+        if isinstance(value, bool):
+            return value
+        return bool(self.appliances.condition(device, name))
+
+
 class _Runtime:
     """The little of a runtime a wait's condition reads (the appliances)."""
 
     def __init__(self, appliances: Any) -> None:
-        self.appliances = appliances
+        self.appliances = _Direct(appliances)
 
 
 def replay(layout: Any, predicted: Sequence[Any]) -> list[StepTiming]:
@@ -106,7 +121,7 @@ class _Clock:
             self.t = min(t, self.t + _DT) if self.pending else t
             self.appliances.advance_to(self.t)
             for cond in list(self.pending):
-                if self.appliances.condition(*cond):
+                if self.rt.appliances.condition(*cond):
                     self.first_true[cond] = self.t
                     self.pending.discard(cond)
 
