@@ -233,7 +233,7 @@ def _edges(dish: Dish, ids: Sequence[str], res: Sequence[frozenset[str]]) -> lis
         if a != b and (ids[a], ids[b]) not in edges:
             edges[ids[a], ids[b]] = Edge(ids[a], ids[b], lo, hi)
 
-    last: dict[str, int] = {}
+    last: dict[str, list[int]] = {}  # resource -> the units the next user must follow
     block_prev: dict[int, int] = {}  # top-level step -> its last non-wait unit
     block_waits: dict[int, list[int]] = {}
     prev_any = None
@@ -242,21 +242,24 @@ def _edges(dish: Dish, ids: Sequence[str], res: Sequence[frozenset[str]]) -> lis
         if u.kind == "wait" and u.trigger is not None:
             add(_unit_of_step(units, u.trigger), i, 0.0, 0.0)  # the process starts on command
             block_waits.setdefault(u.top, []).append(i)
-        else:
-            for k in keys:
-                if k in last:
-                    add(last[k], i)
-            if u.top in block_prev:
-                add(block_prev[u.top], i)
-            for w in block_waits.pop(u.top, []):
-                add(w, i)
-            block_prev[u.top] = i
-            if u.kind == "delay" and prev_any is not None:
-                add(prev_any, i)
-            if prev_any is not None and units[prev_any].kind == "delay":
-                add(prev_any, i)
+            for k in keys | {f"appliance:{u.device}"}:  # runs beside other users: one more
+                last[k] = [*last.get(k, []), i]
+            prev_any = i
+            continue
         for k in keys:
-            last[k] = i
+            for j in last.get(k, []):
+                add(j, i)
+        if u.top in block_prev:
+            add(block_prev[u.top], i)
+        for w in block_waits.pop(u.top, []):
+            add(w, i)
+        block_prev[u.top] = i
+        if u.kind == "delay" and prev_any is not None:
+            add(prev_any, i)
+        if prev_any is not None and units[prev_any].kind == "delay":
+            add(prev_any, i)
+        for k in keys:
+            last[k] = [i]
         prev_any = i
     _hold_max(dish, ids, edges)
     return list(edges.values())
