@@ -74,7 +74,7 @@ def test_precedence_follows_resources_not_file_order(dish: Dish) -> None:
 
 def test_two_steak_frites_take_clearly_less_than_twice_one(dish: Dish) -> None:
     one = solve(dish.order("o1"), OPTS)
-    both = service_graph([dish.order("o1"), dish.order("o2")])
+    both = service_graph([(dish, "o1"), (dish, "o2")])
     two = solve(both, OPTS)
     ratio = two.makespan / one.makespan
     print(f"one order {one.makespan:.1f} s, two {two.makespan:.1f} s, ratio {ratio:.3f}")
@@ -93,7 +93,7 @@ def test_a_new_order_mid_service_does_not_move_started_tasks(dish: Dish) -> None
     now = 870.0  # the fryer is hot, the first fries are going in
     started = {tid: s for tid, s in first.slots.items() if s.start < now}
     assert len(started) >= 5
-    both = service_graph([g1, dish.order("o2")])
+    both = service_graph([(dish, "o1"), (dish, "o2")])
     out = reschedule(both, first, now)
     assert set(out.frozen) == set(started)
     for tid, slot in started.items():
@@ -109,6 +109,6 @@ def test_hold_max_bounds_the_wait_before_plating(dish: Dish) -> None:
     out = _task(g, "steak out of the pan")
     limited = [e for e in g.edges if e.before == out.id]
     assert limited and all(e.max_lag == 20.0 for e in limited)
-    s = solve(service_graph([g, timed.order("o2")]), OPTS)
+    s = solve(service_graph([(timed, "o1"), (timed, "o2")]), OPTS)
     for e in limited:
         assert s.slots[e.after].start - s.slots[e.before].end <= 20.0 + 1e-6

@@ -3,7 +3,7 @@
 ::
 
     dish = Dish.from_recipe("recipes/steak_frites.yaml")   # compile, predict, time the waits
-    graph = service_graph([dish.order("o1"), dish.order("o2")])
+    graph = service_graph([(dish, "o1"), (dish, "o2")])
 
 Precedence (docs/scheduling.md): the units of one top-level step keep their file order (a
 wait's successors wait for it and for what came before it); across steps, a unit follows the
@@ -119,14 +119,24 @@ class Dish:
                 out.add(f"object:{order}/{name}")  # this order's food
         return frozenset(out)
 
-    def order(self, order: str) -> TaskGraph:
-        """The task graph of one order of this dish (service units with shared ids)."""
-        return _order_graph(self, order)
+    @property
+    def switched_off(self) -> frozenset[str]:
+        """Appliances this dish switches ``off`` while it cooks (their set-up is per order)."""
+        return _switched_off(self.units)
+
+    def order(self, order: str, switched_off: frozenset[str] = frozenset()) -> TaskGraph:
+        """The task graph of one order of this dish (service units with shared ids);
+        ``switched_off``: appliances another dish of the service switches off mid-recipe, whose
+        set-up cannot be shared either."""
+        dish = _with_service(self, switched_off) if switched_off - self.switched_off else self
+        return _order_graph(dish, order)
 
 
-def service_graph(orders: Iterable[TaskGraph]) -> TaskGraph:
-    """One graph for several orders (their shared set-up and ``off`` units merged)."""
-    return TaskGraph.merge(orders)
+def service_graph(orders: Iterable[tuple[Dish, str]]) -> TaskGraph:
+    """One graph for several ``(dish, order id)`` (their shared set-up and ``off`` merged)."""
+    orders = list(orders)
+    off = frozenset().union(*(d.switched_off for d, _ in orders))
+    return TaskGraph.merge(d.order(o, off) for d, o in orders)
 
 
 def _parked(
@@ -149,13 +159,26 @@ def _parked(
     return out
 
 
-def _with_service(dish: Dish) -> Dish:
-    units = dish.units
+def _arm_span(units: Sequence[Unit]) -> tuple[int, int]:
     arm_units = [i for i, u in enumerate(units) if u.arms]
-    first, last = (arm_units[0], arm_units[-1]) if arm_units else (len(units), -1)
-    switched_off = {
-        u.device for i, u in enumerate(units) if u.command == "off" and first <= i <= last
-    }
+    return (arm_units[0], arm_units[-1]) if arm_units else (len(units), -1)
+
+
+def _switched_off(units: Sequence[Unit]) -> frozenset[str]:
+    first, last = _arm_span(units)
+    return frozenset(
+        u.device
+        for i, u in enumerate(units)
+        if u.command == "off" and first <= i <= last and u.device is not None
+    )
+
+
+def _with_service(dish: Dish, also_off: frozenset[str] = frozenset()) -> Dish:
+    """Which units a service shares: the leading appliance commands (unless some dish switches
+    that appliance off mid-recipe), the waits on them, and the trailing ``off`` commands."""
+    units = dish.units
+    first, last = _arm_span(units)
+    switched_off = _switched_off(units) | also_off
     service = set()
     for i, u in enumerate(units):
         if (u.kind == "appliance" and i < first and u.device not in switched_off) or (
@@ -178,10 +201,8 @@ def _task_id(dish: Dish, i: int, order: str) -> str:
     u = dish.units[i]
     if i in dish.service and u.kind == "wait" and u.trigger is not None:
         return f"{_task_id(dish, _unit_of_step(dish.units, u.trigger), order)}/{u.condition}"
-    if i in dish.service:
-        what = u.command or u.condition
-        args = ",".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in u.args)
-        return f"service/{u.device}.{what}" + (f"({args})" if args else "")
+    if i in dish.service:  # one per appliance and command: the first order's arguments win
+        return f"service/{u.device}.{u.command or u.condition}"
     return f"{order}/{dish.name}/{i:02d}"
 
 

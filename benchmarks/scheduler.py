@@ -1,0 +1,156 @@
+"""Multi-order scheduling: makespan scheduled vs in file order, solve time, rescheduling latency.
+
+Usage::
+
+    python benchmarks/scheduler.py [--limit 10] [--orders 6] [--recipes recipes]
+
+1. Mixed orders of the four dishes (steak frites, spicy fried chicken, tomato penne pasta,
+   brownie, then again from the first), 1 to ``--orders`` of them: the CP-SAT makespan against
+   running the orders one after the other, each in file order as YORI does without a schedule
+   (the sum of each dish's file-order time on the appliance models).
+2. Solve time against task count (30-120 tasks): random task graphs shaped like kitchen orders
+   (seeded), both objectives.
+3. Rescheduling latency: a service of N orders solved, then one more order arriving at
+   t = 60 % of the makespan, re-solved with the started tasks frozen (1 s limit).
+
+Every schedule printed is checked by ``yori.scheduling.check.violations`` (independently of the
+solver): a row with a violation would raise.
+"""
+
+from __future__ import annotations
+
+import argparse
+import random
+import time
+from dataclasses import replace
+from pathlib import Path
+
+from yori.scheduling import Edge, Hold, SolveOptions, Task, TaskGraph, reschedule, solve
+from yori.scheduling.check import violations
+from yori.scheduling.from_recipe import Dish, service_graph
+
+DISHES = ("steak_frites", "spicy_fried_chicken", "tomato_penne_pasta", "brownie")
+
+
+def _checked(graph: TaskGraph, opts: SolveOptions, **kw):  # type: ignore[no-untyped-def]
+    s = solve(graph, opts, **kw)
+    bad = violations(graph, s)
+    if bad:
+        raise SystemExit(f"invalid schedule: {bad[:3]}")
+    return s
+
+
+def mixed_orders(recipes: Path, n_max: int, opts: SolveOptions) -> dict[str, Dish]:
+    t0 = time.perf_counter()
+    dishes = {name: Dish.from_recipe(recipes / f"{name}.yaml") for name in DISHES}
+    print(f"(compiled, planned and timed the four dishes in {time.perf_counter() - t0:.1f} s)")
+    print("\n## Mixed orders: scheduled vs one after the other in file order\n")
+    print(
+        "| orders | dishes | tasks | file order (s) | scheduled (s) | ratio | status | gap | solve (s) |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|")
+    for n in range(1, n_max + 1):
+        names = [DISHES[k % len(DISHES)] for k in range(n)]
+        graph = service_graph((dishes[d], f"o{k + 1}") for k, d in enumerate(names))
+        s = _checked(graph, opts)
+        seq = sum(dishes[d].file_order_time for d in names)
+        short = "+".join(d.split("_")[0] for d in names)
+        print(
+            f"| {n} | {short} | {len(graph.tasks)} | {seq:.0f} | {s.makespan:.0f} | "
+            f"{s.makespan / seq:.2f} | {s.status} | {100 * s.gap:.1f} % | {s.solve_time:.2f} |"
+        )
+    steak = dishes["steak_frites"]
+    one = _checked(steak.order("o1"), opts)
+    two = _checked(service_graph([(steak, "o1"), (steak, "o2")]), opts)
+    print(
+        f"\nTwo Steak Frites: one order {one.makespan:.1f} s, two {two.makespan:.1f} s: "
+        f"ratio {two.makespan / one.makespan:.3f} (file order: {steak.file_order_time:.1f} s each)"
+    )
+    return dishes
+
+
+def random_graph(n_tasks: int, rng: random.Random) -> TaskGraph:
+    """Orders of 10 tasks: arm blocks (left, right, both, either) at one of 5 facings, appliance
+    processes of 20-300 s on one of 4 appliances, a basket held from filling to emptying."""
+    tasks: list[Task] = []
+    edges: list[Edge] = []
+    holds: list[Hold] = []
+    for o in range(max(1, n_tasks // 10)):
+        prev = None
+        basket: list[str] = []
+        for k in range(10):
+            tid = f"o{o}/{k}"
+            if k % 3 == 2:
+                dev = f"appliance:a{rng.randrange(4)}"
+                t = Task(tid, float(rng.randint(20, 300)), order=f"o{o}", kind="wait",
+                         resources=frozenset({dev}))  # fmt: skip
+            else:
+                arms = rng.choice(("left", "left", "right", "both", "either"))
+                fixed = {"left": {"left"}, "right": {"right"}, "both": {"left", "right"}}
+                t = Task(tid, float(rng.randint(2, 30)), order=f"o{o}",
+                         arms=frozenset(fixed.get(arms, set())), either_arm=arms == "either",
+                         facing=rng.choice((0.0, 0.7, 1.2, 2.1, 2.6)))  # fmt: skip
+            if 3 <= k <= 6:
+                t = replace(t, resources=t.resources | {"tool:basket"})
+                basket.append(tid)
+            tasks.append(t)
+            if prev is not None and rng.random() < 0.8:
+                edges.append(Edge(prev, tid))
+            prev = tid
+        edges += [Edge(a, b) for a, b in zip(basket, basket[1:], strict=False)]
+        holds.append(Hold("tool:basket", tuple(basket)))
+    return TaskGraph(tuple(tasks), tuple(edges), tuple(holds))
+
+
+def solve_times(opts: SolveOptions) -> None:
+    print("\n## Solve time vs task count (random kitchen-like graphs, seed 7)\n")
+    print("| tasks | objective | makespan (s) | status | gap | solve (s) |")
+    print("|---|---|---|---|---|---|")
+    for n in (30, 60, 90, 120):
+        g = random_graph(n, random.Random(7 + n))
+        for objective in ("makespan", "completion"):
+            s = _checked(g, replace(opts, objective=objective))  # type: ignore[arg-type]
+            print(
+                f"| {len(g.tasks)} | {objective} | {s.makespan:.0f} | {s.status} | "
+                f"{100 * s.gap:.1f} % | {s.solve_time:.2f} |"
+            )
+
+
+def rescheduling(dishes: dict[str, Dish], opts: SolveOptions) -> None:
+    print("\n## Rescheduling latency: one more order at 60 % of the makespan (1 s limit)\n")
+    print(
+        "| orders before | tasks after | frozen | makespan before (s) | after (s) | latency (s) | status |"
+    )
+    print("|---|---|---|---|---|---|---|")
+    for n in (2, 4, 5):
+        names = [DISHES[k % len(DISHES)] for k in range(n + 1)]
+        before = [(dishes[d], f"o{k + 1}") for k, d in enumerate(names[:n])]
+        g0 = service_graph(before)
+        s0 = _checked(g0, opts)
+        g1 = service_graph([*before, (dishes[names[n]], f"o{n + 1}")])
+        now = 0.6 * s0.makespan
+        t0 = time.perf_counter()
+        out = reschedule(g1, s0, now)
+        latency = time.perf_counter() - t0
+        assert not violations(g1, out.schedule)
+        assert all(out.schedule.slots[t] == s0.slots[t] for t in out.frozen)
+        print(
+            f"| {n} | {len(g1.tasks)} | {len(out.frozen)} | {s0.makespan:.0f} | "
+            f"{out.schedule.makespan:.0f} | {latency:.2f} | {out.schedule.status} |"
+        )
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--limit", type=float, default=10.0, help="solver time limit per solve (s)")
+    ap.add_argument("--orders", type=int, default=6)
+    ap.add_argument("--recipes", type=Path, default=Path(__file__).resolve().parents[1] / "recipes")
+    args = ap.parse_args()
+    opts = SolveOptions(time_limit=args.limit, deterministic_limit=2 * args.limit)
+    dishes = mixed_orders(args.recipes, args.orders, opts)
+    solve_times(opts)
+    rescheduling(dishes, opts)
+
+
+if __name__ == "__main__":
+    main()
