@@ -57,7 +57,8 @@ def mixed_orders(recipes: Path, n_max: int, opts: SolveOptions) -> dict[str, Dis
         short = "+".join(d.split("_")[0] for d in names)
         print(
             f"| {n} | {short} | {len(graph.tasks)} | {seq:.0f} | {s.makespan:.0f} | "
-            f"{s.makespan / seq:.2f} | {s.status} | {100 * s.gap:.1f} % | {s.solve_time:.2f} |"
+            f"{s.makespan / seq:.2f} | {s.status} | {100 * s.gap:.1f} % | "
+            f"{s.first_solve_time:.2f} | {s.solve_time:.2f} |"
         )
     steak = dishes["steak_frites"]
     one = _checked(steak.order("o1"), opts)
@@ -104,20 +105,21 @@ def random_graph(n_tasks: int, rng: random.Random) -> TaskGraph:
 
 def solve_times(opts: SolveOptions) -> None:
     print("\n## Solve time vs task count (random kitchen-like graphs, seed 7)\n")
-    print("| tasks | objective | makespan (s) | status | gap | solve (s) |")
+    print("| tasks | objective | makespan (s) | status | gap | 1st objective (s) |")
     print("|---|---|---|---|---|---|")
     for n in (30, 60, 90, 120):
         g = random_graph(n, random.Random(7 + n))
         for objective in ("makespan", "completion"):
-            s = _checked(g, replace(opts, objective=objective))  # type: ignore[arg-type]
+            o = replace(opts, objective=objective, travel=False)  # type: ignore[arg-type]
+            s = _checked(g, o)
             print(
                 f"| {len(g.tasks)} | {objective} | {s.makespan:.0f} | {s.status} | "
-                f"{100 * s.gap:.1f} % | {s.solve_time:.2f} |"
+                f"{100 * s.gap:.1f} % | {s.first_solve_time:.2f} |"
             )
 
 
 def rescheduling(dishes: dict[str, Dish], opts: SolveOptions) -> None:
-    print("\n## Rescheduling latency: one more order at 60 % of the makespan (1 s limit)\n")
+    print("\n## Rescheduling latency: one more order at 60 % of the makespan (0.9 s budget)\n")
     print(
         "| orders before | tasks after | frozen | makespan before (s) | after (s) | latency (s) | status |"
     )
@@ -142,11 +144,13 @@ def rescheduling(dishes: dict[str, Dish], opts: SolveOptions) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--limit", type=float, default=10.0, help="solver time limit per solve (s)")
+    ap.add_argument(
+        "--limit", type=float, default=10.0, help="CP-SAT deterministic time per solve (wall: 3x)"
+    )
     ap.add_argument("--orders", type=int, default=6)
     ap.add_argument("--recipes", type=Path, default=Path(__file__).resolve().parents[1] / "recipes")
     args = ap.parse_args()
-    opts = SolveOptions(time_limit=args.limit, deterministic_limit=2 * args.limit)
+    opts = SolveOptions(time_limit=3 * args.limit, deterministic_limit=args.limit)
     dishes = mixed_orders(args.recipes, args.orders, opts)
     solve_times(opts)
     rescheduling(dishes, opts)

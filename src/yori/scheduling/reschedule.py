@@ -22,8 +22,10 @@ from yori.scheduling.solver import Schedule, Slot, SolveOptions, solve
 
 __all__ = ["RESCHEDULE_OPTIONS", "Rescheduled", "reschedule"]
 
-RESCHEDULE_OPTIONS = SolveOptions(time_limit=1.0, deterministic_limit=2.0)
-"""The bound of an online re-solve: 1 s of wall time (and 2 s of CP-SAT deterministic time)."""
+RESCHEDULE_OPTIONS = SolveOptions(time_limit=0.9, deterministic_limit=1.5, travel=False)
+"""The bound of an online re-solve: 0.9 s of wall time, model building included, and 1.5 s of
+CP-SAT deterministic time; the makespan only (the waist-travel pass waits for the next full
+solve)."""
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import Any, Literal
 
@@ -38,10 +38,12 @@ _FACING_TOL = 0.02  # rad: tasks closer than this face "the same way"
 class SolveOptions:
     objective: Literal["makespan", "completion"] = "makespan"
     travel: bool = True
-    time_limit: float = 10.0
-    """Wall-clock limit (s) of each of the two solves."""
-    deterministic_limit: float = 20.0
-    """CP-SAT deterministic-time limit of each solve (the same result on any machine)."""
+    time_limit: float = 30.0
+    """Wall-clock budget (s) of the whole solve, model building included (a safety net: on a
+    loaded machine it can bind before ``deterministic_limit`` and the result then varies)."""
+    deterministic_limit: float = 10.0
+    """CP-SAT deterministic-time budget of the whole solve: what makes the result the same on
+    any machine. With ``travel`` the first objective gets 70 % of both budgets."""
     seed: int = 0
     workers: int = 1
     tick: float = 0.1
@@ -74,6 +76,9 @@ class Schedule:
     travel: float = 0.0
     """Waist rotation (rad) summed over each arm's task sequence."""
     solve_time: float = 0.0
+    """Wall time of the whole solve (both passes, model building included)."""
+    first_solve_time: float = 0.0
+    """Wall time until the first objective was settled (what an online caller waits for)."""
     completion: Mapping[str, float] = field(default_factory=lambda: MappingProxyType({}))
     """End of each order's last task (s)."""
 
@@ -135,7 +140,8 @@ def solve(
     primary = _objective(model, graph, v, opts, horizon)
     if hint is not None:
         _hint(model, graph, v, hint, tick)
-    solver = _solver(cp, opts)
+    share = 0.7 if opts.travel else 1.0
+    solver = _solver(cp, opts, share, time.perf_counter() - t0)
     status = solver.Solve(model)
     if status not in (cp.OPTIMAL, cp.FEASIBLE):
         what = "is infeasible" if status == cp.INFEASIBLE else "found no schedule within the limit"
@@ -146,10 +152,12 @@ def solve(
     best = solver.ObjectiveValue()
     bound = solver.BestObjectiveBound()
     first = "optimal" if status == cp.OPTIMAL else "feasible"
+    first_time = time.perf_counter() - t0
     if opts.travel:
-        solver = _travel_pass(cp, model, graph, v, primary, best, opts, solver)
+        solver = _travel_pass(cp, model, graph, v, primary, best, opts, solver, t0)
     slots = _slots(graph, v, solver, tick)
-    return _result(graph, slots, first, best * tick, bound * tick, time.perf_counter() - t0)
+    out = _result(graph, slots, first, best * tick, bound * tick, time.perf_counter() - t0)
+    return replace(out, first_solve_time=first_time)
 
 
 def _variables(
@@ -266,12 +274,13 @@ def _hint(model: Any, graph: TaskGraph, v: _Vars, hint: Schedule, tick: float) -
             model.AddHint(v.start[t.id], round(slot.start / tick))
 
 
-def _solver(cp: Any, opts: SolveOptions) -> Any:
+def _solver(cp: Any, opts: SolveOptions, share: float, spent: float) -> Any:
+    """A solver with ``share`` of the deterministic budget and what is left of the wall one."""
     solver = cp.CpSolver()
     solver.parameters.num_workers = opts.workers
     solver.parameters.random_seed = opts.seed
-    solver.parameters.max_time_in_seconds = opts.time_limit
-    solver.parameters.max_deterministic_time = opts.deterministic_limit
+    solver.parameters.max_time_in_seconds = max(0.05, share * opts.time_limit - spent)
+    solver.parameters.max_deterministic_time = share * opts.deterministic_limit
     return solver
 
 
@@ -284,6 +293,7 @@ def _travel_pass(
     best: float,
     opts: SolveOptions,
     first: Any,
+    t0: float,
 ) -> Any:
     """Second solve: the first objective at most its value, then the least waist travel."""
     for tid in v.start:
@@ -316,7 +326,7 @@ def _travel_pass(
     if not cost_terms:
         return first
     model.Minimize(sum(cost_terms))
-    solver = _solver(cp, opts)
+    solver = _solver(cp, opts, 0.3, time.perf_counter() - t0 - 0.7 * opts.time_limit)
     status = solver.Solve(model)
     return solver if status in (cp.OPTIMAL, cp.FEASIBLE) else first
 
