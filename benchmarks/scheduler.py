@@ -46,9 +46,10 @@ def mixed_orders(recipes: Path, n_max: int, opts: SolveOptions) -> dict[str, Dis
     print(f"(compiled, planned and timed the four dishes in {time.perf_counter() - t0:.1f} s)")
     print("\n## Mixed orders: scheduled vs one after the other in file order\n")
     print(
-        "| orders | dishes | tasks | file order (s) | scheduled (s) | ratio | status | gap | solve (s) |"
+        "| orders | dishes | tasks | file order (s) | scheduled (s) | ratio | status | gap "
+        "| 1st objective (s) | with travel (s) |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for n in range(1, n_max + 1):
         names = [DISHES[k % len(DISHES)] for k in range(n)]
         graph = service_graph((dishes[d], f"o{k + 1}") for k, d in enumerate(names))

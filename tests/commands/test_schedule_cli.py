@@ -41,7 +41,7 @@ def test_text_output_names_the_figures(capsys: pytest.CaptureFixture[str]) -> No
     [
         (["--count", "0"], "--count 0"),
         (["--hold-max", "nonsense"], "STEP=SECONDS"),
-        (["--hold-max", "no such step=5"], "does not have"),
+        (["--hold-max", "no such step=5"], "no recipe given has a step named"),
         (["--time-limit", "-1"], "--time-limit"),
     ],
 )

@@ -87,7 +87,13 @@ def _run(args: argparse.Namespace) -> int:
         if not path.is_file():
             raise InvalidInputError(f"{path}: no such recipe file")
     hold = _hold_max(args.hold_max)
-    dishes = {p: Dish.from_recipe(p, hold_max=hold) for p in dict.fromkeys(args.recipes)}
+    dishes = {
+        p: Dish.from_recipe(p, hold_max=hold, strict=False) for p in dict.fromkeys(args.recipes)
+    }
+    named = frozenset().union(*(d.step_names for d in dishes.values()))
+    unknown = sorted(set(hold) - named)
+    if unknown:
+        raise InvalidInputError(f"--hold-max: no recipe given has a step named {unknown}")
     orders = [
         (dishes[p], f"o{n}")
         for n, p in enumerate((p for p in args.recipes for _ in range(args.count)), start=1)

@@ -58,11 +58,14 @@ class Dish:
     """How long one order takes run as today: every step in file order (s, on the models)."""
 
     @classmethod
-    def from_recipe(cls, path: str | Path, hold_max: Mapping[str, float] | None = None) -> Dish:
+    def from_recipe(
+        cls, path: str | Path, hold_max: Mapping[str, float] | None = None, strict: bool = True
+    ) -> Dish:
         """Compile ``path``, plan it against the predicted world, and time its waits.
 
-        ``hold_max`` maps a step name to the most seconds its result may wait before the next
-        step that uses it starts (food timing: a seared steak is plated within N s)."""
+        ``hold_max`` maps the name of a top-level step to the most seconds its result may wait
+        before the next step that uses it starts (food timing: a seared steak is plated within
+        N s); ``strict``: a name the recipe does not have is an error (else it is ignored)."""
         from yori.engine.cell import Cell
         from yori.scheduling.timing import replay
 
@@ -91,15 +94,18 @@ class Dish:
             hold_max=MappingProxyType(dict(hold_max or {})),
             file_order_time=timing[-1].end if timing else 0.0,
         )
-        labels = {u.label for u in units} | {
-            predicted[k].call.label for u in units for k in u.steps
-        }
-        unknown = sorted(set(dish.hold_max) - labels)
-        if unknown:
+        unknown = sorted(set(dish.hold_max) - dish.step_names)
+        if unknown and strict:
             raise InvalidInputError(
-                f"hold_max names steps {unknown} that {dish.name} does not have"
+                f"hold_max names steps {unknown} that {dish.name} does not have; its "
+                f"top-level steps: {', '.join(sorted(dish.step_names))}"
             )
         return _with_service(dish)
+
+    @property
+    def step_names(self) -> frozenset[str]:
+        """Names of the tasks' steps (what ``hold_max`` may name)."""
+        return frozenset(u.label for u in self.units)
 
     def resources(self, u: Unit, order: str, places: bool = True) -> frozenset[str]:
         """The resources unit ``u`` holds in ``order`` (arms are not among them); without
