@@ -243,3 +243,14 @@ def test_an_overrun_moves_what_follows_but_not_what_started() -> None:
     assert new.end == pytest.approx(fry.start + 35.0)
     assert violations(g.with_durations({fry.task: 35.0}), late.schedule) == []
     assert late.schedule.makespan >= first.makespan
+
+
+def test_an_appliance_of_capacity_two_runs_two_baskets_at_once() -> None:
+    fry = [
+        Task(f"f{i}", 20.0, kind="wait", resources=frozenset({"appliance:fryer"})) for i in range(3)
+    ]
+    one = solve(TaskGraph(tuple(fry)), FAST)
+    two = solve(TaskGraph(tuple(fry), capacity={"appliance:fryer": 2}), FAST)
+    assert one.makespan == pytest.approx(60.0)
+    assert two.makespan == pytest.approx(40.0)
+    assert violations(TaskGraph(tuple(fry), capacity={"appliance:fryer": 2}), two) == []
