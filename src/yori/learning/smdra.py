@@ -13,8 +13,10 @@ polygons; an annotation's ``friction_coeff`` maps *every* measured material of i
 coefficient, so the annotation's own one is the entry of its ``category_id``; plastic (``p``)
 was never measured and has no entry (those annotations are skipped).
 
-Nothing is downloaded: ``load_patches(path)`` reads a local copy (the project's CI has it at
-``../shared/data/smdra``; ``YORI_SMDRA`` names another place).
+Nothing is downloaded: ``load_patches(path)`` reads a local copy whose folder is given by the
+caller (the CLI's ``--data``) or the ``YORI_SMDRA`` environment variable. SMDRA is public (MIT
+licence) at https://github.com/donghunnoh/SMDRA; any copy holding ``RGBDF.json`` beside the
+``image_IR_*`` / ``image_DEPTH_*`` PNGs works.
 """
 
 from __future__ import annotations
@@ -35,9 +37,12 @@ __all__ = [
     "PATCH_SIZE",
     "SurfacePatches",
     "cut_patch",
+    "available",
+    "dataset_path",
     "default_path",
     "load_patches",
     "read_scene",
+    "split_scenes",
 ]
 
 PATCH_SIZE = 32
@@ -81,35 +86,58 @@ class SurfacePatches:
         self, seed: int = 0, fractions: tuple[float, float] = (0.8, 0.1)
     ) -> tuple[SurfacePatches, SurfacePatches, SurfacePatches]:
         """Train / validation / test by scene (seed 4.4: 8:1:1), shuffled with ``seed``."""
-        scenes = np.array(sorted(set(self.scene.tolist())))
-        np.random.default_rng(seed).shuffle(scenes)
-        n_train = round(fractions[0] * len(scenes))
-        n_val = round(fractions[1] * len(scenes))
-        parts = (scenes[:n_train], scenes[n_train : n_train + n_val], scenes[n_train + n_val :])
+        parts = split_scenes(self.scene.tolist(), seed, fractions)
         return tuple(  # type: ignore[return-value]
             self.subset(np.flatnonzero(np.isin(self.scene, part))) for part in parts
         )
 
 
-def default_path() -> Path:
-    """Where the dataset is looked for: ``$YORI_SMDRA``, else ``../shared/data/smdra`` beside
-    the checkout (the project's layout)."""
+def split_scenes(
+    names: list[str], seed: int = 0, fractions: tuple[float, float] = (0.8, 0.1)
+) -> tuple[NDArray[np.str_], NDArray[np.str_], NDArray[np.str_]]:
+    """The distinct scene names of ``names`` shuffled with ``seed`` and cut 8:1:1 (seed 4.4)."""
+    scenes = np.array(sorted(set(names)))
+    np.random.default_rng(seed).shuffle(scenes)
+    n_train = round(fractions[0] * len(scenes))
+    n_val = round(fractions[1] * len(scenes))
+    return scenes[:n_train], scenes[n_train : n_train + n_val], scenes[n_train + n_val :]
+
+
+def default_path() -> Path | None:
+    """The dataset folder named by ``$YORI_SMDRA``, or None when the variable is unset."""
     env = os.environ.get("YORI_SMDRA")
-    if env:
-        return Path(env)
-    return Path(__file__).resolve().parents[3].parent / "shared" / "data" / "smdra"
+    return Path(env) if env else None
+
+
+def dataset_path(path: str | Path | None = None) -> Path:
+    """The SMDRA folder to read: ``path`` if given, else ``$YORI_SMDRA``; an
+    :class:`InvalidInputError` naming both when neither is set or the folder has no index."""
+    root = Path(path) if path is not None else default_path()
+    if root is None:
+        raise InvalidInputError(
+            "no SMDRA dataset given: pass --data DIR or set YORI_SMDRA to the folder holding "
+            "RGBDF.json and the image_IR_*/image_DEPTH_* PNGs (SMDRA, MIT licence: "
+            "https://github.com/donghunnoh/SMDRA)"
+        )
+    if not (root / "RGBDF.json").is_file():
+        raise InvalidInputError(
+            f"no SMDRA dataset at {root}: RGBDF.json is missing (pass --data DIR or set "
+            "YORI_SMDRA to the folder holding RGBDF.json and the image_IR_*/image_DEPTH_* PNGs)"
+        )
+    return root
+
+
+def available() -> Path | None:
+    """The dataset folder if ``$YORI_SMDRA`` names a readable copy, else None (for tests)."""
+    root = default_path()
+    return root if root is not None and (root / "RGBDF.json").is_file() else None
 
 
 def load_patches(path: str | Path | None = None, size: int = PATCH_SIZE) -> SurfacePatches:
     """Every measured sample of the SMDRA copy at ``path`` (default :func:`default_path`) as a
     ``size`` x ``size`` RGB-D patch (see the module docstring)."""
-    root = Path(path) if path is not None else default_path()
+    root = dataset_path(path)
     index = root / "RGBDF.json"
-    if not index.is_file():
-        raise InvalidInputError(
-            f"no SMDRA dataset at {root}: {index.name} is missing (set YORI_SMDRA to the folder "
-            "holding RGBDF.json and the image_IR_*/image_DEPTH_* PNGs)"
-        )
     data = json.loads(index.read_text())
     names = {im["id"]: im["file_name"] for im in data["images"]}
     codes = {c["id"]: c["name"] for c in data["categories"]}
