@@ -14,12 +14,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from yori.learning.smdra import default_path, load_patches
+from yori.learning.smdra import available, load_patches
 
 pytest.importorskip("torch")
 
-if not (default_path() / "RGBDF.json").is_file():  # the dataset lives beside the checkout
-    pytest.skip(f"no SMDRA copy at {default_path()} (set YORI_SMDRA)", allow_module_level=True)
+if available() is None:
+    pytest.skip(
+        "SMDRA is not here: set YORI_SMDRA to a copy (https://github.com/donghunnoh/SMDRA)",
+        allow_module_level=True,
+    )
 
 
 @pytest.fixture(scope="module")

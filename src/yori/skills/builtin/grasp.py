@@ -1,8 +1,8 @@
 """``grasp``: approach compliant, latch the object or tool, lift (seed 3.2, 4.4).
 
-The grip force follows the seed's friction-aware law (section 4.4.1) for a two-finger grip with
-the object hanging under gravity: ``f = SF * max(|F_z| / (2 mu), F_load)`` with the load on the
-dominant finger, ``mu`` the object's material friction and the safety factor ``SF`` = 3. It is
+The grip force follows the seed's friction-aware law (section 4.4.1, :mod:`yori.grasping.force_law`)
+for a two-finger grip with the object hanging under gravity in a level grip: ``f = SF * m g /
+(2 mu)``, ``mu`` the object's material friction and the safety factor ``SF`` = 3. It is
 reported in the outcome margins (and checked against the gripper's rating) -- the simulation
 holds the latched object rigidly.
 """
@@ -25,10 +25,11 @@ GRAVITY = 9.81
 
 
 def friction_aware_force(mass: float, mu: float, safety_factor: float = 3.0) -> float:
-    """Grip force per finger (seed 4.4.1) for an object of ``mass`` kg hanging in the grip."""
-    f_z = mass * GRAVITY
-    f_load = f_z / 2.0  # each finger carries half the weight in friction when level
-    return safety_factor * max(abs(f_z) / (2.0 * mu), f_load)
+    """Grip force per finger (seed 4.4.1) for an object of ``mass`` kg hanging in a level grip
+    (:func:`yori.grasping.force_law.grip_forces` is the law for any orientation)."""
+    from yori.grasping.force_law import level_grip_force
+
+    return level_grip_force(mass, mu, safety_factor)
 
 
 class Grasp(Skill):
