@@ -48,6 +48,8 @@ class Grasp(Skill):
             )
         spec = ctx.layout.tools().get(p.object) or ctx.layout.objects().get(p.object)
         mu = float(spec.material.friction) if spec is not None else 0.5
+        if isinstance(p.friction, float):  # the recipe names the coefficient
+            mu = p.friction
         mass = float(spec.mass) if spec is not None else 0.0
         force = (
             p.force

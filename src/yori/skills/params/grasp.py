@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import Field
 
@@ -30,6 +30,13 @@ class GraspParams(SkillParams):
     force: Force | Literal["friction_aware"] = Field(
         default="friction_aware",
         description="Grip force, or 'friction_aware' (seed 4.4.1, safety factor below).",
+    )
+    friction: Annotated[float, Field(gt=0.0, le=2.0)] | Literal["estimate"] = Field(
+        default="estimate",
+        description=(
+            "Friction coefficient the grip law uses: 'estimate' (the camera's learned estimate, "
+            "seed 4.3; the object's material friction where no view is simulated) or a number."
+        ),
     )
     safety_factor: float = Field(default=3.0, ge=1.0, le=10.0, description="Grip safety factor.")
     stiffness: Stiffness | Literal["soft", "medium", "stiff"] = Field(
