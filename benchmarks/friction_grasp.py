@@ -48,42 +48,58 @@ def _run(materials: list[str]) -> list[dict[str, Any]]:
             for ctrl in CONTROLLERS:
                 out = simulate_rotation(mass, mu, law[ctrl])
                 rows.append(
-                    {"material": name, "mu": mu, "mass": mass, "ctrl": ctrl,
-                     "law_mu": law[ctrl], "out": out}
+                    {
+                        "material": name,
+                        "mu": mu,
+                        "mass": mass,
+                        "ctrl": ctrl,
+                        "law_mu": law[ctrl],
+                        "out": out,
+                    }
                 )
     return rows
 
 
 def _print(rows: list[dict[str, Any]]) -> None:
-    print("| material (mu) | box | grasp | law's mu | slip mm | dropped | peak / mean gripper "
-          "N m | peak / mean wrist N m |")
+    print(
+        "| material (mu) | box | grasp | law's mu | slip mm | dropped | peak / mean gripper "
+        "N m | peak / mean wrist N m |"
+    )
     print("|---|---|---|---|---|---|---|---|")
     for r in rows:
         o = r["out"]
         law = "-" if r["law_mu"] is None else f"{r['law_mu']:.3f}"
         slip = ">25" if o.dropped else f"{o.slip_mm:.2f}"
-        print(f"| {r['material']} ({r['mu']:.3f}) | {r['mass'] * 1000:.0f} g | {r['ctrl']} | {law} "
-              f"| {slip} | {'yes' if o.dropped else 'no'} | {o.peak_grip_torque:.3f} / "
-              f"{o.mean_grip_torque:.3f} | {o.peak_wrist_torque:.2f} / {o.mean_wrist_torque:.2f} |")
+        print(
+            f"| {r['material']} ({r['mu']:.3f}) | {r['mass'] * 1000:.0f} g | {r['ctrl']} | {law} "
+            f"| {slip} | {'yes' if o.dropped else 'no'} | {o.peak_grip_torque:.3f} / "
+            f"{o.mean_grip_torque:.3f} | {o.peak_wrist_torque:.2f} / {o.mean_wrist_torque:.2f} |"
+        )
     print()
     for ctrl in CONTROLLERS:
         sel = [r for r in rows if r["ctrl"] == ctrl]
         held = sum(not r["out"].dropped and r["out"].slip_mm < 2.0 for r in sel)
         pk = np.mean([r["out"].peak_grip_torque for r in sel])
         mn = np.mean([r["out"].mean_grip_torque for r in sel])
-        print(f"{ctrl:13s}: held {held}/{len(sel)} boxes (slip < 2 mm), gripper torque peak "
-              f"{pk:.3f} N m, mean {mn:.3f} N m (averaged over the boxes)")
+        print(
+            f"{ctrl:13s}: held {held}/{len(sel)} boxes (slip < 2 mm), gripper torque peak "
+            f"{pk:.3f} N m, mean {mn:.3f} N m (averaged over the boxes)"
+        )
     by_case: dict[tuple[str, float], dict[str, Any]] = {}
     for r in rows:
         by_case.setdefault((r["material"], r["mass"]), {})[r["ctrl"]] = r["out"]
     claim = all(
-        not c[k].dropped and c[k].slip_mm < 2.0
+        not c[k].dropped
+        and c[k].slip_mm < 2.0
         and c[k].peak_grip_torque < c["position"].peak_grip_torque
         and c[k].mean_grip_torque < c["position"].mean_grip_torque
-        for c in by_case.values() for k in ("true mu", "estimated mu")
+        for c in by_case.values()
+        for k in ("true mu", "estimated mu")
     )
-    print(f"\nclaim (law with true and estimated mu holds every box with lower peak and mean "
-          f"gripper torque than position grasping): {'holds' if claim else 'FAILS'}")
+    print(
+        f"\nclaim (law with true and estimated mu holds every box with lower peak and mean "
+        f"gripper torque than position grasping): {'holds' if claim else 'FAILS'}"
+    )
 
 
 def _plots(rows: list[dict[str, Any]], folder: Path) -> None:

@@ -80,15 +80,17 @@ def main() -> None:
     ptrain, _pval, _ptest = load_patches(args.data).split(seed=args.seed)
     rows: list[tuple[str, Any, int, float, float]] = []
     base = float(train.friction[train.measured].mean())
-    rows.append(("constant mean", score_maps(np.full(test.friction.shape, base), None, test),
-                 0, 0.0, 0.0))
+    rows.append(
+        ("constant mean", score_maps(np.full(test.friction.shape, base), None, test), 0, 0.0, 0.0)
+    )
     start = time.perf_counter()
     cnn, _ = train_friction(ptrain, TrainConfig(seed=args.seed, threads=1))
     wall = time.perf_counter() - start
     ms = _ms_per_image(lambda im: cnn.estimate(cut_patch(im, (0, 0, 256, 256), PATCH_SIZE)))
     n_par = sum(p.numel() for p in cnn.net.parameters())
-    rows.append(("small CNN (patch)", score_maps(_cnn_maps(cnn, test), None, test), n_par,
-                 wall, ms))
+    rows.append(
+        ("small CNN (patch)", score_maps(_cnn_maps(cnn, test), None, test), n_par, wall, ms)
+    )
     for label, arch in (("U-Net", "unet"), ("TransUNet", "transunet")):
         cfg = DenseConfig(arch=arch, width=args.width, epochs=args.epochs, seed=args.seed)
         start = time.perf_counter()
@@ -109,16 +111,21 @@ def main() -> None:
 
 def _print(rows: list[tuple[str, Any, int, float, float]], args: Any, n_tr: int, n_te: int) -> None:
     materials = sorted(rows[0][1].per_material)
-    print(f"held-out: {n_te} scenes (train {n_tr}), split seed {args.seed}; dense models "
-          f"{args.size} x {args.size}, width {args.width}, {args.epochs} epochs\n")
-    print("| model | " + " | ".join(materials) + " | mean MAE | seed (Table 4.3) | params "
-          "| train s | ms / 256x256 |")
+    print(
+        f"held-out: {n_te} scenes (train {n_tr}), split seed {args.seed}; dense models "
+        f"{args.size} x {args.size}, width {args.width}, {args.epochs} epochs\n"
+    )
+    print(
+        "| model | " + " | ".join(materials) + " | mean MAE | seed (Table 4.3) | params "
+        "| train s | ms / 256x256 |"
+    )
     print("|---" * (len(materials) + 6) + "|")
     for label, score, n_par, wall, ms in rows:
         cells = " | ".join(f"{score.per_material[m][0]:.3f}" for m in materials)
         seed = f"{SEED_MAE[label]:.2f}" if label in SEED_MAE else "-"
-        print(f"| {label} | {cells} | {score.mae:.3f} | {seed} | {n_par:,} | {wall:.0f} "
-              f"| {ms:.1f} |")
+        print(
+            f"| {label} | {cells} | {score.mae:.3f} | {seed} | {n_par:,} | {wall:.0f} | {ms:.1f} |"
+        )
     print("\n| model | mean IU | pixel accuracy | seed mean IU (Table 4.2, RGB-D) |")
     print("|---|---|---|---|")
     for label, score, *_ in rows[2:]:

@@ -31,8 +31,13 @@ def _toy(n: int = 8, size: int = 16) -> SceneSet:
         for name, mu, mask in (("a", 0.1, left), ("b", 0.4, ~left))
     )
     return SceneSet(
-        images, classes, friction, np.ones_like(left)[None].repeat(n, 0),
-        np.array([f"{k}" for k in range(n)]), regions, Path("."),
+        images,
+        classes,
+        friction,
+        np.ones_like(left)[None].repeat(n, 0),
+        np.array([f"{k}" for k in range(n)]),
+        regions,
+        Path("."),
     )
 
 

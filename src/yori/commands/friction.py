@@ -94,26 +94,33 @@ def _train(args: argparse.Namespace) -> int:
         raise InvalidInputError(
             f"--steps and --epochs must be at least 1, got {args.steps} and {args.epochs}"
         )
-    if args.arch == "cnn":
-        from yori.learning.friction import TrainConfig, train_friction
-        from yori.learning.smdra import load_patches
-
-        train, _val, test = load_patches(args.data).split(seed=args.seed)
-        model, losses = train_friction(train, TrainConfig(steps=args.steps, seed=args.seed))
-        print(f"trained on {len(train)} patches, {args.steps} steps, final loss {losses[-1]:.4f}")
-        _print_patch_score(model.evaluate(test))
-    else:
-        from yori.learning.dense import DenseConfig, train_dense
-        from yori.learning.smdra_scenes import load_scenes
-
-        scenes, _val, tests = load_scenes(args.data).split(args.seed)
-        cfg = DenseConfig(arch=args.arch, epochs=args.epochs, seed=args.seed)
-        model, losses = train_dense(scenes, cfg)  # type: ignore[assignment]
-        print(f"trained on {len(scenes)} scenes, {args.epochs} epochs, loss {losses[-1]:.4f}")
-        _print_dense(model, tests)
+    model = _train_cnn(args) if args.arch == "cnn" else _train_dense(args)
     model.save(args.out)
     print(f"model: {args.out}")
     return 0
+
+
+def _train_cnn(args: argparse.Namespace) -> Any:
+    from yori.learning.friction import TrainConfig, train_friction
+    from yori.learning.smdra import load_patches
+
+    train, _val, test = load_patches(args.data).split(seed=args.seed)
+    model, losses = train_friction(train, TrainConfig(steps=args.steps, seed=args.seed))
+    print(f"trained on {len(train)} patches, {args.steps} steps, final loss {losses[-1]:.4f}")
+    _print_patch_score(model.evaluate(test))
+    return model
+
+
+def _train_dense(args: argparse.Namespace) -> Any:
+    from yori.learning.dense import DenseConfig, train_dense
+    from yori.learning.smdra_scenes import load_scenes
+
+    scenes, _val, tests = load_scenes(args.data).split(args.seed)
+    cfg = DenseConfig(arch=args.arch, epochs=args.epochs, seed=args.seed)
+    model, losses = train_dense(scenes, cfg)
+    print(f"trained on {len(scenes)} scenes, {args.epochs} epochs, loss {losses[-1]:.4f}")
+    _print_dense(model, tests)
+    return model
 
 
 def _print_dense(model: Any, tests: Any) -> None:
@@ -227,6 +234,9 @@ def _dense_region(model: Any, scene: Any, box: tuple[float, float, float, float]
     x, y, w, h = box
     mask = np.zeros((s, s), bool)
     c0, r0 = int(x * s / cols), int(y * s / rows)
-    c1, r1 = max(c0 + 1, int(np.ceil((x + w) * s / cols))), max(r0 + 1, int(np.ceil((y + h) * s / rows)))
+    c1, r1 = (
+        max(c0 + 1, int(np.ceil((x + w) * s / cols))),
+        max(r0 + 1, int(np.ceil((y + h) * s / rows))),
+    )
     mask[r0:r1, c0:c1] = True
     return float(model.region_friction(resize_scene(scene, s), mask))

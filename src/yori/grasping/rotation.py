@@ -111,7 +111,7 @@ def simulate_rotation(
     data.qpos[ids["left"]] = data.qpos[ids["right"]] = FINGER_GAP_OPEN  # pads on the faces
     mujoco.mj_forward(model, data)
     ref = _box_in_palm(data, ids)
-    steps = int(round(rot.total / model.opt.timestep))
+    steps = round(rot.total / model.opt.timestep)
     t_log, grip, wrist, slip = (np.zeros(steps) for _ in range(4))
     for k in range(steps):
         angle, _rate = rot.at(data.time)

@@ -51,9 +51,7 @@ def material(name: str) -> Material:
     if key == "tile":
         return Material("tile", float(index["tile_friction"]), folder / "tile.png")
     if key not in index["friction"]:
-        raise UnknownNameError(
-            f"unknown SMDRA material {name!r} (valid: {', '.join(sorted(index['friction']))})"
-        )
+        raise UnknownNameError("SMDRA material", name, [*index["friction"], "tile"])
     return Material(key, float(index["friction"][key]), folder / f"{key.replace(' ', '_')}.png")
 
 
@@ -81,7 +79,9 @@ def export_materials(data: str | Path | None, out: str | Path, seed: int = 0) ->
             picked[r.material] = (name, r.box)
     written = []
     for mat, (name, box) in sorted(picked.items()):
-        full = read_scene(scenes.root / f"image_IR_{name}.png", scenes.root / f"image_DEPTH_{name}.png")
+        full = read_scene(
+            scenes.root / f"image_IR_{name}.png", scenes.root / f"image_DEPTH_{name}.png"
+        )
         crop = _centre(full[..., :3], box, 0.5)
         path = out_dir / f"{mat.replace(' ', '_')}.png"
         _save(image_mod, crop, path)
@@ -123,7 +123,9 @@ def _background(scenes: object) -> NDArray[np.float32]:
                         s.root / f"image_DEPTH_{name}.png",  # type: ignore[attr-defined]
                     )
                     f = full.shape[0] / TEXTURE_SIZE
-                    return full[int(y * f) : int((y + side) * f), int(x * f) : int((x + side) * f), :3]
+                    return full[
+                        int(y * f) : int((y + side) * f), int(x * f) : int((x + side) * f), :3
+                    ]
     raise InvalidInputError("no scene of the dataset shows a patch of bare tile")
 
 

@@ -116,9 +116,7 @@ class TransUNet(nn.Module):
     ) -> None:
         super().__init__()
         w = width
-        self.enc = nn.ModuleList(
-            [_double(channels, w), _double(w, 2 * w), _double(2 * w, 4 * w)]
-        )
+        self.enc = nn.ModuleList([_double(channels, w), _double(w, 2 * w), _double(2 * w, 4 * w)])
         self.pool = nn.MaxPool2d(2)
         self.side = size // 8
         self.embed = nn.Conv2d(4 * w, dim, 1)  # 1x1 patches of the 1/8-scale CNN features

@@ -121,7 +121,11 @@ def load_scenes(path: str | Path | None = None, size: int = SCENE_SIZE) -> Scene
         name = names[ann["image_id"]]
         if name.startswith("image_IR_"):
             by_scene.setdefault(name, []).append(ann)
-    images, classes, friction, measured, ids = [], [], [], [], []
+    images: list[NDArray[np.float32]] = []
+    classes: list[NDArray[np.int64]] = []
+    friction: list[NDArray[np.float32]] = []
+    measured: list[NDArray[np.bool_]] = []
+    ids: list[str] = []
     regions: list[Region] = []
     for name in sorted(by_scene):
         anns = by_scene[name]
