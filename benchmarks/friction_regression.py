@@ -26,7 +26,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=600)
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
-    ap.add_argument("--data", default=None, help="SMDRA folder (default: ../shared/data/smdra)")
+    ap.add_argument("--data", default=None, help="SMDRA folder (default: $YORI_SMDRA)")
     args = ap.parse_args()
     t0 = time.perf_counter()
     patches = load_patches(args.data)

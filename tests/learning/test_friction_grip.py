@@ -29,6 +29,22 @@ def test_the_law_follows_the_gripper_orientation() -> None:
         grip_forces(m, 0.0, (0, 0, GRAVITY))
 
 
+def test_the_hold_check_names_what_would_slip() -> None:
+    from yori.exceptions import InfeasibleError
+    from yori.grasping.force_law import check_hold, hold_margin
+
+    level = (0.0, 0.0, GRAVITY)
+    assert hold_margin(0.2, 0.25, 0.25, level) == pytest.approx(3.0)  # the safety factor
+    assert hold_margin(0.2, 0.25, 0.75, level) == pytest.approx(1.0)  # 3x too high: on the edge
+    assert hold_margin(0.2, 0.25, 0.25, (0.0, GRAVITY, 0.0)) == float("inf")  # no shear
+    turn = [(0.0, GRAVITY * np.sin(a), GRAVITY * np.cos(a)) for a in np.linspace(0, 3, 20)]
+    assert check_hold("box", 0.2, 0.25, 0.3, turn) == pytest.approx(2.5)
+    with pytest.raises(InfeasibleError, match=r"box \(200 g\) would slip .* mu 0\.900.* 0\.250"):
+        check_hold("box", 0.2, 0.25, 0.9, turn)
+    # the rated force caps the squeeze: sand needs more than 10 N
+    assert hold_margin(0.2, 0.057, 0.057, level, max_force=10.0) < 1.0
+
+
 pytest.importorskip("mujoco")
 
 

@@ -23,9 +23,17 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from yori.exceptions import InvalidInputError
+from yori.exceptions import InfeasibleError, InvalidInputError
 
-__all__ = ["GRAVITY", "SAFETY_FACTOR", "GripForces", "grip_forces", "level_grip_force"]
+__all__ = [
+    "GRAVITY",
+    "SAFETY_FACTOR",
+    "GripForces",
+    "check_hold",
+    "grip_forces",
+    "hold_margin",
+    "level_grip_force",
+]
 
 GRAVITY = 9.81
 SAFETY_FACTOR = 3.0
@@ -75,3 +83,48 @@ def level_grip_force(mass: float, mu: float, safety_factor: float = SAFETY_FACTO
     """Grip force per finger with the gripper level and still (the object's weight all in the
     finger faces): ``SF * m g / (2 mu)``."""
     return grip_forces(mass, mu, (0.0, 0.0, GRAVITY), safety_factor).squeeze
+
+
+def hold_margin(
+    mass: float,
+    true_mu: float,
+    law_mu: float,
+    specific_force: ArrayLike,
+    safety_factor: float = SAFETY_FACTOR,
+    max_force: float | None = None,
+) -> float:
+    """Friction capacity over shear load (quasi-static) when a coupled parallel gripper squeezes
+    as the law asks with ``law_mu`` and the contact's real coefficient is ``true_mu``: above 1
+    the object stays, below 1 it slips. ``max_force`` caps the squeeze (the gripper's rating)."""
+    forces = grip_forces(mass, law_mu, specific_force, safety_factor)
+    squeeze = forces.squeeze if max_force is None else min(forces.squeeze, max_force)
+    if forces.shear <= 0.0:
+        return float("inf")
+    return 2.0 * true_mu * squeeze / forces.shear
+
+
+def check_hold(
+    name: str,
+    mass: float,
+    true_mu: float,
+    law_mu: float,
+    specific_forces: ArrayLike,
+    safety_factor: float = SAFETY_FACTOR,
+    max_force: float | None = None,
+) -> float:
+    """The smallest :func:`hold_margin` over a held object's IMU samples (N, 3); an
+    :class:`InfeasibleError` naming the object, the coefficients and the force when the grip
+    would slip at some sample (what a physics validation reports)."""
+    samples = np.asarray(specific_forces, dtype=float).reshape(-1, 3)
+    margins = [hold_margin(mass, true_mu, law_mu, s, safety_factor, max_force) for s in samples]
+    k = int(np.argmin(margins))
+    if margins[k] < 1.0:
+        f = grip_forces(mass, law_mu, samples[k], safety_factor)
+        squeeze = f.squeeze if max_force is None else min(f.squeeze, max_force)
+        raise InfeasibleError(
+            f"{name} ({mass * 1000:.0f} g) would slip in the grip at sample {k}: the law asks "
+            f"{squeeze:.1f} N per finger for mu {law_mu:.3f}, but the contact's mu is "
+            f"{true_mu:.3f}, so friction carries {2 * true_mu * squeeze:.2f} N of a "
+            f"{f.shear:.2f} N load (give the grasp a lower 'friction' or more safety factor)"
+        )
+    return float(margins[k])
