@@ -123,15 +123,24 @@ def _plots(rows: list[dict[str, Any]], folder: Path) -> None:
     fig.tight_layout()
     fig.savefig(folder / "friction_grasp_torque.png", dpi=110)
     plt.close(fig)
-    fig, ax = plt.subplots(figsize=(6, 3.6))
-    for r in rows:
-        if r["mass"] == 0.2 and r["ctrl"] in ("estimated mu", "3x true mu", "constant mu"):
-            o = r["out"]
-            ax.plot(o.time, np.minimum(o.slip, 30.0), label=f"{r['material']}, {r['ctrl']}")
+    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    styles = {"estimated mu": "-", "constant mu": ":", "3x true mu": "--"}
+    shown = [m for m in ("sand", "wood", "rubber") if any(r["material"] == m for r in rows)]
+    for k, mat in enumerate(shown or [rows[0]["material"]]):
+        for r in rows:
+            if r["material"] == mat and r["mass"] == 0.2 and r["ctrl"] in styles:
+                o = r["out"]
+                ax.plot(
+                    o.time,
+                    np.minimum(o.slip, 30.0),
+                    styles[r["ctrl"]],
+                    color=f"C{k}",
+                    label=f"{mat}, {r['ctrl']}",
+                )
     ax.set_xlabel("time [s]")
     ax.set_ylabel("slip in the grip [mm] (clipped at 30)")
-    ax.set_title("200 g boxes: estimated vs 3x too high / constant mu")
-    ax.legend(fontsize=6, ncol=2)
+    ax.set_title("200 g boxes: estimated vs constant vs 3x too high mu")
+    ax.legend(fontsize=7, ncol=3)
     fig.tight_layout()
     fig.savefig(folder / "friction_grasp_slip.png", dpi=110)
     plt.close(fig)
