@@ -27,6 +27,7 @@ LAYERS: dict[str, int] = {
     "control": 4,
     "telemetry": 4,
     "schemas": 4,
+    "grasping": 4,
     "world": 5,
     "skills": 6,
     "engine.compiler": 7,

@@ -37,8 +37,6 @@ RULES: dict[str, re.Pattern[str]] = {
 """What no project file says (``VM talk`` only outside :data:`VM_ALLOWED`)."""
 
 PENDING: dict[str, str] = {
-    "src/yori/learning/smdra.py": "sibling ../shared",
-    "src/yori/commands/friction.py": "sibling ../shared",
 }
 """Known hits in files other people are changing now: file -> the one rule it still breaks.
 An entry must still be needed (``test_pending_entries_are_still_needed``): delete it with the fix."""
