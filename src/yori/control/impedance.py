@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from yori.control.controller import Controller
+from yori.control.discrete import DAMPING_STEP_LIMIT, damping_excess
 from yori.control.gains import joint_gains, per_joint
 from yori.control.reference import Reference
 from yori.control.task import target_from_joints, task_state
@@ -93,7 +94,11 @@ class ImpedanceController(Controller):
         joint_kp: ArrayLike | None = None,
         joint_kd: ArrayLike | None = None,
         frame: str = "tcp",
+        dt: float | None = 0.001,
+        damping_step_limit: float = DAMPING_STEP_LIMIT,
     ) -> None:
+        """``dt`` (the loop period) bounds the joint-space damping per mode to what a loop with
+        one tick of delay holds (:mod:`yori.control.discrete`); None leaves it unbounded."""
         for arm in arms:
             if arm not in ARMS:
                 raise UnknownNameError("arm", arm, ARMS)
@@ -113,7 +118,11 @@ class ImpedanceController(Controller):
         self.joint_kp = per_joint(kp, n, "joint_kp") * self.free_joints
         self.joint_kd = per_joint(kd, n, "joint_kd") * self.free_joints
         self.frame = frame
+        self.dt = dt
+        self.damping_step_limit = damping_step_limit
         self.last_wrenches: dict[str, FloatArray] = {}
+        self.last_damping_cut: FloatArray | None = None
+        """The joint damping taken out at the last tick (N m s/rad), None when none was."""
 
     def compute(self, state: JointState, reference: Reference) -> JointCommand:
         q, dq = state.q, state.dq
@@ -124,15 +133,19 @@ class ImpedanceController(Controller):
         wrenches: dict[str, FloatArray] = {}
         jacobians: dict[str, FloatArray] = {}
         positions: dict[str, tuple[FloatArray, FloatArray]] = {}
+        damped: dict[str, tuple[FloatArray, FloatArray]] = {}
         for arm, imp in self.arms.items():
             frame = f"{arm}_{self.frame}"
             target = reference.tasks.get(arm) or target_from_joints(model, reference, frame)
             ts = task_state(model, q, dq, frame, target)
             acc = np.concatenate([target.acceleration, target.angular_acceleration])
             force = imp.mass * acc + imp.damping * ts.velocity_error + imp.stiffness * ts.error
+            b = imp.damping
             if target.rotation is None:
                 force[3:] = 0.0
+                b = np.concatenate([b[:3], np.zeros(3)])
             wrenches[arm], jacobians[arm] = force, ts.jacobian
+            damped[arm] = (ts.jacobian, b)
             positions[arm] = (ts.position, target.position)
         if self.sync is not None and len(wrenches) == 2:
             (x_l, xd_l), (x_r, xd_r) = positions["left"], positions["right"]
@@ -143,5 +156,24 @@ class ImpedanceController(Controller):
             tau = tau + jacobians[arm].T @ force
         tau = tau - self.null_damping * dq
         tau = tau + self.joint_kp * (reference.q - q) + self.joint_kd * (reference.dq - dq)
+        self.last_damping_cut = self._damping_cut(q, damped)
+        if self.last_damping_cut is not None:
+            tau = tau - self.last_damping_cut @ (reference.dq - dq)
         self.last_wrenches = wrenches
         return JointCommand.torque(tau)
+
+    def joint_damping(self, damped: Mapping[str, tuple[FloatArray, FloatArray]]) -> FloatArray:
+        """The joint-space damping this law applies, from each arm's (Jacobian, task damping):
+        ``sum J^T B J`` + the null-space damping + the free joints' kd."""
+        d = np.diag(self.null_damping + self.joint_kd)
+        for jac, b in damped.values():
+            d = d + jac.T @ (b[:, None] * jac)
+        return d
+
+    def _damping_cut(
+        self, q: FloatArray, damped: Mapping[str, tuple[FloatArray, FloatArray]]
+    ) -> FloatArray | None:
+        if self.dt is None:
+            return None
+        damping = self.joint_damping(damped)
+        return damping_excess(self.model.mass_matrix(q), damping, self.dt, self.damping_step_limit)

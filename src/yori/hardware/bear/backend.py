@@ -135,6 +135,17 @@ class BearBackend(Backend):
         """The physics behind the emulated actuators (None on real hardware)."""
         return self._plant if self.emulate else None
 
+    @property
+    def simulated(self) -> bool:
+        """True when emulated over a simulation: the executor may then fast-forward idle waits
+        as it does on the MuJoCo backend (nothing is sent while it skips; real buses never)."""
+        return self.emulate and bool(getattr(self._plant, "simulated", False))
+
+    @property
+    def data(self) -> Any:
+        """The simulation's state behind the emulated actuators (None on real hardware)."""
+        return getattr(self._plant, "data", None) if self.emulate else None
+
     def close(self) -> None:
         for d in self.drivers:
             d.transport.close()
