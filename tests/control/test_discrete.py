@@ -54,7 +54,9 @@ def test_reflected_damping_exceeds_the_delay_bound_at_the_wrist() -> None:
     ctrl.compute(_state(q), ref)
     jac = model.jacobian(q, "left_tcp")
     arm = ctrl.arms["left"]
-    steps = damping_steps(model.mass_matrix(q), ctrl.joint_damping({"left": (jac, arm.damping)}), DT)
+    steps = damping_steps(
+        model.mass_matrix(q), ctrl.joint_damping({"left": (jac, arm.damping)}), DT
+    )
     assert steps[-1] > 1.0  # over the bound of a loop one tick late
 
 

@@ -25,9 +25,7 @@ def _state(q: np.ndarray, dq: np.ndarray) -> JointState:
 def test_wrench_is_k_dx_plus_d_dv_and_torque_is_jt_f() -> None:
     model = RobotModel.load()
     imp = ArmImpedance.make(800.0, 30.0)
-    ctrl = ImpedanceController(
-        model, {"left": imp}, feedforward=False, null_damping=0.0, dt=None
-    )
+    ctrl = ImpedanceController(model, {"left": imp}, feedforward=False, null_damping=0.0, dt=None)
     q, dq = start_q(), RNG.uniform(-0.3, 0.3, N)
     pose = model.fk(q, "left_tcp")
     dx = np.array([0.01, -0.02, 0.015])

@@ -17,9 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from yori.control.gains import joint_gains
-from yori.control.impedance import ArmImpedance, ImpedanceController
 from yori.control.inverse_dynamics import InverseDynamicsController
+from yori.control.profile import ControlProfile
 from yori.control.reference import Reference
 from yori.control.safety import SafetyGuard, SafetyLimits
 from yori.engine.runtime.handover import Handover
@@ -103,11 +102,10 @@ class Executor:
         self._models: dict[tuple[Any, ...], RobotModel] = {}
         desc = ctx.planner.robot.description
         self._arm_joints = {arm: list(desc.chain_indices(arm))[1:] for arm in ("left", "right")}
-        # stiff gains (acceleration units, scaled by the mass matrix): the light wrists get a
-        # higher bandwidth, else their tiny inertia leaves a held load's modelling error (a
-        # 0.2 N m gravity-torque error: 2 cm of a basket's centre of mass) as 0.3 rad of roll
-        self._kp = joint_gains(desc, 900.0, 3600.0)
-        self._kd = joint_gains(desc, 60.0, 120.0)
+        # gains, compliant arm and guard limits: one profile for every backend (and validate)
+        self._profile = ControlProfile.for_robot(desc)
+        self._kp, self._kd = self._profile.kp, self._profile.kd
+        self._load_keys: dict[str, tuple[str, float]] = {}
         self._handover = Handover(self._arm_joints)
         self._objects_logged: dict[str, tuple[float, np.ndarray]] = {}
 
@@ -196,7 +194,7 @@ class Executor:
         apparent inertia matches the light BEAR wrist (Koala) so the damping stays stable at
         1 kHz (a larger apparent inertia drives the wrist roll unstable).
         """
-        payloads = rt.extras.get("payload", {})
+        payloads = self._sync_payloads(rt)
         pkey = tuple(sorted(payloads.items()))
         model = self._model(payloads)
         ref = self._handover.reference(rt)
@@ -213,11 +211,8 @@ class Executor:
         ckey = ("imp", pkey, tuple(sorted((a, m.stiffness) for a, m in compliant.items())))
         imp = controllers.get(ckey)
         if imp is None:
-            arms = {
-                arm: ArmImpedance.make(m.stiffness, 5.0, apparent_inertia=0.002)
-                for arm, m in compliant.items()
-            }
-            imp = controllers[ckey] = ImpedanceController(model, arms, null_damping=0.05)
+            stiffness = {arm: m.stiffness for arm, m in compliant.items()}
+            imp = controllers[ckey] = self._profile.impedance(model, stiffness)
         tau_c = imp.compute(rt.state, ref).tau_ff
         for arm, mode in compliant.items():
             if mode.press_force:  # a known contact force at the tool point, fed forward (J^T F)
@@ -246,7 +241,7 @@ class Executor:
         rt.extras["act"] = lambda action: self._act(rt, action)
         rt.extras["validated"] = self.validated
         tree: Runner = make_runner(self.root, self.factory)
-        guard = SafetyGuard(SafetyLimits.from_description(tracking_error=0.35), backend.joint_names)
+        guard = SafetyGuard(self._profile.limits, backend.joint_names)
         controllers: dict[Any, Any] = {}
         dt = backend.dt
         k = 0
@@ -373,6 +368,18 @@ class Executor:
             self.log.joint_state(replace(rt.state, t=rt.t))
         self.skipped += (k - start) * dt
         return k
+
+    def _sync_payloads(self, rt: Runtime) -> dict[str, Payload]:
+        """What each arm carries, kept to the belief: a step that declares the load it carries
+        (``transport: {payload: ...}``) changes the held mass the checks planned with."""
+        loads: dict[str, Payload] = rt.extras.setdefault("payload", {})
+        held = self.ctx.state.held
+        for arm in [a for a in loads if a in held]:
+            key = (held[arm].name, float(held[arm].mass))
+            if self._load_keys.get(arm) != key:
+                self._load_keys[arm] = key
+                loads[arm] = payload(self.ctx.load_properties(arm))
+        return loads
 
     def _payload(self, name: str) -> Payload:
         """What the arm that just latched ``name`` carries (with what rests in it)."""
