@@ -33,7 +33,7 @@ def _whitened(mass: FloatArray, damping: FloatArray) -> tuple[FloatArray, FloatA
     inv = np.linalg.inv(chol)
     sym = inv @ damping @ inv.T
     lam, vec = np.linalg.eigh(0.5 * (sym + sym.T))
-    return chol, lam, vec
+    return np.asarray(chol, dtype=float), np.asarray(lam, dtype=float), np.asarray(vec, dtype=float)
 
 
 def damping_steps(mass: FloatArray, damping: FloatArray, dt: float) -> FloatArray:

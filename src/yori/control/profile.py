@@ -32,10 +32,10 @@ __all__ = ["TRACKING_ALLOWANCE", "ControlProfile"]
 
 FloatArray = NDArray[np.float64]
 
-TRACKING_ALLOWANCE = 0.01
+TRACKING_ALLOWANCE = 0.005
 """Tracking error (rad) the dynamic level allows for when it predicts the guard's torque
 check: the stiff loop's feedback at this error, through the mass matrix, comes on top of the
-planned (RNEA) torque. Dishes on either backend track within 3 mrad away from contact."""
+planned (RNEA) torque (the warm-up tracks within 0.4 mrad on either backend)."""
 
 
 @dataclass(frozen=True)

@@ -248,7 +248,32 @@ def dynamic(ctx: CheckContext) -> Iterable[Diagnostic]:
                     via=step.call.via,
                     exit_code=EXIT_INFEASIBLE,
                 )
+            yield from _guard_trips(step, seg, torques)
     yield from _thermal(cell, steps, torques)
+
+
+def _guard_trips(step: Any, seg: Any, torques: _Torques) -> Iterator[Diagnostic]:
+    """D003: the guard's torque check, predicted with the executor's profile (planned torque
+    plus the stiff loop's feedback at the allowed tracking error), where D001 has not fired."""
+    from yori.control.guard_prediction import guard_torque_trips
+    from yori.control.profile import ControlProfile
+
+    traj, tau = seg.trajectory, torques.of(seg)
+    profile = ControlProfile.for_robot(torques.robot.description)
+    model = torques.model(seg.payloads)
+    for trip in guard_torque_trips(model, traj.q, tau, profile, traj.joint_names):
+        if abs(trip.planned) > trip.limit:
+            continue  # D001 names it
+        yield Diagnostic(
+            "D003",
+            f"step {step.call.label!r} ({step.call.skill}, arm {'/'.join(step.call.arms) or '-'}), "
+            f"segment {seg.label!r}: the guard will trip on torque of {trip.joint}: planned "
+            f"{trip.planned:+.4g} N m at t={float(traj.times[trip.index]):.2f} s plus "
+            f"{trip.allowance:.3g} N m of tracking feedback exceeds its limit {trip.limit:.4g}",
+            step.call.pos,
+            via=step.call.via,
+            exit_code=EXIT_INFEASIBLE,
+        )
 
 
 register_level("kinematic", kinematic, replace=True)
