@@ -1,7 +1,7 @@
-"""Dishes over the emulated BEAR buses (firmware models, frames, driver checks; the kitchen's
-MuJoCo scene behind them): the warm-up in every run, the four shipped dishes as slow tests
-(wall times in docs/performance.md). Each completes, its log reads back with no fault or safe
-stop, and every joint stays within its limits."""
+"""The warm-up over the emulated BEAR buses (firmware models, frames, driver checks; the
+kitchen's MuJoCo scene behind them) completes, its log reads back with no fault or safe stop,
+and every joint stays within its limits. The four shipped dishes take too long for CI: they run
+in ``benchmarks/bear_dishes.py`` (wall times and real-time factors in docs/performance.md)."""
 
 from __future__ import annotations
 
@@ -43,11 +43,3 @@ def _executes(recipe: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
 
 def test_warmup_over_the_bear_buses(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     _executes("warmup.yaml", tmp_path, capsys)
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("dish", DISHES)
-def test_dish_over_the_bear_buses(
-    dish: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    _executes(dish, tmp_path, capsys)
