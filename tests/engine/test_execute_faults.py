@@ -40,6 +40,7 @@ def test_emulated_bear_bus_runs_the_recipe_like_the_simulation(tmp_path: Path) -
         "--record",
         str(bear),
         "--quiet",
+        "--no-fast-forward",  # tick for tick with the simulation's run
     ]
     assert main(args) == 0
     a, b = read_log(sim).joints, read_log(bear).joints

@@ -10,7 +10,8 @@ Usage::
 Levels (``--level``, default ``all``): static (schema, references, resources, tool state),
 kinematic, dynamic, physics; every registered level up to the requested one runs, a level only
 when the ones below passed. Several files are validated side by side, one worker process per
-CPU core (``--jobs``). Exit codes: 0 valid, 2 invalid input, 3 infeasible plan.
+CPU core (``--jobs``). ``--backend bear`` runs the physics level over the emulated BEAR buses
+(firmware models, frames, driver checks; MuJoCo behind them). Exit codes: 0 valid, 2 invalid input, 3 infeasible plan.
 """
 
 from __future__ import annotations
@@ -33,6 +34,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         choices=("static", "kinematic", "dynamic", "physics", "all"),
         default="all",
         help="highest check level to run (default: all registered levels)",
+    )
+    p.add_argument(
+        "--backend",
+        choices=("sim", "bear"),
+        default="sim",
+        help="physics level: run the dish in MuJoCo (sim) or over the emulated BEAR buses "
+        "with MuJoCo behind the firmware models (bear)",
     )
     p.add_argument(
         "--format", choices=("text", "json", "junit"), default="text", help="report format"
@@ -60,7 +68,8 @@ def _run(args: argparse.Namespace) -> int:
         print(f"yori-cli validate: --jobs must be 0 or more, got {args.jobs}", file=sys.stderr)
         return EXIT_INVALID
     jobs = args.jobs or os.cpu_count() or 1
-    report = validate_files([Path(f) for f in args.files], level=args.level, jobs=jobs)
+    files = [Path(f) for f in args.files]
+    report = validate_files(files, level=args.level, jobs=jobs, backend=args.backend)
     text = render(report, args.format)
     print(text, file=sys.stdout)
     return report.exit_code

@@ -421,7 +421,8 @@ class Executor:
         if data is None:
             return False
         moving = float(np.max(np.abs(data.qvel))) if data.qvel.size else 0.0
-        return moving < REST_VELOCITY and float(np.max(np.abs(rt.q_ref - rt.state.q))) < 2e-3
+        rest = float(getattr(self.backend, "rest_velocity", REST_VELOCITY))  # BEAR: quantised
+        return moving < rest and float(np.max(np.abs(rt.q_ref - rt.state.q))) < 2e-3
 
     def _safe_stop(self, rt: Runtime, reason: str) -> None:
         """Damping for ``STOP_TICKS`` ticks, then the backend's own safe stop."""

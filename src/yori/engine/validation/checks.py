@@ -51,6 +51,9 @@ class CheckContext:
     path: str
     plan: Plan
     compiled: CompileResult
+    backend: str = "sim"
+    """Where the physics level runs the dish: ``sim`` (MuJoCo) or ``bear`` (the emulated BEAR
+    buses with MuJoCo behind the firmware models)."""
 
 
 CheckFn = Callable[[CheckContext], Iterable[Diagnostic]]
@@ -160,7 +163,9 @@ class Report:
         return text
 
 
-def validate_file(path: Path, level: str = "all", *, world: WorldIndex | None = None) -> FileReport:
+def validate_file(
+    path: Path, level: str = "all", *, world: WorldIndex | None = None, backend: str = "sim"
+) -> FileReport:
     """Compile ``path`` and run the ladder up to ``level``."""
     start = time.perf_counter()
     wanted = levels_up_to(level)
@@ -177,7 +182,7 @@ def validate_file(path: Path, level: str = "all", *, world: WorldIndex | None = 
             continue
         if plan is None or any(d.severity is Severity.ERROR for d in found):
             break
-        found += list(check(CheckContext(compiled.path, plan, compiled)))
+        found += list(check(CheckContext(compiled.path, plan, compiled, backend)))
         ran.append(name)
     return FileReport(
         compiled.path,
@@ -195,6 +200,7 @@ def validate_files(
     *,
     world: WorldIndex | None = None,
     jobs: int = 1,
+    backend: str = "sim",
 ) -> Report:
     """Validate every file in ``paths`` (none raises for bad input).
 
@@ -204,7 +210,9 @@ def validate_files(
     levels_up_to(level)
     workers = min(jobs, len(paths))
     if workers <= 1:
-        return Report(level, tuple(validate_file(p, level, world=world) for p in paths))
+        return Report(
+            level, tuple(validate_file(p, level, world=world, backend=backend) for p in paths)
+        )
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
     from functools import partial
@@ -212,7 +220,7 @@ def validate_files(
     methods = multiprocessing.get_all_start_methods()
     # fork: the workers start with this process's imports (the parent has loaded little yet)
     context = multiprocessing.get_context("fork" if "fork" in methods else None)
-    run = partial(validate_file, level=level, world=world)
+    run = partial(validate_file, level=level, world=world, backend=backend)
     with ProcessPoolExecutor(workers, mp_context=context) as pool:
         # the biggest files first (planning time grows with a recipe's length): the workers
         # then end about together

@@ -144,11 +144,11 @@ def physics(ctx: CheckContext) -> Iterable[Diagnostic]:
     if ctx.plan.kind != "recipe":
         return ()
     p = Path(ctx.path)
-    return _physics(str(p), p.stat().st_mtime)
+    return _physics(str(p), p.stat().st_mtime, ctx.backend)
 
 
 @lru_cache(maxsize=8)
-def _physics(path: str, mtime: float) -> tuple[Diagnostic, ...]:
+def _physics(path: str, mtime: float, over: str = "sim") -> tuple[Diagnostic, ...]:
     from yori.engine.cell import Cell
 
     cell = Cell.from_recipe(path)
@@ -158,7 +158,7 @@ def _physics(path: str, mtime: float) -> tuple[Diagnostic, ...]:
     try:
         try:
             result = cell.execute(
-                backend,
+                backend if over == "sim" else _over_bear(backend),
                 log=recorder,
                 realtime=False,
                 progress=None,
@@ -186,6 +186,13 @@ def _physics(path: str, mtime: float) -> tuple[Diagnostic, ...]:
         backend.shutdown()
     run = _Run(cell, predicted, recorder, result, final, bodies)
     return tuple(run.diagnostics())
+
+
+def _over_bear(probe: Any) -> Any:
+    """The probe's simulation behind the firmware models on the emulated BEAR buses."""
+    from yori.hardware.bear.backend import BearBackend
+
+    return BearBackend(emulate=True, plant=probe)
 
 
 @dataclass(frozen=True)

@@ -119,8 +119,12 @@ class BearBackend(Backend):
         plant = self._plant = self._plant or _default_plant(self.joint_names, self.dt)
         if tuple(plant.joint_names) != self.joint_names:
             raise InvalidInputError("the emulator's plant must have the backend's joints in order")
+        # the CAN bridge watches host frames in every mode (RS-485 BEAR firmware: mode 0 only)
         self.robot = EmulatedRobot(
-            plant, [j.bear_id for j in self.joints], [j.torque_constant for j in self.joints]
+            plant,
+            [j.bear_id for j in self.joints],
+            [j.torque_constant for j in self.joints],
+            watchdog_all_modes=True,
         )
         self.robot.connect()
         out = []
@@ -140,6 +144,11 @@ class BearBackend(Backend):
         """True when emulated over a simulation: the executor may then fast-forward idle waits
         as it does on the MuJoCo backend (nothing is sent while it skips; real buses never)."""
         return self.emulate and bool(getattr(self._plant, "simulated", False))
+
+    rest_velocity = 0.03
+    """Largest |qvel| (rad/s) of a cell at rest behind the emulated buses: the goal current's
+    1e-2 A resolution holds the light wrist roll (0.0002 kg m^2, no rotor inertia in the
+    simulation) in a limit cycle of +-0.021 rad/s and about 1 mrad around its reference."""
 
     @property
     def data(self) -> Any:
@@ -197,6 +206,12 @@ class BearBackend(Backend):
             if all(d.status is BusStatus.DISABLED for d in self.drivers):
                 break
             self.write_command(zero)
+
+    def keep_alive(self) -> dict[str, set[int]]:
+        """While the host sends no realtime commands (before the first tick, between runs): a
+        HEARTBEAT on every bus, which feeds the nodes' watchdogs (``watchdog_timeout``, 50 ms);
+        call at least every 20 ms. Returns the ids that answered, per bus."""
+        return {d.name: d.heartbeat() for d in self.drivers}
 
     def faults(self) -> list[BackendFault]:
         return [f for d in self.drivers for f in d.pop_faults()]

@@ -36,6 +36,10 @@ __all__ = ["BearBusDriver", "BusReadout", "BusStatus", "NodeSpec"]
 
 log = logging.getLogger("yori.hardware.bear")
 
+HEARTBEAT_TICKS = 100
+"""The realtime cycle adds a broadcast HEARTBEAT every this many ticks (10 Hz at 1 kHz): the
+nodes' slow status (error byte, enable state, temperature, voltage) comes back with it."""
+
 
 @dataclass(frozen=True)
 class NodeSpec:
@@ -118,6 +122,10 @@ class BearBusDriver(RegisterClient):
         self._damping_left = 0
         self._estop_sent = False
         self.ticks = 0
+        self.heartbeat_ticks = HEARTBEAT_TICKS
+        self._heartbeats = 0
+        self.heartbeat_replies: dict[int, cf.HeartbeatReply] = {}
+        """The latest slow status of each node (bear id -> its HEARTBEAT_REPLY)."""
 
     # ---- start-up ----------------------------------------------------------------------------
     def startup(self) -> None:
@@ -160,6 +168,8 @@ class BearBusDriver(RegisterClient):
             if not self._estop_sent:
                 return
         frames = self._frames(tau_ff, q, dq, kp, kd)
+        if self.heartbeat_ticks and self.ticks % self.heartbeat_ticks == 0:
+            frames.append(self._next_heartbeat())
         try:
             for frame in frames:
                 self.transport.send(frame)
@@ -217,6 +227,9 @@ class BearBusDriver(RegisterClient):
                 msg = cf.parse_frame(rx.arbitration_id, rx.data)
             except cf.FrameError as exc:
                 self._fault(fault(FaultCode.CORRUPT_FRAME, f"bus {self.name}: {exc}"))
+                continue
+            if isinstance(msg, cf.HeartbeatReply):
+                self.heartbeat_replies[msg.bear_id] = msg
                 continue
             if not isinstance(msg, cf.RealtimeReply) or msg.bear_id not in self._index:
                 continue
@@ -315,6 +328,39 @@ class BearBusDriver(RegisterClient):
             self._fault(fault(FaultCode.LISTENER_ERROR, why))
         if h.notifier_alive is False:
             self._fault(fault(FaultCode.NOTIFIER_DEAD, f"bus {self.name}: Notifier thread died"))
+
+    # ---- heartbeat ------------------------------------------------------------------------------
+    def _next_heartbeat(self) -> cf.CanFrame:
+        self._heartbeats = (self._heartbeats + 1) & 0xFFFF
+        return cf.make_heartbeat(self._heartbeats)
+
+    def heartbeat(self) -> set[int]:
+        """Keep idle nodes alive: a broadcast HEARTBEAT (feeds every node's watchdog), then the
+        replies (slow status into :attr:`heartbeat_replies`) until all answered or the reply
+        deadline passed. Returns the ids that answered. Nothing is checked or faulted here: a
+        node that stops answering shows in the realtime cycle."""
+        counter = (self._heartbeats + 1) & 0xFFFF
+        try:
+            self.transport.send(self._next_heartbeat())
+        except TransportError:
+            return set()
+        got: set[int] = set()
+        deadline = self.clock() + self.reply_timeout
+        while len(got) < len(self.nodes):
+            try:
+                rx = self.transport.recv(max(0.0, deadline - self.clock()))
+            except TransportError:
+                break
+            if rx is None:
+                break
+            try:
+                msg = cf.parse_frame(rx.arbitration_id, rx.data)
+            except cf.FrameError:
+                continue
+            if isinstance(msg, cf.HeartbeatReply) and msg.counter == counter:
+                self.heartbeat_replies[msg.bear_id] = msg
+                got.add(msg.bear_id)
+        return got
 
     # ---- faults and safe stop ----------------------------------------------------------------
     def _fault(self, f: BackendFault) -> None:

@@ -105,6 +105,15 @@ class EmulatedRobot:
                 fw.sense(float(st.q[i]), float(st.dq[i]), float(iq[i]), dt)
         self.steps += 1
 
+    def advance(self, seconds: float) -> None:
+        """Let ``seconds`` pass with no host frame: physics steps under the firmwares' present
+        outputs and their watchdogs count (a silent host, an idle bus)."""
+        with self.lock:
+            self.connect()
+            for _ in range(round(seconds / self.plant.dt)):
+                self.step()
+            self._commanded.clear()
+
     def handle(self, frame: cf.CanFrame, on_bus: Iterable[int] | None = None) -> list[cf.CanFrame]:
         """The frames the nodes on this bus (``on_bus`` ids; None = all) send in answer."""
         with self.lock:
