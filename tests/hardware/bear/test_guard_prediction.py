@@ -65,4 +65,3 @@ def test_allowance_decides_a_trip_near_the_limit() -> None:
         if trips:
             assert found[0].index == 1 and found[0].allowance == pytest.approx(allowance, rel=1e-9)
             assert found[0].predicted < -10.5
-
