@@ -33,7 +33,11 @@ from yori.hardware.backend import JointCommand, JointState
 from yori.robot.description import ARMS
 from yori.robot.model import RobotModel
 
-__all__ = ["ArmImpedance", "ImpedanceController"]
+__all__ = ["DAMPING_UPDATE_TICKS", "ArmImpedance", "ImpedanceController"]
+
+DAMPING_UPDATE_TICKS = 10
+"""The damping cut (:mod:`yori.control.discrete`) is recomputed every this many ticks and
+held in between: a generalised eigenproblem per tick would cost 0.1-0.2 ms of the 1 ms tick."""
 
 FloatArray = NDArray[np.float64]
 
@@ -122,7 +126,9 @@ class ImpedanceController(Controller):
         self.damping_step_limit = damping_step_limit
         self.last_wrenches: dict[str, FloatArray] = {}
         self.last_damping_cut: FloatArray | None = None
-        """The joint damping taken out at the last tick (N m s/rad), None when none was."""
+        """The joint damping taken out (N m s/rad; None: none), updated every
+        :data:`DAMPING_UPDATE_TICKS` ticks."""
+        self._cut_age = DAMPING_UPDATE_TICKS
 
     def compute(self, state: JointState, reference: Reference) -> JointCommand:
         q, dq = state.q, state.dq
@@ -156,11 +162,16 @@ class ImpedanceController(Controller):
             tau = tau + jacobians[arm].T @ force
         tau = tau - self.null_damping * dq
         tau = tau + self.joint_kp * (reference.q - q) + self.joint_kd * (reference.dq - dq)
-        self.last_damping_cut = self._damping_cut(q, damped)
+        if self._cut_age >= DAMPING_UPDATE_TICKS:  # the pose changes little in 10 ms
+            self.last_damping_cut, self._cut_age = self._damping_cut(q, damped), 0
+        self._cut_age += 1
         if self.last_damping_cut is not None:
             tau = tau - self.last_damping_cut @ (reference.dq - dq)
         self.last_wrenches = wrenches
         return JointCommand.torque(tau)
+
+    def reset(self) -> None:
+        self.last_damping_cut, self._cut_age = None, DAMPING_UPDATE_TICKS
 
     def joint_damping(self, damped: Mapping[str, tuple[FloatArray, FloatArray]]) -> FloatArray:
         """The joint-space damping this law applies, from each arm's (Jacobian, task damping):
