@@ -185,8 +185,13 @@ class Backend(abc.ABC):
     def close(self) -> None:
         """Release the resource. Idempotent."""
 
-    #: Whether the robot itself is simulated (waits may then be fast-forwarded).
-    simulated: bool = False
+    @property
+    def simulated(self) -> bool:
+        """Whether the robot itself is simulated (idle waits may then be fast-forwarded)."""
+        return False
+    #: Largest joint speed (rad/s) of a cell at rest, where the backend's own resolution sets
+    #: it (None: the executor's default).
+    rest_velocity: float | None = None
 
     def faults(self) -> list[BackendFault]:
         """Faults detected since the last call (and clears them). Default: none."""

@@ -126,8 +126,12 @@ class BearBackend(Backend):
         plant = self._plant = self._plant or _default_plant(self.joint_names, self.dt)
         if tuple(plant.joint_names) != self.joint_names:
             raise InvalidInputError("the emulator's plant must have the backend's joints in order")
+        # the CAN bridge watches host frames in every mode (RS-485 BEAR firmware: mode 0 only)
         self.robot = EmulatedRobot(
-            plant, [j.bear_id for j in self.joints], [j.torque_constant for j in self.joints]
+            plant,
+            [j.bear_id for j in self.joints],
+            [j.torque_constant for j in self.joints],
+            watchdog_all_modes=True,
         )
         self.robot.connect()
         out = []
@@ -146,6 +150,17 @@ class BearBackend(Backend):
         """The emulated plant's simulated cell (a MuJoCo plant); none on real hardware."""
         plant = self.plant
         return plant.cell() if plant is not None else None
+
+    @property
+    def simulated(self) -> bool:
+        """True when emulated over a simulation: the executor may then fast-forward idle waits
+        as it does on the MuJoCo backend (nothing is sent while it skips; real buses never)."""
+        return self.emulate and self._plant is not None and self._plant.simulated
+
+    rest_velocity = 0.03
+    """Largest |qvel| (rad/s) of a cell at rest behind the emulated buses: the goal current's
+    1e-2 A resolution holds the light wrist roll (0.0002 kg m^2, no rotor inertia in the
+    simulation) in a limit cycle of +-0.021 rad/s and about 1 mrad around its reference."""
 
     def close(self) -> None:
         for d in self.drivers:
@@ -198,6 +213,12 @@ class BearBackend(Backend):
             if all(d.status is BusStatus.DISABLED for d in self.drivers):
                 break
             self.write_command(zero)
+
+    def keep_alive(self) -> dict[str, set[int]]:
+        """While the host sends no realtime commands (before the first tick, between runs): a
+        HEARTBEAT on every bus, which feeds the nodes' watchdogs (``watchdog_timeout``, 50 ms);
+        call at least every 20 ms. Returns the ids that answered, per bus."""
+        return {d.name: d.heartbeat() for d in self.drivers}
 
     def faults(self) -> list[BackendFault]:
         return [f for d in self.drivers for f in d.pop_faults()]

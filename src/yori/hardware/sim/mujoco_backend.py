@@ -61,7 +61,9 @@ class _Wrench:
 class MujocoBackend(Backend, SimulatedCell):
     """The robot (and whatever the scene holds) in MuJoCo, one control period per command."""
 
-    simulated = True
+    @property
+    def simulated(self) -> bool:
+        return True
 
     def __init__(
         self,
