@@ -21,9 +21,11 @@ import argparse
 import importlib
 import os
 import pkgutil
+import re
 import signal
 import sys
 from collections.abc import Sequence
+from typing import Any
 
 from yori import commands
 from yori.exceptions import (
@@ -31,14 +33,28 @@ from yori.exceptions import (
     EXIT_INVALID,
     EXIT_RUNTIME,
     EXIT_TERMINATED,
+    Terminated,
     YoriError,
 )
 
 __all__ = ["build_parser", "main"]
 
 
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?(?:inf|nan)"
+_NEGATIVE_NUMBERS = re.compile(
+    rf"^-(?:\d+\.?\d*|\.\d+|inf|nan)(?:[eE][-+]?\d+)?(?:,(?:{_NUMBER}))*$"
+)
+"""A negative number or a comma list of numbers starting with one (``-0.1,0.2,0.3``): an
+option's value, not an option (argparse alone takes ``-0.1,0.2`` for an unknown option)."""
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse that reports usage errors with YORI's exit code for invalid input."""
+    """argparse that reports usage errors with YORI's exit code for invalid input and takes a
+    value starting with a minus sign as a value (``--q -0.1,0.2,...``)."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBERS
 
     def error(self, message: str) -> None:  # type: ignore[override]
         self.print_usage(sys.stderr)
@@ -61,7 +77,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _raise_terminated(signum: int, frame: object) -> None:
-    raise SystemExit(EXIT_TERMINATED)
+    """SIGTERM (docker stop, systemd) and SIGHUP (the terminal went away): like Ctrl-C, the
+    run takes its safe stop and closes its log, then the process exits 143."""
+    raise Terminated(signum)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -69,8 +87,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     signal.signal(signal.SIGTERM, _raise_terminated)
+    if hasattr(signal, "SIGHUP"):
+        signal.signal(signal.SIGHUP, _raise_terminated)
     try:
         code = args.func(args)
+    except Terminated as exc:
+        print(f"yori-cli: {exc}", file=sys.stderr)
+        return EXIT_TERMINATED
     except YoriError as exc:
         print(f"yori-cli: error: {exc}", file=sys.stderr)
         return exc.exit_code

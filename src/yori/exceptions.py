@@ -14,7 +14,7 @@ Exit codes (stable, documented in docs/cli.md):
 4     hardware unavailable or hardware fault
 5     missing optional dependency (names the extra to install)
 130   interrupted (SIGINT)
-143   terminated (SIGTERM)
+143   terminated (SIGTERM, SIGHUP)
 ====  ==========================================================
 """
 
@@ -36,6 +36,7 @@ __all__ = [
     "InvalidInputError",
     "MissingExtraError",
     "NoSolutionFound",
+    "Terminated",
     "UnknownNameError",
     "YoriError",
     "closest",
@@ -111,3 +112,19 @@ def closest(name: str, choices: Iterable[str]) -> str | None:
 
     matches = difflib.get_close_matches(name, list(choices), n=1, cutoff=0.6)
     return matches[0] if matches else None
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP arrived: the same safe stop as Ctrl-C, then exit 143.
+
+    A :class:`KeyboardInterrupt` so that every ``except KeyboardInterrupt`` path (damping stop,
+    log closing) treats it the same; ``signum`` says which signal it was.
+    """
+
+    exit_code = EXIT_TERMINATED
+
+    def __init__(self, signum: int) -> None:
+        import signal
+
+        self.signum = signum
+        super().__init__(f"terminated by {signal.Signals(signum).name}")

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from yori.exceptions import Terminated
 from yori.hardware.backend import JointState
 from yori.telemetry import EventKind, LogReadError, RunLog, RunLogError, read_log
 
@@ -42,15 +43,28 @@ def test_exception_inside_with_leaves_a_finished_log(tmp_path: Path) -> None:
     assert len(data.joints) == 250
     assert _kinds(path) == ["run_started", "step_started", "run_finished"]
     finished = data.events[-1]
-    assert finished.details == {"status": "error"}
+    assert finished.details == {
+        "status": "error",
+        "reason": "run aborted: ZeroDivisionError: division by zero",
+    }
     assert "ZeroDivisionError" in finished.message
     assert finished.t == pytest.approx(0.249)  # the latest time the log saw
     assert data.status == "error"
     assert data.steps[0].outcome.value == "unfinished"
 
 
-@pytest.mark.parametrize("exc", [KeyboardInterrupt(), SystemExit(143)])
-def test_interrupt_inside_with_records_interrupted(tmp_path: Path, exc: BaseException) -> None:
+@pytest.mark.parametrize(
+    ("exc", "status"),
+    [
+        (KeyboardInterrupt(), "interrupted"),
+        (SystemExit(143), "terminated"),
+        (Terminated(signal.SIGTERM), "terminated"),
+        (Terminated(signal.SIGHUP), "terminated"),
+    ],
+)
+def test_interrupt_inside_with_records_interrupted(
+    tmp_path: Path, exc: BaseException, status: str
+) -> None:
     path = tmp_path / "interrupt.mcap"
     with pytest.raises(type(exc)), RunLog(path, NAMES, start_ns=0) as log:
         for k in range(10):
@@ -58,7 +72,7 @@ def test_interrupt_inside_with_records_interrupted(tmp_path: Path, exc: BaseExce
         raise exc
     assert read_log(path).complete
     assert _kinds(path) == ["interrupted", "run_finished"]
-    assert read_log(path).status == "interrupted"
+    assert read_log(path).status == status
 
 
 def test_run_finished_is_not_duplicated(tmp_path: Path) -> None:
@@ -200,6 +214,9 @@ def test_signalled_writer_process(tmp_path: Path, how: str) -> None:
             if child.poll() is None:
                 child.kill()
                 child.communicate()
+    if how in ("SIGKILL", "SIGTERM"):  # died without closing: the log is its .part file
+        assert not path.exists()
+        path = path.with_name(path.name + ".part")
     data = read_log(path)
     assert len(data.joints) >= 300
     np.testing.assert_allclose(data.joints.t, np.arange(len(data.joints)) * 1e-3, atol=1e-12)
@@ -209,7 +226,7 @@ def test_signalled_writer_process(tmp_path: Path, how: str) -> None:
     elif how in ("SIGINT", "SIGTERM-cli"):
         assert data.complete, stderr
         assert [e.kind.value for e in data.events] == ["run_started", "interrupted", "run_finished"]
-        assert data.status == "interrupted"
+        assert data.status == ("terminated" if how == "SIGTERM-cli" else "interrupted")
         if how == "SIGTERM-cli":
             assert child.returncode == 143
     else:  # default SIGTERM disposition: the process dies, the log keeps its flushed prefix

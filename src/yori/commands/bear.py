@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import time
 from typing import Any
 
@@ -54,7 +55,7 @@ def register(sub: Any) -> None:
         q.add_argument("--ids", default=ids, required=ids is None, help="BEAR ids, e.g. 2-6,8")
         q.add_argument("--json", action="store_true", help="print JSON")
         q.add_argument("--emulate", action="store_true", help="talk to an in-process emulator")
-        q.add_argument("--timeout", type=float, default=0.05, help="reply timeout, s")
+        q.add_argument("--timeout", type=_timeout, default=0.05, help="reply timeout, s (0-10)")
 
     for name, help_, func in (
         ("scan", "ping a range of ids and list who answers", _scan),
@@ -73,13 +74,15 @@ def register(sub: Any) -> None:
     wr = bsub.add_parser("write", help="write one register (acknowledged with the read-back)")
     common(wr, None)
     wr.add_argument("register")
-    wr.add_argument("value", type=float)
+    wr.add_argument("value", type=_finite, help="a finite number in the register's type")
     wr.set_defaults(func=_write)
 
     mon = bsub.add_parser("monitor", help="poll position, velocity, current, temperature")
     common(mon, None)
-    mon.add_argument("--count", type=int, default=1, help="samples (0: until Ctrl-C)")
-    mon.add_argument("--period", type=float, default=0.1, help="seconds between samples")
+    mon.add_argument("--count", type=_count, default=1, help="samples (0: until Ctrl-C)")
+    mon.add_argument(
+        "--period", type=_period, default=0.1, help="seconds between samples (0 to 3600)"
+    )
     mon.set_defaults(func=_monitor)
 
 
@@ -185,9 +188,63 @@ def _read(args: argparse.Namespace) -> int:
     return 0
 
 
+def _finite(text: str) -> float:
+    """A finite number (argparse type): NaN and infinity never reach a node."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r}: the value must be a finite number")
+    return value
+
+
+def _bounded(lo: float, hi: float, what: str) -> Any:
+    def parse(text: str) -> float:
+        value = _finite(text)
+        if not lo <= value <= hi:
+            raise argparse.ArgumentTypeError(f"{what} {text!r}: must be within [{lo:g}, {hi:g}] s")
+        return value
+
+    return parse
+
+
+_period = _bounded(0.0, 3600.0, "period")
+_timeout = _bounded(1e-4, 10.0, "timeout")
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"count {text!r}: must be 0 (until Ctrl-C) or more")
+    return value
+
+
+def _check_value(name: str, value: float) -> None:
+    """Refuse a value the register's four bytes cannot hold (before opening the bus)."""
+    from yori.hardware.bear.registers import lookup
+
+    reg = lookup(name)
+    if reg.dtype == "u32":
+        ok = value == round(value) and 0 <= value <= 0xFFFFFFFF
+        valid = "a whole number from 0 to 4294967295"
+    else:
+        ok = abs(value) <= F32_MAX
+        valid = f"a number within +-{F32_MAX:.4g} (float32)"
+    if not ok:
+        raise InvalidInputError(f"bear write {reg.name} {value:g}: the register holds {valid}")
+
+
+F32_MAX = 3.4028234663852886e38
+
+
 def _write(args: argparse.Namespace) -> int:
     from yori.hardware.bear.faults import BearFaultError
 
+    _check_value(args.register, args.value)
     with _Session(args) as s:
         acks = [(i, s.client.write(i, args.register, args.value)) for i in s.ids]
     rows = [

@@ -19,7 +19,19 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from yori.exceptions import EXIT_FAULT, EXIT_INFEASIBLE, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUNTIME
+from yori.exceptions import (
+    EXIT_FAULT,
+    EXIT_INFEASIBLE,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_RUNTIME,
+    EXIT_TERMINATED,
+    HardwareError,
+    InvalidInputError,
+    Terminated,
+    YoriError,
+)
+from yori.telemetry.text import shown
 
 __all__ = ["register"]
 
@@ -74,71 +86,197 @@ def _print_infeasible(problems: list[Any]) -> None:
     )
 
 
+def _check_options(args: argparse.Namespace) -> list[Any]:
+    """Every option that can be checked before anything is planned or any file is touched."""
+    from yori.commands._execute_backends import check_backend_options
+    from yori.telemetry.ownership import check_log_path
+
+    if not args.file.is_file():  # a folder, a FIFO or a device is never a recipe
+        what = "does not exist" if not args.file.exists() else "is not a regular file"
+        raise InvalidInputError(f"{args.file}: {what}; give a recipe file (kind: recipe)")
+    drills = check_backend_options(args)
+    if args.record is not None:
+        check_log_path(args.record, [args.file])
+    if args.video is not None and args.backend != "sim":
+        raise InvalidInputError("--video renders the MuJoCo kitchen: use it with --backend sim")
+    return drills
+
+
 def _run(args: argparse.Namespace) -> int:
+    from yori.engine.cell import Cell
+    from yori.telemetry.ownership import LogClaim, check_log_path
+
+    drills = _check_options(args)
+    cell = Cell.from_recipe(args.file)
+    if cell.plan.kind != "recipe":
+        raise InvalidInputError(
+            f"{args.file} is a {cell.plan.kind} file, not a recipe: execute runs a recipe "
+            "(kind: recipe); a motion runs from a recipe step's use:"
+        )
+    log_path = args.record or Path("runs") / f"{cell.plan.name}.mcap"
+    check_log_path(log_path, [Path(f) for f in cell.plan.files])
+    claim = LogClaim(log_path).acquire()  # a second run on this path is refused now
+    try:
+        estimate = None
+        predicted = None
+        if not args.skip_check:
+            predicted = cell.predict()
+            bad = [s for s in predicted if s.error is not None]
+            if bad:
+                _print_infeasible(bad)
+                return EXIT_INFEASIBLE
+            # sequential sum: an upper bound (parallel branches overlap), fine for "remaining"
+            estimate = sum(s.plan.duration for s in predicted if s.plan is not None)
+        if not args.quiet and estimate is not None:
+            steps = sum(1 for _ in cell.plan.skill_calls())
+            print(f"{shown(cell.plan.name)}: {steps} steps, about {estimate:.0f} s planned")
+        return _execute(args, cell, claim, drills, estimate, predicted)
+    finally:
+        claim.release()
+
+
+def _execute(
+    args: argparse.Namespace,
+    cell: Any,
+    claim: Any,
+    drills: list[Any],
+    estimate: float | None,
+    predicted: Any,
+) -> int:
+    """Run with the log open; the report beside the log is written on every end."""
     if args.video:  # offscreen rendering needs its GL platform chosen before MuJoCo loads
         import os
 
         os.environ.setdefault("MUJOCO_GL", "egl")
-    from yori.commands._execute_backends import make_backend
-    from yori.engine.cell import Cell
+    from yori.commands._execute_backends import bus_report, drill_report, make_backend
+    from yori.telemetry.ownership import write_text_atomic
     from yori.telemetry.video import VideoRecorder
     from yori.telemetry.writer import RunLog
 
-    cell = Cell.from_recipe(args.file)
-    estimate = None
-    predicted = None
-    if not args.skip_check:
-        predicted = cell.predict()
-        bad = [s for s in predicted if s.error is not None]
-        if bad:
-            _print_infeasible(bad)
-            return EXIT_INFEASIBLE
-        # sequential sum: an upper bound (parallel branches overlap), fine for "remaining"
-        estimate = sum(s.plan.duration for s in predicted if s.plan is not None)
-    log_path = args.record or Path("runs") / f"{cell.plan.name}.mcap"
-    log_path.parent.mkdir(parents=True, exist_ok=True)
+    log_path = claim.path
+    report_path = log_path.with_suffix(".report.json")
+    report: dict[str, Any] = {}
 
     def progress(line: str) -> None:
-        print(line, flush=True)
+        print(shown(line), flush=True)
 
-    if not args.quiet and estimate is not None:
-        print(
-            f"{cell.plan.name}: {sum(1 for _ in cell.plan.skill_calls())} steps, about {estimate:.0f} s planned"
-        )
-    with RunLog(log_path, cell.robot.joint_names) as log:
-        log.metadata(recipe=str(args.file), backend=args.backend)
-        video = VideoRecorder(args.video) if args.video else None
-        try:
-            result = cell.execute(
-                make_backend(args, cell),
-                observers=(video,) if video else (),
-                log=log,
-                realtime=args.realtime or (args.backend == "bear" and not args.emulate),
-                fast_forward=not args.no_fast_forward,
-                estimate=estimate,
-                progress=None if args.quiet else progress,
-                predicted=predicted,
-            )
-        except KeyboardInterrupt:
-            print(f"interrupted: robot in damping, log {log_path}", file=sys.stderr)
-            return EXIT_INTERRUPTED
-        finally:
-            if video is not None:
-                video.close()
-        report = _report(cell, result, log_path)
-        log.report(report)
-    report_path = log_path.with_suffix(".report.json")
-    report_path.write_text(json.dumps(report, indent=2), encoding="utf-8")
+    try:
+        with RunLog(log_path, cell.robot.joint_names, claim=claim) as log:
+            log.metadata(recipe=str(args.file), backend=args.backend)
+            backend = make_backend(args, cell, drills)
+            video = VideoRecorder(args.video) if args.video else None
+            try:
+                result = cell.execute(
+                    backend,
+                    observers=(video,) if video else (),
+                    log=log,
+                    realtime=args.realtime or (args.backend == "bear" and not args.emulate),
+                    fast_forward=not args.no_fast_forward,
+                    estimate=estimate,
+                    progress=None if args.quiet else progress,
+                    predicted=predicted,
+                )
+            except KeyboardInterrupt as exc:  # SIGINT; SIGTERM/SIGHUP (Terminated)
+                status = "terminated" if isinstance(exc, Terminated) else "interrupted"
+                report = _abort_report(cell, log, status, str(exc) or "interrupted by SIGINT")
+                report.update(buses=bus_report(backend), drills=drill_report(drills, log.t))
+                log.report(report)
+                print(f"{status}: robot in damping, log {log_path}", file=sys.stderr)
+                return EXIT_TERMINATED if status == "terminated" else EXIT_INTERRUPTED
+            except YoriError as exc:  # a start-up fault (bus missing, enable refused), ...
+                _stop_after_startup_fault(backend, str(exc))
+                report = _error_report(cell, log, exc)
+                report.update(buses=bus_report(backend), drills=drill_report(drills, log.t))
+                log.report(report)
+                raise
+            finally:
+                if video is not None:
+                    video.close()
+            report = _report(cell, result, log_path)
+            report.update(buses=bus_report(backend), drills=drill_report(drills, result.duration))
+            log.report(report)
+    finally:
+        if report:
+            write_text_atomic(report_path, json.dumps(report, indent=2))
+    return _summary(cell, result, report, log_path, report_path)
+
+
+def _summary(cell: Any, result: Any, report: dict[str, Any], log: Path, path: Path) -> int:
     print(
-        f"{cell.plan.name}: {result.status} after {result.duration:.2f} s simulated "
+        f"{shown(cell.plan.name)}: {result.status} after {result.duration:.2f} s simulated "
         f"({result.wall_time:.1f} s wall, {result.duration / max(result.wall_time, 1e-9):.2f}x real time)"
     )
     if result.reason:
-        print(f"reason: {result.reason}")
-    print(f"log: {log_path}\nreport: {report_path}")
-    return {"completed": EXIT_OK, "failed": EXIT_RUNTIME, "faulted": EXIT_FAULT}.get(
+        print(f"reason: {shown(result.reason)}")
+    print(f"log: {log}\nreport: {path}")
+    silent = [d for d in report.get("drills", ()) if not d["fired"]]
+    for d in silent:
+        print(f"drill {d['drill']} did not fire: {d['reason']}", file=sys.stderr)
+    code = {"completed": EXIT_OK, "failed": EXIT_RUNTIME, "faulted": EXIT_FAULT}.get(
         result.status, EXIT_RUNTIME
     )
+    return EXIT_RUNTIME if silent and code == EXIT_OK else code
+
+
+def _stop_after_startup_fault(backend: Any, reason: str) -> None:
+    """A bus that failed to start leaves the others enabled: damp and disable those too."""
+    drivers = getattr(backend, "drivers", None)
+    if not drivers:
+        return
+    import logging
+
+    import numpy as np
+
+    from yori.hardware.bear.driver import BusStatus
+
+    why = f"start-up fault: {reason}"
+    try:
+        for d in drivers:
+            d.safe_stop(why)
+        for _ in range(2 * backend.limits.damping_ticks + 10):  # tick each bus until torque off
+            live = [d for d in drivers if d.status is not BusStatus.DISABLED]
+            if not live:
+                break
+            for d in live:
+                try:
+                    d.send(np.zeros(len(d.nodes)))
+                    d.collect()
+                except YoriError as exc:  # the faulted bus may refuse frames; tick the others
+                    logging.getLogger(__name__).warning("%s: %s", d.name, exc)
+    finally:
+        backend.close()
+
+
+def _abort_report(cell: Any, log: Any, status: str, reason: str) -> dict[str, Any]:
+    """The report of a run that ended early (interrupt, start-up fault, error)."""
+    return {
+        "recipe": cell.plan.name,
+        "status": status,
+        "reason": reason,
+        "simulated_s": log.t,
+        "wall_s": None,
+        "max_tracking_error_rad": None,
+        "log": str(log.path),
+        "steps": [],
+    }
+
+
+def _error_report(cell: Any, log: Any, exc: YoriError) -> dict[str, Any]:
+    """A start-up fault gets a ``/faults`` record and a faulted ``run_finished`` in the log."""
+    from yori.hardware.backend import BackendFault
+
+    faulted = isinstance(exc, HardwareError)
+    status = "faulted" if faulted else "error"
+    reason = str(exc)
+    if faulted:
+        log.fault(log.t, BackendFault(None, reason, "startup"))
+    if not log.finished_run:
+        log.event(
+            "run_finished",
+            message=f"{status}: {reason}",
+            details={"status": status, "reason": reason},
+        )
+    return _abort_report(cell, log, status, reason)
 
 
 def _report(cell: Any, result: Any, log_path: Path) -> dict[str, Any]:

@@ -8,13 +8,15 @@ Usage::
 
 Q1..Q6 are waist, shoulder yaw, shoulder pitch, elbow pitch, wrist pitch, wrist roll in rad. The
 pose printed is the arm's ``ee`` frame (DH frame 6, seed eq. 2.8) in the body frame: ``position``
-(3 numbers, m) and ``rotation`` (3x3, row-major).
+(3 numbers, m) and ``rotation`` (3x3, row-major). A list may start with a minus sign
+(``--q -0.1,0.2,0.3,0.4,0.5,0.6``); every value must be finite.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 from typing import Any
 
 from yori.exceptions import InvalidInputError
@@ -23,6 +25,7 @@ __all__ = ["register"]
 
 
 def _floats(text: str, n: int, what: str) -> list[float]:
+    """``n`` finite comma-separated numbers (a leading minus is fine: ``--q -0.1,0.2,...``)."""
     try:
         values = [float(v) for v in text.split(",")]
     except ValueError:
@@ -31,6 +34,12 @@ def _floats(text: str, n: int, what: str) -> list[float]:
         ) from None
     if len(values) != n:
         raise InvalidInputError(f"{what}: expected {n} comma-separated numbers, got {len(values)}")
+    bad = [i + 1 for i, v in enumerate(values) if not math.isfinite(v)]
+    if bad:
+        raise InvalidInputError(
+            f"{what}: value {bad[0]} is {text.split(',')[bad[0] - 1].strip()!r}; "
+            "every value must be a finite number"
+        )
     return values
 
 

@@ -1,9 +1,9 @@
-"""`SignalHold`: SIGINT/SIGTERM wait while a log write is half done, then go to their handler.
+"""`SignalHold`: SIGINT/SIGTERM/SIGHUP wait while a log write is half done, then go to their handler.
 
 Python runs signal handlers between bytecodes, so a Ctrl-C can raise ``KeyboardInterrupt`` in
 the middle of the MCAP writer's bookkeeping and leave a half-built chunk that would corrupt the
-file's finish. While installed (main thread only), the hold replaces the current SIGINT and
-SIGTERM handlers -- where they are Python callables, e.g. ``default_int_handler`` or yori-cli's
+file's finish. While installed (main thread only), the hold replaces the current SIGINT,
+SIGTERM and SIGHUP handlers -- where they are Python callables, e.g. ``default_int_handler`` or yori-cli's
 SIGTERM -> ``SystemExit(143)`` -- by one that calls them at once when nothing is held and
 otherwise queues the signal; :meth:`release` delivers the queue. A signal whose disposition is
 the OS default (SIG_DFL) is left alone: the process dies, the log keeps its flushed prefix.
@@ -19,7 +19,9 @@ from typing import Any
 
 __all__ = ["SignalHold"]
 
-_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+_SIGNALS = tuple(
+    getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name)
+)
 
 
 class SignalHold:

@@ -18,6 +18,9 @@ Decisions (docs/telemetry.md has the long version):
   unless already written. SIGINT/SIGTERM during a write wait for it (:mod:`.signals`).
 - *Killed process.* Chunks go to the OS every ``flush_interval`` s, at ``chunk_size`` bytes and
   after every event and fault; :func:`~yori.telemetry.reader.read_log` reads such a prefix.
+- *Ownership.* A run locks its path and writes ``<log>.part``, renamed onto ``<log>`` on close
+  (the previous log kept as ``<log>.1``); a second live run on the path is refused
+  (:mod:`.ownership`). A killed run's log is its ``.part`` file.
 - *Rates.* ``joint_rate`` / ``command_rate`` (1 kHz), ``pose_rate`` (100 Hz), ``appliance_rate``
   (10 Hz, and at once on a non-numeric change), by the message's own ``t``; None: every sample.
 - *Numbers.* ``digits`` significant digits: 17 (exact float64, default) or fewer; NaN -> null.
@@ -39,10 +42,11 @@ from numpy.typing import ArrayLike
 
 import yori
 from yori._optional import require
-from yori.exceptions import InvalidInputError, YoriError
+from yori.exceptions import EXIT_TERMINATED, InvalidInputError, Terminated, YoriError
 from yori.hardware.backend import BackendFault, JointCommand, JointState
 from yori.telemetry import messages as msg
 from yori.telemetry.downsample import Downsampler
+from yori.telemetry.ownership import LogClaim
 from yori.telemetry.schemas import (
     MESSAGE_ENCODING,
     SCHEMA_ENCODING,
@@ -85,6 +89,7 @@ class RunLog:
         flush_interval: float = 1.0,
         compression: str = "zstd",
         defer_signals: bool = True,
+        claim: LogClaim | None = None,
     ) -> None:
         if compression not in _COMPRESSION:
             raise InvalidInputError(f"compression {compression!r}: choose one of {_COMPRESSION}")
@@ -98,6 +103,8 @@ class RunLog:
             if rate is not None and not rate > 0:
                 raise InvalidInputError(f"{name}_rate must be positive or None, got {rate}")
         self.path = Path(path)
+        self.claim = claim if claim is not None else LogClaim(self.path)
+        """The lock and ``.part`` file of this path (:mod:`.ownership`); may be taken early."""
         self.joint_names = tuple(joint_names)
         self.start_ns = start_ns
         self._down = {k: Downsampler(1.0 / r if r else 0.0) for k, r in rates.items()}
@@ -125,6 +132,16 @@ class RunLog:
         return self._writer is not None
 
     @property
+    def t(self) -> float:
+        """The latest ``t`` written (s)."""
+        return self._t
+
+    @property
+    def finished_run(self) -> bool:
+        """Whether a ``run_finished`` event was written."""
+        return self._finished_run
+
+    @property
     def counts(self) -> Mapping[str, int]:
         """Messages written so far per topic."""
         return dict(self._counts)
@@ -136,15 +153,16 @@ class RunLog:
         mcap_writer = require("mcap.writer")
         if self.start_ns is None:
             self.start_ns = time.time_ns()
-        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.claim.acquire()
         compression = {
             "zstd": mcap_writer.CompressionType.ZSTD,
             "lz4": mcap_writer.CompressionType.LZ4,
             "none": mcap_writer.CompressionType.NONE,
         }[self._compression]
         try:
-            self._stream = open(self.path, "wb")  # noqa: SIM115 (closed in close())
+            self._stream = open(self.claim.part_path, "wb")  # noqa: SIM115 (closed in close())
         except OSError as exc:
+            self.claim.release()
             raise RunLogError(f"cannot write the run log {self.path}: {exc}") from exc
         self._writer = mcap_writer.Writer(
             self._stream, chunk_size=self._chunk_size, compression=compression
@@ -171,16 +189,23 @@ class RunLog:
             self.close()
 
     def _record_abort(self, exc: BaseException) -> None:
-        interrupt = isinstance(exc, KeyboardInterrupt) or (
-            isinstance(exc, SystemExit) and exc.code not in (0, None)
+        terminated = isinstance(exc, Terminated) or (
+            isinstance(exc, SystemExit) and exc.code == EXIT_TERMINATED
+        )
+        interrupt = (
+            terminated
+            or isinstance(exc, KeyboardInterrupt)
+            or (isinstance(exc, SystemExit) and exc.code not in (0, None))
         )
         text = f"{type(exc).__name__}: {exc}".rstrip(": ")
         if interrupt and not self._interrupted:
             self.event(EventKind.INTERRUPTED, message=text)
         if not self._finished_run:
-            status = "interrupted" if interrupt else "error"
+            status = "terminated" if terminated else "interrupted" if interrupt else "error"
             self.event(
-                EventKind.RUN_FINISHED, message=f"run aborted: {text}", details={"status": status}
+                EventKind.RUN_FINISHED,
+                message=f"run aborted: {text}",
+                details={"status": status, "reason": f"run aborted: {text}"},
             )
 
     def close(self) -> None:
@@ -203,11 +228,23 @@ class RunLog:
             try:
                 if stream is not None:
                     stream.close()
+                self._commit()
             finally:
                 previous = hold.restore()
                 hold.closing = False
                 if hold.pending:
                     hold.release(previous)
+
+    def _commit(self) -> None:
+        """Move the finished ``.part`` file onto the log path and drop the lock."""
+        try:
+            self.claim.commit()
+        except OSError as exc:
+            raise RunLogError(
+                f"cannot move the run log into place ({self.claim.part_path} -> {self.path}): {exc}"
+            ) from exc
+        finally:
+            self.claim.release()
 
     def flush(self) -> None:
         """Close the current chunk and hand everything to the OS (a killed process keeps it)."""

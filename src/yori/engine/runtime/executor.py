@@ -49,7 +49,7 @@ OBJECT_LOG_KEEP = 1.0
 class ExecutionResult:
     """How a run ended."""
 
-    status: str  # completed | failed | faulted | interrupted
+    status: str  # completed | failed | faulted | interrupted | terminated
     duration: float
     outcomes: list[tuple[str, Any, Outcome]] = field(default_factory=list)
     reason: str = ""
@@ -308,19 +308,19 @@ class Executor:
                 elif self.fast_forward:
                     k = self._fast_forward(rt, tree, k)
                 k += 1
-        except KeyboardInterrupt:
-            status, reason = "interrupted", "interrupted by SIGINT"
+        except KeyboardInterrupt as exc:  # SIGINT, and SIGTERM/SIGHUP as yori.exceptions.Terminated
+            status, reason = _interrupt_status(exc)
             self._emit("interrupted", rt.t, message=reason)
             self._safe_stop(rt, reason)
             raise
         finally:
             if status != "completed":
                 tree.cancel(rt, f"run {status}: {reason}")
-                if status != "interrupted":
+                if status not in ("interrupted", "terminated"):
                     self._safe_stop(rt, reason)
             else:
                 hold_all(rt)
-            self._emit("run_finished", rt.t, message=f"{status}: {reason}".rstrip(": "))
+            self._finished(rt.t, status, reason)
         return ExecutionResult(
             status,
             rt.t,
@@ -416,6 +416,14 @@ class Executor:
         moving = float(np.max(np.abs(data.qvel))) if data.qvel.size else 0.0
         return moving < REST_VELOCITY and float(np.max(np.abs(rt.q_ref - rt.state.q))) < 2e-3
 
+    def _finished(self, t: float, status: str, reason: str) -> None:
+        """The ``run_finished`` event, with ``status`` and ``reason`` as details for the log."""
+        message = f"{status}: {reason}".rstrip(": ")
+        self.events.append({"kind": "run_finished", "t": t, "message": message})
+        if self.log is not None:
+            details = {"status": status, "reason": reason}
+            self.log.event("run_finished", t, message=message, details=details)
+
     def _safe_stop(self, rt: Runtime, reason: str) -> None:
         """Damping for ``STOP_TICKS`` ticks, then the backend's own safe stop."""
         self._emit("safe_stop", rt.t, message=reason)
@@ -423,19 +431,51 @@ class Executor:
         description = self.ctx.planner.robot.description
         kd = SafetyLimits.from_description(description).damping_gain  # the guard's own gains
         command = JointCommand.damping(self.backend.n, kd)
-        import signal
-        import threading
-
-        main = threading.current_thread() is threading.main_thread()
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
-        try:  # a second Ctrl-C must not cut the damping stop short
+        previous = _ignore_stop_signals()
+        try:  # a second Ctrl-C (or SIGTERM, SIGHUP) must not cut the damping stop short
             for _ in range(STOP_TICKS):
                 self.backend.read_state()
                 self.backend.write_command(command)
         finally:
-            self.backend.safe_stop(reason)
-            if main:
-                signal.signal(signal.SIGINT, previous)
+            try:
+                self.backend.safe_stop(reason)
+            finally:
+                _restore_signals(previous)
+
+
+def _interrupt_status(exc: BaseException) -> tuple[str, str]:
+    """(status, reason) of an interrupt: ``terminated`` for SIGTERM/SIGHUP, else SIGINT."""
+    signum = getattr(exc, "signum", None)
+    if signum is None:
+        return "interrupted", "interrupted by SIGINT"
+    import signal
+
+    return "terminated", f"terminated by {signal.Signals(signum).name}"
+
+
+_STOP_SIGNALS = ("SIGINT", "SIGTERM", "SIGHUP")
+
+
+def _ignore_stop_signals() -> dict[int, Any]:
+    """Ignore SIGINT/SIGTERM/SIGHUP (main thread only) while damping; returns the handlers."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return {}
+    previous: dict[int, Any] = {}
+    for name in _STOP_SIGNALS:
+        if hasattr(signal, name):
+            sig = getattr(signal, name)
+            previous[sig] = signal.signal(sig, signal.SIG_IGN)
+    return previous
+
+
+def _restore_signals(previous: dict[int, Any]) -> None:
+    import signal
+
+    for sig, handler in previous.items():
+        signal.signal(sig, handler if handler is not None else signal.SIG_DFL)
 
 
 def _throw(backend: Any, name: str, position: Any, velocity: Any) -> None:
