@@ -82,6 +82,12 @@ def _raise_terminated(signum: int, frame: object) -> None:
     raise Terminated(signum)
 
 
+def _shown(exc: BaseException) -> str:
+    from yori.telemetry.text import shown  # lazy: start-up stays fast
+
+    return shown(exc)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``yori-cli``; returns the process exit code."""
     parser = build_parser()
@@ -95,7 +101,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"yori-cli: {exc}", file=sys.stderr)
         return EXIT_TERMINATED
     except YoriError as exc:
-        print(f"yori-cli: error: {exc}", file=sys.stderr)
+        print(f"yori-cli: error: {_shown(exc)}", file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:
         print("yori-cli: interrupted", file=sys.stderr)
@@ -106,7 +112,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if os.environ.get("YORI_DEBUG"):
             raise
         print(
-            f"yori-cli: internal error: {type(exc).__name__}: {exc} "
+            f"yori-cli: internal error: {type(exc).__name__}: {_shown(exc)} "
             "(set YORI_DEBUG=1 for the traceback, and please report it)",
             file=sys.stderr,
         )

@@ -31,7 +31,6 @@ from yori.exceptions import (
     Terminated,
     YoriError,
 )
-from yori.telemetry.text import shown
 
 __all__ = ["register"]
 
@@ -84,6 +83,12 @@ def _print_infeasible(problems: list[Any]) -> None:
     print(
         f"refusing to execute: {len(problems)} infeasible step(s); nothing moved", file=sys.stderr
     )
+
+
+def shown(text: object) -> str:
+    from yori.telemetry.text import shown as escape  # lazy: start-up stays fast
+
+    return escape(text)
 
 
 def _check_options(args: argparse.Namespace) -> list[Any]:

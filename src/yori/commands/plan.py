@@ -80,7 +80,9 @@ def _run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(to_json(plan, times), indent=2))
     else:
-        print(unicode_tree(plan, times))
+        from yori.telemetry.text import shown
+
+        print(shown(unicode_tree(plan, times)))
     dot = to_dot(plan, times)
     if args.dot is not None:
         args.dot.parent.mkdir(parents=True, exist_ok=True)

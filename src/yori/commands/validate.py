@@ -62,5 +62,7 @@ def _run(args: argparse.Namespace) -> int:
     jobs = args.jobs or os.cpu_count() or 1
     report = validate_files([Path(f) for f in args.files], level=args.level, jobs=jobs)
     text = render(report, args.format)
-    print(text, file=sys.stdout)
+    from yori.telemetry.text import shown
+
+    print(shown(text), file=sys.stdout)
     return report.exit_code

@@ -64,7 +64,31 @@ class SearchPath:
                 )
             if candidate.is_file():
                 return candidate
-        raise ReferenceError_("R005", f"{ref!r} not found in {self._listing()}")
+            if candidate.exists():
+                what = "a folder" if candidate.is_dir() else "a pipe, socket or device"
+                raise ReferenceError_("R005", f"{ref!r} is {what} ({candidate}), not a file")
+        raise ReferenceError_("R005", f"{ref!r} not found in {self._listing()}{self._hint(pure)}")
+
+    def _hint(self, pure: PurePosixPath) -> str:
+        """A did-you-mean and the files next to where ``pure`` was looked for."""
+        from yori.exceptions import closest
+
+        names: list[str] = []
+        for root in self.roots:
+            folder = root / pure.parent
+            if folder.is_dir():
+                names += [
+                    str(pure.parent / f.name) if str(pure.parent) != "." else f.name
+                    for f in sorted(folder.iterdir())
+                    if f.suffix in (".yaml", ".yml") and f.is_file()
+                ]
+        names = list(dict.fromkeys(names))
+        if not names:
+            return ""
+        best = closest(str(pure), names)
+        mean = f" (did you mean {best!r}?)" if best else ""
+        more = f", ... ({len(names) - 12} more)" if len(names) > 12 else ""
+        return f"{mean}; files there: {', '.join(names[:12])}{more}"
 
     def display(self, path: Path) -> str:
         """``path`` relative to the working directory when possible (for messages)."""

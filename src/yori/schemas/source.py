@@ -14,6 +14,7 @@ empty files and multiple documents.
 
 from __future__ import annotations
 
+import os
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -38,6 +39,7 @@ __all__ = [
     "SourceError",
     "load_source",
     "parse_text",
+    "read_capped",
 ]
 
 MAX_BYTES = 1_000_000
@@ -52,6 +54,11 @@ _FLOAT = re.compile(
 _NON_PRINTABLE = re.compile(
     "[^\x09\x0a\x0d\x20-\x7e\x85\xa0-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]"
 )
+_HIDDEN = re.compile(
+    "[\x00-\x08\x0b-\x1f\x7f-\x9f\u061c\u200b-\u200f\u202a-\u202e\u2060-\u2069\ufeff\ufff9-\ufffb]"
+)
+"""Characters a string must not hold even when written as an escape (``"\\e[31m"``): controls
+a terminal obeys, and zero-width and bidi characters that make a name read as another."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -123,19 +130,7 @@ def _text_position(file: str, text: str, index: int) -> Position:
 def load_source(path: Path, display: str | None = None) -> Node:
     """Load ``path`` (shown as ``display`` in messages); raises :class:`SourceError`."""
     name = display or str(path)
-    try:
-        size = path.stat().st_size
-        if size > MAX_BYTES:
-            raise SourceError(
-                "L002", f"file is {size} bytes; the limit is {MAX_BYTES} bytes", Position(name)
-            )
-        data = path.read_bytes()
-    except OSError as exc:
-        raise SourceError(
-            "L001", f"cannot read file: {exc.strerror or exc}", Position(name)
-        ) from None
-    if len(data) > MAX_BYTES:
-        raise SourceError("L002", f"file is over {MAX_BYTES} bytes", Position(name))
+    data = read_capped(path, name)
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
@@ -144,6 +139,32 @@ def load_source(path: Path, display: str | None = None) -> Node:
             "L003", f"not UTF-8 text (byte 0x{data[exc.start]:02x}); save the file as UTF-8", where
         ) from None
     return parse_text(text, name)
+
+
+def read_capped(path: Path, name: str, limit: int = MAX_BYTES) -> bytes:
+    """The bytes of a regular file of at most ``limit`` bytes; raises :class:`SourceError`.
+
+    A folder, FIFO or device is refused before it is opened (a FIFO would block, ``/dev/zero``
+    never ends), and at most ``limit + 1`` bytes are read whatever ``st_size`` says.
+    """
+    import stat
+
+    try:
+        mode = os.stat(path).st_mode
+        if not stat.S_ISREG(mode):
+            what = "a folder" if stat.S_ISDIR(mode) else "a pipe, socket or device"
+            raise SourceError("L001", f"is {what}, not a file; give a YAML file", Position(name))
+        with open(path, "rb") as stream:
+            data = stream.read(limit + 1)
+    except OSError as exc:
+        raise SourceError(
+            "L001", f"cannot read file: {exc.strerror or exc}", Position(name)
+        ) from None
+    if len(data) > limit:
+        raise SourceError(
+            "L002", f"file is over {limit} bytes; the limit is {limit} bytes", Position(name)
+        )
+    return data
 
 
 def parse_text(text: str, name: str) -> Node:
@@ -263,6 +284,7 @@ class _Converter:
                     raise SourceError("L006", "merge keys ('<<') are not supported", kpos)
                 self._check_tag(key_node, "str", kpos)
                 key = str(key_node.value)
+                _check_hidden(key, kpos)
                 if key in items:
                     first = items[key].key_pos
                     raise SourceError(
@@ -288,6 +310,7 @@ class _Converter:
     def _scalar(self, node: ScalarNode, pos: Position) -> object:
         text = str(node.value)
         tag = node.tag
+        _check_hidden(text, pos)
         if tag == _TAG + "str":
             return _resolve_plain(text) if node.style is None else text
         kind = tag[len(_TAG) :] if tag.startswith(_TAG) else ""
@@ -305,6 +328,19 @@ class _Converter:
             return converters[kind](text)
         except ValueError:
             raise SourceError("S003", f"{text!r} is not a valid {kind}", pos) from None
+
+
+def _check_hidden(text: str, pos: Position) -> None:
+    bad = _HIDDEN.search(text)
+    if bad is not None:
+        code = ord(bad.group())
+        kind = "control" if code < 0xA0 else "invisible (zero-width or direction)"
+        raise SourceError(
+            "L003",
+            f"{kind} character U+{code:04X} in a string (escapes such as \\e or \\u200b "
+            "are not allowed either): text is printed on terminals and in logs",
+            pos,
+        )
 
 
 def _short(tag: str) -> str:

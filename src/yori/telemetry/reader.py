@@ -66,6 +66,7 @@ class LogScanner:
             RuntimeError,
             *_decompression_errors(),
         )
+        _check_regular(self.path)
         try:
             stream: IO[bytes] = open(self.path, "rb")  # noqa: SIM115 (closed below)
         except OSError as exc:
@@ -107,6 +108,25 @@ class LogScanner:
                     self.metadata[record.name] = dict(record.metadata)
                 elif isinstance(record, rec.Footer):
                     footer_seen = True
+
+
+def _check_regular(path: Path) -> None:
+    """Refuse what is not a regular file before opening it (a FIFO would block, a device
+    would never end); a missing log whose killed writer left ``<log>.part`` says so."""
+    import os
+    import stat
+
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:
+        part = path.with_name(path.name + ".part")
+        hint = f" (a run that did not finish left {part}: read that)" if part.is_file() else ""
+        raise LogReadError(f"cannot read the run log {path}: no such file{hint}") from None
+    except OSError as exc:
+        raise LogReadError(f"cannot read the run log {path}: {exc.strerror or exc}") from None
+    if not stat.S_ISREG(mode):
+        what = "a folder" if stat.S_ISDIR(mode) else "a pipe or device"
+        raise LogReadError(f"{path} is {what}, not a run log; give the .mcap file of a run")
 
 
 def _decompression_errors() -> tuple[type[BaseException], ...]:

@@ -175,13 +175,34 @@ class LogData:
 
     @property
     def status(self) -> str:
-        """``details.status`` of ``run_finished`` (or the report's ``status``); else ``incomplete``
-        (no ``run_finished``) or ``interrupted``."""
-        for e in reversed(self.events):
-            if e.kind is EventKind.RUN_FINISHED:
-                return str(e.details.get("status", "finished"))
+        """How the run ended: ``details.status`` of ``run_finished``, else the report's
+        ``status``, else the status word a ``run_finished`` message starts with
+        (``faulted: ...``), else ``interrupted`` (an interrupt event) or ``incomplete``."""
+        finished = [e for e in self.events if e.kind is EventKind.RUN_FINISHED]
+        if finished and "status" in finished[-1].details:
+            return str(finished[-1].details["status"])
         if isinstance(self.report, Mapping) and "status" in self.report:
             return str(self.report["status"])
+        if finished:
+            word = finished[-1].message.partition(":")[0].strip()
+            return word if word in RUN_STATUSES else "finished"
         if any(e.kind is EventKind.INTERRUPTED for e in self.events):
             return "interrupted"
         return "incomplete"
+
+    @property
+    def reason(self) -> str:
+        """Why the run ended as it did ("" for a completed run, or when nothing says)."""
+        finished = [e for e in self.events if e.kind is EventKind.RUN_FINISHED]
+        if finished and "reason" in finished[-1].details:
+            return str(finished[-1].details["reason"] or "")
+        if isinstance(self.report, Mapping) and self.report.get("reason"):
+            return str(self.report["reason"])
+        if finished:
+            word, _, rest = finished[-1].message.partition(":")
+            return rest.strip() if word.strip() in RUN_STATUSES else finished[-1].message
+        return ""
+
+
+RUN_STATUSES = frozenset({"completed", "failed", "faulted", "interrupted", "terminated", "error"})
+"""How a run ends (``run_finished`` ``details.status``)."""

@@ -8,6 +8,7 @@ from yori.exceptions import UnknownNameError
 from yori.robot.description import RobotDescription
 from yori.telemetry.limits import check_joint_limits
 from yori.telemetry.records import LogData
+from yori.telemetry.text import shown
 
 __all__ = ["format_summary", "summarize"]
 
@@ -41,7 +42,9 @@ def summarize(log: LogData, description: RobotDescription | None = None) -> dict
     ]
     faults = [{"t": f.t, "joint": f.joint, "code": f.code, "reason": f.reason} for f in log.faults]
     limits: dict[str, Any] = {"checked": False, "violations": [], "reason": "no description"}
-    if description is not None:
+    if len(log.joints) == 0:
+        limits["reason"] = "the log holds no joint samples"
+    elif description is not None:
         try:
             violations = check_joint_limits(log, description)
         except UnknownNameError as exc:
@@ -69,6 +72,8 @@ def summarize(log: LogData, description: RobotDescription | None = None) -> dict
         "complete": log.complete,
         "error": log.error,
         "status": log.status,
+        "reason": log.reason,
+        "joint_samples": len(log.joints),
         "recipe": run.get("recipe"),
         "backend": run.get("backend"),
         "yori_version": run.get("yori_version"),
@@ -98,8 +103,15 @@ def _s(x: float | None) -> str:
 
 
 def format_summary(s: dict[str, Any]) -> str:
-    """Human-readable text of :func:`summarize`'s result."""
+    """Human-readable text of :func:`summarize`'s result; text from the log is printed with
+    control and invisible characters escaped (:func:`~yori.telemetry.text.shown`)."""
+    return shown(_format(s))
+
+
+def _format(s: dict[str, Any]) -> str:
     lines = [f"{s['path']}: {s['status']}, {s['duration']:.3f} s"]
+    if s.get("reason"):
+        lines.append(f"  reason: {s['reason']}")
     if not s["complete"]:
         lines.append(f"  file not finished by its writer: {s['error'] or 'no summary section'}")
     meta = [

@@ -439,8 +439,14 @@ class Executor:
         finally:
             try:
                 self.backend.safe_stop(reason)
+                self._late_faults(rt.t)
             finally:
                 _restore_signals(previous)
+
+    def _late_faults(self, t: float) -> None:
+        """Faults a bus found while the stop ran (another bus, missing replies): logged too."""
+        for bf in self.backend.faults():
+            self._fault(t, bf)
 
 
 def _interrupt_status(exc: BaseException) -> tuple[str, str]:
