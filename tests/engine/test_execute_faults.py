@@ -102,8 +102,9 @@ def test_sigint_during_execute_stops_safely_and_closes_the_log(tmp_path: Path) -
         cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=dict(os.environ)
     )
     deadline = time.time() + 60
+    part = log.with_name(log.name + ".part")  # the run writes here until it closes
     while time.time() < deadline and not (
-        log.exists() and log.stat().st_size > 0 and "move" in str(_kinds_safe(log))
+        part.exists() and part.stat().st_size > 0 and "move" in str(_kinds_safe(part))
     ):
         time.sleep(0.2)
     time.sleep(0.5)

@@ -28,8 +28,8 @@ SILENT_SPAN = 0.05
 """Seconds a ``silent`` node stays quiet."""
 _BUSES = ("waist", "left", "right")
 _USAGE = (
-    "expected silent:<bear id 1-11>@<seconds >= 0>, drop:<probability, 0 < p <= 1> "
-    "or busoff@<frames >= 1>"
+    "expected silent:<bear id 1-11>@<seconds> (seconds >= 0), drop:<probability> "
+    "(0 < p <= 1) or busoff@<frames> (frames >= 1)"
 )
 
 

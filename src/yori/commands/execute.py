@@ -107,6 +107,16 @@ def _check_options(args: argparse.Namespace) -> list[Any]:
     return drills
 
 
+def _static_checks(plan: Any) -> None:
+    """The ``static`` level's plan checks (resources, tool state, waits): exit 2 on an error."""
+    from yori.engine.validation.static_checks import static_checks
+    from yori.schemas.diagnostics import DiagnosticsError, Severity
+
+    errors = [d for d in static_checks(plan) if d.severity is Severity.ERROR]
+    if errors:
+        raise DiagnosticsError(tuple(errors))
+
+
 def _run(args: argparse.Namespace) -> int:
     from yori.engine.cell import Cell
     from yori.telemetry.ownership import LogClaim, check_log_path
@@ -118,6 +128,7 @@ def _run(args: argparse.Namespace) -> int:
             f"{args.file} is a {cell.plan.kind} file, not a recipe: execute runs a recipe "
             "(kind: recipe); a motion runs from a recipe step's use:"
         )
+    _static_checks(cell.plan)
     log_path = args.record or Path("runs") / f"{cell.plan.name}.mcap"
     check_log_path(log_path, [Path(f) for f in cell.plan.files])
     claim = LogClaim(log_path).acquire()  # a second run on this path is refused now

@@ -14,6 +14,8 @@ and listed in :data:`CODES`; a code's first letter is its family:
 from __future__ import annotations
 
 import enum
+from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
@@ -23,6 +25,8 @@ __all__ = [
     "CODES",
     "Diagnostic",
     "DiagnosticsError",
+    "MAX_SHOWN",
+    "format_capped",
     "Position",
     "Severity",
 ]
@@ -84,9 +88,11 @@ CODES: MappingProxyType[str, str] = MappingProxyType(
         "R012": "invalid appliance command parameter",
         "R013": "unknown arm",
         "R014": "kitchen layout could not be loaded",
+        "R015": "plan too large: use: expands past the step or nesting limit",
         "C001": "parallel branches claim the same resource",
         "C002": "tool or object state inconsistent along the sequence",
         "C003": "step in a parallel branch uses another branch's arm",
+        "C004": "wait until a condition no earlier step can make true",
     }
 )
 """Every diagnostic code with a one-line summary (stable: never reuse a code)."""
@@ -122,9 +128,25 @@ class Diagnostic:
         }
 
 
+MAX_SHOWN = 50
+"""Most diagnostics of one file printed as text; the rest are counted ("... and 9950 more")."""
+
+
+def format_capped(diagnostics: Sequence[Diagnostic], limit: int = MAX_SHOWN) -> list[str]:
+    """The text lines of ``diagnostics``: the first ``limit``, then how many more (by code)."""
+    lines = [d.format() for d in diagnostics[:limit]]
+    rest = diagnostics[limit:]
+    if rest:
+        codes = Counter(d.code for d in rest)
+        by_code = ", ".join(f"{n} {code}" for code, n in codes.most_common())
+        lines.append(f"... and {len(rest)} more ({by_code})")
+    return lines
+
+
 class DiagnosticsError(InvalidInputError):
-    """Raised by the ``*_or_raise`` helpers: carries every diagnostic, message = all of them."""
+    """Raised by the ``*_or_raise`` helpers: carries every diagnostic; the message shows the
+    first :data:`MAX_SHOWN` of them."""
 
     def __init__(self, diagnostics: tuple[Diagnostic, ...]) -> None:
         self.diagnostics = diagnostics
-        super().__init__("\n".join(d.format() for d in diagnostics))
+        super().__init__("\n".join(format_capped(diagnostics)))

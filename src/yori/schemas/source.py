@@ -96,6 +96,11 @@ class _DepthError(Exception):
         self.mark = mark
 
 
+class _TooManyNodes(Exception):
+    def __init__(self, mark: Any) -> None:
+        self.mark = mark
+
+
 class _Loader(Reader, Scanner, Parser, Composer, BaseResolver):
     """Reader + parser + composer with no implicit resolvers and a nesting-depth limit."""
 
@@ -106,12 +111,16 @@ class _Loader(Reader, Scanner, Parser, Composer, BaseResolver):
         Composer.__init__(self)
         BaseResolver.__init__(self)
         self._depth = 0
+        self._count = 0
 
     def compose_node(self, parent: Any, index: Any) -> Any:
         self._depth += 1
+        self._count += 1
         try:
             if self._depth > MAX_DEPTH:
                 raise _DepthError(self.peek_event().start_mark)
+            if self._count > MAX_NODES:  # stop composing at once: a huge file, no aliases
+                raise _TooManyNodes(self.peek_event().start_mark)
             return Composer.compose_node(self, parent, index)
         finally:
             self._depth -= 1
@@ -176,12 +185,20 @@ def parse_text(text: str, name: str) -> Node:
             f"binary data: control character U+{ord(bad.group()):04X} is not allowed in a recipe",
             _text_position(name, text, bad.start()),
         )
+    _precount(text, name)
     loader = _Loader(text)
     try:
         root = loader.get_single_node()
     except _DepthError as exc:
         raise SourceError(
             "L007", f"nesting deeper than {MAX_DEPTH} levels", _pos(name, exc.mark)
+        ) from None
+    except _TooManyNodes as exc:
+        raise SourceError(
+            "L008",
+            f"the file holds more than {MAX_NODES} values (keys, items and scalars); "
+            "a recipe needs far fewer: split it into motions",
+            _pos(name, exc.mark),
         ) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
@@ -206,6 +223,32 @@ def parse_text(text: str, name: str) -> Node:
             node.pos,
         )
     return node
+
+
+PRECOUNT_BYTES = 100_000
+"""Files at least this big are first counted with libyaml's C parser (when installed), so a
+huge flat file is refused in well under a second instead of composing it in Python."""
+
+
+def _precount(text: str, name: str) -> None:
+    """L008 for more than :data:`MAX_NODES` values, counted from C parser events."""
+    if len(text) < PRECOUNT_BYTES or not getattr(yaml, "__with_libyaml__", False):
+        return
+    nodes = (yaml.ScalarEvent, yaml.MappingStartEvent, yaml.SequenceStartEvent)
+    count = 0
+    try:
+        for event in yaml.parse(text, Loader=yaml.CSafeLoader):
+            if isinstance(event, nodes):
+                count += 1
+                if count > MAX_NODES:
+                    raise SourceError(
+                        "L008",
+                        f"the file holds more than {MAX_NODES} values (keys, items and "
+                        "scalars); a recipe needs far fewer: split it into motions",
+                        _pos(name, event.start_mark),
+                    )
+    except yaml.YAMLError:
+        return  # the positioned loader reports syntax errors precisely
 
 
 def _check_expansion(root: Any, file: str) -> None:

@@ -20,7 +20,7 @@ compiled *leniently*: its parameters keep their defaults, and fields still holdi
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -49,6 +49,11 @@ __all__ = [
 ]
 
 FILE_KINDS: tuple[str, ...] = ("recipe", "motion", "kitchen", "robot")
+MAX_PLAN_STEPS = 10_000
+"""Most steps a plan may hold after every ``use:`` is expanded (a handful of small files that
+each use the next several times would otherwise expand to millions)."""
+MAX_USE_DEPTH = 16
+"""Most ``use:`` levels nested inside each other."""
 DEFAULT_KITCHEN = "kitchens/yori_cell.yaml"
 _WORLD_CACHE: dict[tuple[str, int], WorldIndex] = {}
 
@@ -88,6 +93,14 @@ def load_world(path: Path, display: str | None = None) -> WorldIndex:
     return _WORLD_CACHE[key]
 
 
+class PlanTooLarge(Exception):
+    """Raised through the step compiler once the plan is over :data:`MAX_PLAN_STEPS`."""
+
+    def __init__(self, diagnostic: Diagnostic) -> None:
+        super().__init__(diagnostic.message)
+        self.diagnostic = diagnostic
+
+
 @dataclass
 class Compiler:
     """Compiles one top-level file (and everything it references)."""
@@ -100,6 +113,8 @@ class Compiler:
     files: list[str] = field(default_factory=list)
     _stack: list[Path] = field(default_factory=list)
     _motions: dict[Path, tuple[Node, MotionFile | None]] = field(default_factory=dict)
+    step_count: int = 0
+    trail: dict[Position, tuple[str, Position]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self._world_given = self.world is not None
@@ -116,11 +131,15 @@ class Compiler:
             return self._result(shown, None, None)
         kind = self._kind(node)
         plan: Plan | None = None
-        if kind == "recipe":
-            plan = self._recipe(node, shown)
-        elif kind == "motion":
-            plan = self._motion(node, shown)
-        elif kind == "robot":
+        try:
+            if kind == "recipe":
+                plan = self._recipe(node, shown)
+            elif kind == "motion":
+                plan = self._motion(node, shown)
+        except PlanTooLarge as exc:
+            self.diagnostics.append(exc.diagnostic)
+            return self._result(shown, kind, None)
+        if kind == "robot":
             self._header(node, RobotFile)
         elif kind == "kitchen":
             self._kitchen_file(node)
@@ -128,9 +147,16 @@ class Compiler:
 
     def _result(self, shown: str, kind: str | None, plan: Plan | None) -> CompileResult:
         errors = any(d.severity is Severity.ERROR for d in self.diagnostics)
-        return CompileResult(
-            shown, kind, None if errors else plan, tuple(self.diagnostics), tuple(self.files)
-        )
+        found = tuple(self._with_origin(d) for d in self.diagnostics)
+        return CompileResult(shown, kind, None if errors else plan, found, tuple(self.files))
+
+    def _with_origin(self, d: Diagnostic) -> Diagnostic:
+        """A diagnostic at a substituted ``${name}`` also says where the value was written."""
+        origin = self.trail.get(d.position)
+        if origin is None:
+            return d
+        name, where = origin
+        return replace(d, message=f"{d.message} (the value of ${{{name}}}, written at {where})")
 
     def _load(self, path: Path) -> Node:
         self.files.append(self.search.display(path))
@@ -215,7 +241,14 @@ class Compiler:
         steps = node.get("steps")
         if steps is None:
             return None
-        root = self.steps.sequence(steps, Scope(dict(params)), "steps")
+        written = node.get("params")
+        origins = (
+            {k: v.pos for k, v in written.value.items()}
+            if written is not None and isinstance(written.value, dict)
+            else {}
+        )
+        scope = Scope(dict(params), origins=origins, trail=self.trail)
+        root = self.steps.sequence(steps, scope, "steps")
         if header is None or self.world is None:
             return None
         return Plan(
@@ -270,6 +303,21 @@ class Compiler:
 
     # -- use: ----------------------------------------------------------------------------------
 
+    def count_step(self, pos: Position, via: tuple[Position, ...]) -> None:
+        """Count one expanded step; past :data:`MAX_PLAN_STEPS` compiling stops (R015)."""
+        self.step_count += 1
+        if self.step_count > MAX_PLAN_STEPS:
+            raise PlanTooLarge(
+                Diagnostic(
+                    "R015",
+                    f"the plan expands to more than {MAX_PLAN_STEPS} steps through use: "
+                    "(a motion used many times by a motion used many times?); "
+                    "flatten the repetition or split the recipe",
+                    pos,
+                    via=via,
+                )
+            )
+
     def _motion_file(
         self, path: Path, pos: Position, via: tuple[Position, ...]
     ) -> tuple[Node, MotionFile | None] | None:
@@ -307,6 +355,16 @@ class Compiler:
         path = self._resolve(ref, scope.via)
         if path is None:
             return None
+        if len(self._stack) >= MAX_USE_DEPTH:
+            chain = " -> ".join(self.search.display(p) for p in [*self._stack, path])
+            self.diagnostics.append(
+                Diagnostic(
+                    "R015", f"use: nested deeper than {MAX_USE_DEPTH} levels: {chain}",
+                    ref.pos,
+                    via=scope.via,
+                )
+            )
+            return None
         if path in self._stack:
             chain = " -> ".join(self.search.display(p) for p in [*self._stack, path])
             self.diagnostics.append(
@@ -320,7 +378,12 @@ class Compiler:
         values = bind_arguments(motion, with_, scope, ref.pos, self.diagnostics)
         if values is None:
             return None
-        inner = Scope(values, lenient=False, via=(*scope.via, step.pos))
+        origins: dict[str, Position] = {}
+        if with_ is not None and isinstance(with_.value, dict):
+            origins = {k: v.pos for k, v in with_.value.items()}
+        inner = Scope(
+            values, lenient=False, via=(*scope.via, step.pos), origins=origins, trail=self.trail
+        )
         self._stack.append(path)
         try:
             body = self.steps.sequence(node.value["steps"], inner, motion.name)

@@ -124,10 +124,12 @@ def _one(
         return Diagnostic("U001", f"{where}: {msg}", target.pos, via=via)
     if kind == "unit_dimension":
         return Diagnostic("U002", f"{where}: {msg}", target.pos, via=via)
-    if kind in _RANGE:
-        return Diagnostic(
-            "U003", f"{where}: {msg.lower()}, got {err.get('input')!r}", target.pos, via=via
-        )
+    if kind in _RANGE:  # echo the value as written ("-2 g"), not its SI conversion
+        written = target.value if isinstance(target.value, str | int | float) else None
+        got = written if isinstance(written, str) else err.get("input")
+        if isinstance(written, int | float) and not isinstance(written, bool):
+            got = written
+        return Diagnostic("U003", f"{where}: {msg.lower()}, got {got!r}", target.pos, via=via)
     if kind in _VALUE:
         if kind == "value_error":
             msg = msg.removeprefix("Value error, ")

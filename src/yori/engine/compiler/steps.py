@@ -64,6 +64,7 @@ class StepCompiler:
     # -- one step ------------------------------------------------------------------------------
 
     def step(self, node: Node, scope: Scope) -> PlanNode | None:
+        self.owner.count_step(node.pos, scope.via)
         if not isinstance(node.value, dict):
             self.error(
                 "S003",

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from yori.exceptions import closest
 from yori.schemas.diagnostics import Diagnostic, Position
@@ -29,6 +29,11 @@ class Scope:
     values: Mapping[str, object]
     lenient: bool = False
     via: tuple[Position, ...] = ()
+    origins: Mapping[str, Position] = field(default_factory=dict)
+    """Where each value was written (a recipe's ``params:``, a ``with:``)."""
+    trail: dict[Position, tuple[str, Position]] | None = None
+    """Filled with use site -> (name, where written) for every whole ``${name}`` replaced, so
+    a diagnostic at the use site can also name where the value came from."""
 
 
 def substitute(node: Node, scope: Scope, out: list[Diagnostic]) -> Node:
@@ -44,7 +49,10 @@ def substitute(node: Node, scope: Scope, out: list[Diagnostic]) -> Node:
         return node
     whole = _WHOLE.match(value)
     if whole and whole.group(1) in scope.values:
-        return Node(scope.values[whole.group(1)], node.pos, node.key_pos)
+        name = whole.group(1)
+        if scope.trail is not None and name in scope.origins:
+            scope.trail[node.pos] = (name, scope.origins[name])
+        return Node(scope.values[name], node.pos, node.key_pos)
 
     def _replace(match: re.Match[str]) -> str:
         name = match.group(1)

@@ -38,6 +38,10 @@ FAST_FORWARD_MIN = 0.5
 REST_VELOCITY = 2e-3
 """Largest |qvel| (rad/s, m/s) of any simulated dof for the cell to count as at rest."""
 STOP_TICKS = 300
+STEADY_STRIDES = 50
+"""Fast-forward strides (1 s) with every appliance status unchanged after which a wait jumps
+to its end: no heater, timer or dose is running, so no condition can come true meanwhile
+(O(1) wall time for a wait that only runs into its timeout)."""
 OBJECT_LOG_MOVE = 1e-3
 """An object's pose is logged again once any entry of it moved this much (m; rotation entries
 ~0.06 deg) since it was last logged ..."""
@@ -360,11 +364,16 @@ class Executor:
         dt = self.backend.dt
         stride = round(APPLIANCE_PERIOD / dt)
         start = k
+        steady = _Steady()
         while tree.idle_for(rt) > APPLIANCE_PERIOD * 2:
             k += stride
+            if steady.count >= STEADY_STRIDES:  # nothing changes any more: straight to the end
+                k += stride * max(int((tree.idle_for(rt) - APPLIANCE_PERIOD * 2) / (stride * dt)), 0)
+                steady.count = 0
             rt.t = k * dt
             if self.appliances is not None:
                 self._poll_appliances(rt)
+                steady.see(self.appliances)
             if self.log is not None:  # resting objects: their 1 Hz poses through the skip
                 self._log_objects(self.backend, rt.t)
             if tree.tick(rt) is not Status.RUNNING:
@@ -447,6 +456,22 @@ class Executor:
         """Faults a bus found while the stop ran (another bus, missing replies): logged too."""
         for bf in self.backend.faults():
             self._fault(t, bf)
+
+
+class _Steady:
+    """Counts consecutive fast-forward strides in which no appliance status changed."""
+
+    def __init__(self) -> None:
+        self.count = 0
+        self._last: Any = None
+
+    def see(self, appliances: Any) -> None:
+        snap = tuple(
+            (name, None if st is None else tuple(sorted(st.values.items())))
+            for name, st in sorted(appliances.statuses().items())
+        )
+        self.count = self.count + 1 if snap == self._last else 0
+        self._last = snap
 
 
 def _interrupt_status(exc: BaseException) -> tuple[str, str]:

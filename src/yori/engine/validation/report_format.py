@@ -6,7 +6,7 @@ import json
 from xml.etree import ElementTree as ET
 
 from yori.engine.validation.checks import Report
-from yori.schemas.diagnostics import CODES
+from yori.schemas.diagnostics import CODES, format_capped
 
 __all__ = ["FORMATS", "render"]
 
@@ -25,7 +25,7 @@ def render(report: Report, fmt: str) -> str:
 def _text(report: Report) -> str:
     lines: list[str] = []
     for file in report.files:
-        lines += [d.format() for d in file.diagnostics]
+        lines += format_capped(file.diagnostics)
         if file.ok:
             run = ", ".join(file.levels_run) or "none"
             lines.append(f"{file.path}: ok ({file.kind}; levels: {run})")

@@ -8,6 +8,12 @@
   in hand). Parallel branches start from the same state and each keeps its own arm's result;
   ``on_failure`` steps are checked from the state before the failed step; ``retry`` does not
   change the state.
+* **Waits** (C004): a ``wait: {until: <appliance>.<condition>}`` whose condition nothing
+  earlier in the plan can make true -- ``at_temperature`` / ``boiling`` with no ``heat`` or
+  ``hold`` of that appliance before it (or an ``off`` since), ``timer_done`` with no
+  ``start_timer`` -- would only run into its timeout. A parallel step's branches count each
+  other's commands; a skill other than ``appliance`` that claims the appliance counts as
+  possibly making anything true.
 """
 
 from __future__ import annotations
@@ -20,7 +26,17 @@ from yori.schemas.world import WorldIndex
 from yori.skills.params.base import StateError
 from yori.skills.params.hands import Hands
 
-__all__ = ["check_resources", "check_tool_state", "static_checks"]
+__all__ = ["check_resources", "check_tool_state", "check_waits", "static_checks"]
+
+MAKES: dict[str, dict[str, bool]] = {
+    "heat": {"at_temperature": True, "boiling": True},
+    "hold": {"at_temperature": True},
+    "off": {"at_temperature": False, "boiling": False},
+    "start_timer": {"timer_done": True},
+}
+"""What an appliance command does to the conditions :func:`check_waits` follows."""
+_FOLLOWED = frozenset(c for effects in MAKES.values() for c in effects)
+_ANY = "*"
 
 
 def static_checks(plan: Plan) -> list[Diagnostic]:
@@ -28,7 +44,63 @@ def static_checks(plan: Plan) -> list[Diagnostic]:
     found = list(check_resources(plan.root))
     if not found and plan.kind == "recipe":  # a motion alone has no known starting state
         found += check_tool_state(plan)
+        found += check_waits(plan)
     return found
+
+
+def check_waits(plan: Plan) -> list[Diagnostic]:
+    """C004 for every ``wait until`` no earlier step can make true (see module docstring)."""
+    out: list[Diagnostic] = []
+    _waits(plan.root, {}, out)
+    return out
+
+
+def _effects(node: PlanNode, state: dict[str, set[str]]) -> None:
+    """Apply every appliance command under ``node`` to ``state`` (device -> true conditions)."""
+    for call in node.skill_calls():
+        if call.skill == "appliance":
+            device, command = call.params.device, call.params.command
+            true = state.setdefault(device, set())
+            for cond, made in MAKES.get(command, {}).items():
+                if made:
+                    true.add(cond)
+                else:
+                    true.discard(cond)
+        elif call.skill != "wait":
+            for kind, name in call.claims.items():
+                if kind == "appliance":
+                    state.setdefault(name, set()).add(_ANY)
+
+
+def _waits(node: PlanNode, state: dict[str, set[str]], out: list[Diagnostic]) -> None:
+    if isinstance(node, SkillCall):
+        cond = getattr(node.params, "condition", None) if node.skill == "wait" else None
+        if cond is not None and cond[1] in _FOLLOWED:
+            device, name = cond
+            true = state.get(device, set())
+            if name not in true and _ANY not in true:
+                need = sorted(c for c, eff in MAKES.items() if eff.get(name))
+                out.append(
+                    Diagnostic(
+                        "C004",
+                        f"wait until {device}.{name}: no step before it makes that true "
+                        f"(it needs an appliance '{' or '.join(need)}' command of {device} "
+                        "first), so the wait would only run into its timeout",
+                        node.position_of("until"),
+                        via=node.via,
+                    )
+                )
+        _effects(node, state)
+    elif isinstance(node, Parallel):
+        together = {k: set(v) for k, v in state.items()}
+        _effects(node, together)  # branches run at once: each may rely on the others
+        for _arm, branch in node.branches:
+            _waits(branch, {k: set(v) for k, v in together.items()}, out)
+        state.clear()
+        state.update(together)
+    elif isinstance(node, Sequence):
+        for child in node.steps:
+            _waits(child, state, out)
 
 
 def _claimers(node: PlanNode) -> Iterator[tuple[str, str, SkillCall]]:
