@@ -184,15 +184,30 @@ def _bear(args: argparse.Namespace, cell: Any, drills: Sequence[Drill]) -> Any:
     from yori.hardware.bear.topology import default_topology
 
     class RecordedBearBackend(BearBackend):  # type: ignore[misc]
-        """Keeps each bus's last status when it closes (for the run report)."""
+        """Records each bus's status changes (running, damping, disabled) for the run report."""
 
         def __init__(self, *a: Any, **kw: Any) -> None:
             super().__init__(*a, **kw)
-            self.final_status: dict[str, str] = {}
+            self.trail: dict[str, list[str]] = {}
+
+        def note(self) -> None:
+            for d in self.drivers:
+                seen = self.trail.setdefault(d.name, [])
+                if not seen or seen[-1] != d.status.value:
+                    seen.append(d.status.value)
+
+        def connect(self) -> None:
+            try:
+                super().connect()
+            finally:
+                self.note()
+
+        def write_command(self, command: Any) -> None:
+            super().write_command(command)
+            self.note()
 
         def close(self) -> None:
-            if self.drivers:
-                self.final_status = {d.name: d.status.value for d in self.drivers}
+            self.note()
             super().close()
 
     if not args.emulate:
@@ -215,14 +230,16 @@ def make_backend(args: argparse.Namespace, cell: Any, drills: Sequence[Drill] = 
 
 
 def bus_report(backend: Any) -> dict[str, Any]:
-    """Each BEAR bus's final status and, emulated, each node's torque_enable (run report)."""
-    status = getattr(backend, "final_status", None)
-    if not status:
+    """Each BEAR bus's status trail (``running``, ``damping``, ``disabled``) and, emulated,
+    each node's final torque_enable (for the run report)."""
+    trail = getattr(backend, "trail", None)
+    if not trail:
         return {}
     out: dict[str, Any] = {}
     robot = getattr(backend, "robot", None)
     for bus in getattr(backend, "buses", ()):
-        entry: dict[str, Any] = {"status": status.get(bus.name, "unknown")}
+        seen = trail.get(bus.name, [])
+        entry: dict[str, Any] = {"status": seen[-1] if seen else "unknown", "trail": seen}
         if robot is not None:
             entry["torque_enable"] = {
                 str(i): robot.firmware(i).torque_enable.name.lower() for i in bus.bear_ids

@@ -118,10 +118,15 @@ def _static_checks(plan: Any) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from yori.engine.cell import Cell
     from yori.telemetry.ownership import LogClaim, check_log_path
 
     drills = _check_options(args)
+    if args.video:  # offscreen rendering needs its GL platform chosen before MuJoCo loads
+        import os
+
+        os.environ.setdefault("MUJOCO_GL", "egl")
+    from yori.engine.cell import Cell
+
     cell = Cell.from_recipe(args.file)
     if cell.plan.kind != "recipe":
         raise InvalidInputError(
@@ -160,10 +165,6 @@ def _execute(
     predicted: Any,
 ) -> int:
     """Run with the log open; the report beside the log is written on every end."""
-    if args.video:  # offscreen rendering needs its GL platform chosen before MuJoCo loads
-        import os
-
-        os.environ.setdefault("MUJOCO_GL", "egl")
     from yori.commands._execute_backends import bus_report, drill_report, make_backend
     from yori.telemetry.ownership import write_text_atomic
     from yori.telemetry.video import VideoRecorder
@@ -200,7 +201,9 @@ def _execute(
                 print(f"{status}: robot in damping, log {log_path}", file=sys.stderr)
                 return EXIT_TERMINATED if status == "terminated" else EXIT_INTERRUPTED
             except YoriError as exc:  # a start-up fault (bus missing, enable refused), ...
-                _stop_after_startup_fault(backend, str(exc))
+                if getattr(backend, "drivers", None):
+                    log.event("safe_stop", message=f"start-up fault: {exc}")
+                    _stop_after_startup_fault(backend, str(exc))
                 report = _error_report(cell, log, exc)
                 report.update(buses=bus_report(backend), drills=drill_report(drills, log.t))
                 log.report(report)
@@ -259,6 +262,8 @@ def _stop_after_startup_fault(backend: Any, reason: str) -> None:
                     d.collect()
                 except YoriError as exc:  # the faulted bus may refuse frames; tick the others
                     logging.getLogger(__name__).warning("%s: %s", d.name, exc)
+            if hasattr(backend, "note"):
+                backend.note()
     finally:
         backend.close()
 

@@ -23,12 +23,12 @@ from yori.exceptions import EXIT_INVALID, InvalidInputError
 
 __all__ = [
     "CODES",
+    "MAX_SHOWN",
     "Diagnostic",
     "DiagnosticsError",
-    "MAX_SHOWN",
-    "format_capped",
     "Position",
     "Severity",
+    "format_capped",
 ]
 
 

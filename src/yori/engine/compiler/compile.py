@@ -359,7 +359,8 @@ class Compiler:
             chain = " -> ".join(self.search.display(p) for p in [*self._stack, path])
             self.diagnostics.append(
                 Diagnostic(
-                    "R015", f"use: nested deeper than {MAX_USE_DEPTH} levels: {chain}",
+                    "R015",
+                    f"use: nested deeper than {MAX_USE_DEPTH} levels: {chain}",
                     ref.pos,
                     via=scope.via,
                 )

@@ -368,7 +368,9 @@ class Executor:
         while tree.idle_for(rt) > APPLIANCE_PERIOD * 2:
             k += stride
             if steady.count >= STEADY_STRIDES:  # nothing changes any more: straight to the end
-                k += stride * max(int((tree.idle_for(rt) - APPLIANCE_PERIOD * 2) / (stride * dt)), 0)
+                k += stride * max(
+                    int((tree.idle_for(rt) - APPLIANCE_PERIOD * 2) / (stride * dt)), 0
+                )
                 steady.count = 0
             rt.t = k * dt
             if self.appliances is not None:

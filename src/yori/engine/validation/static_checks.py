@@ -59,7 +59,10 @@ def _effects(node: PlanNode, state: dict[str, set[str]]) -> None:
     """Apply every appliance command under ``node`` to ``state`` (device -> true conditions)."""
     for call in node.skill_calls():
         if call.skill == "appliance":
-            device, command = call.params.device, call.params.command
+            device, command = (
+                getattr(call.params, "device", ""),
+                getattr(call.params, "command", ""),
+            )
             true = state.setdefault(device, set())
             for cond, made in MAKES.get(command, {}).items():
                 if made:
