@@ -136,3 +136,43 @@ def test_terminal_escapes_in_a_log_are_printed_escaped(tmp_path: Path) -> None:
     text = format_summary(summarize(read_log(path)))
     assert "\x1b" not in text and "\x07" not in text and "\u202e" not in text
     assert "\\x1b[31mred\\u202e" in text and "\\x1b]0;title\\x07" in text
+
+
+def test_the_writer_thread_writes_the_same_log_and_counts_what_it_drops(tmp_path: Path) -> None:
+    import threading
+
+    def run(path: Path, queue_size: int) -> None:
+        with RunLog(path, NAMES, start_ns=0, queue_size=queue_size) as log:
+            log.event("run_started", 0.0)
+            for k in range(500):
+                q = np.array([np.sin(k * 1e-3), np.cos(k * 1e-3)])
+                log.joint_state(JointState(k * 1e-3, q, np.zeros(2), np.zeros(2)))
+            log.event("run_finished", 0.5, details={"status": "completed", "reason": ""})
+            assert log.dropped == 0
+
+    run(tmp_path / "sync.mcap", 0)
+    run(tmp_path / "thread.mcap", 1024)  # room for every sample: nothing dropped
+    a, b = read_log(tmp_path / "sync.mcap"), read_log(tmp_path / "thread.mcap")
+    assert b.complete and b.status == "completed"
+    np.testing.assert_array_equal(a.joints.q, b.joints.q)
+    assert [e.kind for e in a.events] == [e.kind for e in b.events]
+
+    gate, stuck = threading.Event(), threading.Event()
+
+    def slow_disk() -> None:
+        stuck.set()
+        gate.wait(30)
+
+    with RunLog(tmp_path / "full.mcap", NAMES, start_ns=0, queue_size=2) as log:
+        try:
+            log._guarded(slow_disk)  # the writer thread is stuck on a slow disk
+            assert stuck.wait(30)
+            kept = [
+                log.joint_state(JointState(k * 1e-3, np.zeros(2), np.zeros(2), np.zeros(2)))
+                for k in range(10)
+            ]
+        finally:
+            gate.set()
+        assert kept == [True, True] + [False] * 8 and log.dropped == 8
+    assert len(read_log(tmp_path / "full.mcap").joints) == 2
+    assert log.dropped == 8

@@ -85,6 +85,11 @@ def _print_infeasible(problems: list[Any]) -> None:
     )
 
 
+LOG_QUEUE = 8192
+"""Messages the log's writer thread may fall behind by (about 3 s of a 1 kHz run) before it
+drops samples (counted in the report's ``log_dropped_samples``)."""
+
+
 def shown(text: object) -> str:
     from yori.telemetry.text import shown as escape  # lazy: start-up stays fast
 
@@ -178,7 +183,7 @@ def _execute(
         print(shown(line), flush=True)
 
     try:
-        with RunLog(log_path, cell.robot.joint_names, claim=claim) as log:
+        with RunLog(log_path, cell.robot.joint_names, claim=claim, queue_size=LOG_QUEUE) as log:
             log.metadata(recipe=str(args.file), backend=args.backend)
             backend = make_backend(args, cell, drills)
             video = VideoRecorder(args.video) if args.video else None

@@ -18,6 +18,8 @@ Decisions (docs/telemetry.md has the long version):
   unless already written. SIGINT/SIGTERM during a write wait for it (:mod:`.signals`).
 - *Killed process.* Chunks go to the OS every ``flush_interval`` s, at ``chunk_size`` bytes and
   after every event and fault; :func:`~yori.telemetry.reader.read_log` reads such a prefix.
+- *Writer thread.* ``queue_size=N`` moves compression and file writes off the control loop
+  (``yori-cli execute`` uses 8192); flushes then reach the OS once the queue is written.
 - *Ownership.* A run locks its path and writes ``<log>.part``, renamed onto ``<log>`` on close
   (the previous log kept as ``<log>.1``); a second live run on the path is refused
   (:mod:`.ownership`). A killed run's log is its ``.part`` file.
@@ -71,7 +73,10 @@ class RunLog:
     """A context manager writing one run's MCAP log. Construction does no I/O.
 
     Not thread-safe: call it from the control loop's thread (the executor ticks both arms on one
-    loop). Each channel method returns whether the sample was written (downsampling).
+    loop). Each channel method returns whether the sample was written (downsampling, or a full
+    queue). ``queue_size`` > 0: the file is written by a writer thread behind a queue of that
+    many messages, so the control tick only encodes; a full queue drops samples (joint states,
+    commands, poses; counted in :attr:`dropped`), never events, faults or documents.
     """
 
     def __init__(
@@ -90,6 +95,7 @@ class RunLog:
         compression: str = "zstd",
         defer_signals: bool = True,
         claim: LogClaim | None = None,
+        queue_size: int = 0,
     ) -> None:
         if compression not in _COMPRESSION:
             raise InvalidInputError(f"compression {compression!r}: choose one of {_COMPRESSION}")
@@ -122,6 +128,9 @@ class RunLog:
         self._last_flush = 0.0
         self._hold = SignalHold(defer_signals)
         self._broken = False
+        self._queue_size = int(queue_size)
+        self._worker: _Worker | None = None
+        self._dropped = 0
         self._finished_run = False
         self._interrupted = False
 
@@ -130,6 +139,11 @@ class RunLog:
     @property
     def is_open(self) -> bool:
         return self._writer is not None
+
+    @property
+    def dropped(self) -> int:
+        """Samples not logged because the writer thread's queue was full (``queue_size``)."""
+        return self._worker.dropped if self._worker is not None else self._dropped
 
     @property
     def t(self) -> float:
@@ -169,6 +183,8 @@ class RunLog:
         )
         self._writer.start(profile="", library=f"yori/{yori.__version__}")
         self._last_flush = time.monotonic()
+        if self._queue_size > 0:
+            self._worker = _Worker(self._queue_size)
         self._hold.install()
         return self
 
@@ -220,6 +236,11 @@ class RunLog:
         hold = self._hold
         hold.closing = True  # hold signals while finishing
         try:
+            worker, self._worker = self._worker, None
+            if worker is not None:  # write what is queued, then finish here
+                worker.stop()
+                self._dropped = worker.dropped
+                self._broken = self._broken or worker.error is not None
             if not self._broken:
                 writer.finish()
         finally:
@@ -260,8 +281,7 @@ class RunLog:
         if not self._down["joint"].due("/joint_states", t):
             return False
         ns = self._ns(t)
-        self._put("/joint_states", t, ns, self._enc.joint_state(state, ns))
-        return True
+        return self._put("/joint_states", t, ns, self._enc.joint_state(state, ns))
 
     def joint_command(
         self, t: float, command: JointCommand, applied: ArrayLike | None = None
@@ -270,24 +290,21 @@ class RunLog:
         if not self._down["command"].due("/joint_commands", t):
             return False
         ns = self._ns(t)
-        self._put("/joint_commands", t, ns, self._enc.joint_command(t, command, applied, ns))
-        return True
+        return self._put("/joint_commands", t, ns, self._enc.joint_command(t, command, applied, ns))
 
     def tool_pose(self, arm: str, t: float, T: ArrayLike, frame_id: str = "body") -> bool:
         """Log an arm's tool pose, a 4x4 homogeneous transform (downsampled to ``pose_rate``)."""
         topic = tool_pose_topic(arm)
         if not self._down["pose"].due(topic, t):
             return False
-        self._write(topic, t, msg.pose_message(t, T, frame_id, self._stamp(t)))
-        return True
+        return self._write(topic, t, msg.pose_message(t, T, frame_id, self._stamp(t)))
 
     def object_pose(self, name: str, t: float, T: ArrayLike, frame_id: str = "world") -> bool:
         """Log an object's pose (simulation), downsampled to ``pose_rate``."""
         topic = object_pose_topic(name)
         if not self._down["pose"].due(topic, t):
             return False
-        self._write(topic, t, msg.pose_message(t, T, frame_id, self._stamp(t)))
-        return True
+        return self._write(topic, t, msg.pose_message(t, T, frame_id, self._stamp(t)))
 
     def event(
         self,
@@ -410,11 +427,11 @@ class RunLog:
         self._channels[topic] = cid
         return cid
 
-    def _write(self, topic: str, t: float, message: Mapping[str, Any]) -> None:
+    def _write(self, topic: str, t: float, message: Mapping[str, Any]) -> bool:
         ns = self._ns(t)
-        self._put(topic, t, ns, msg.dumps(message))
+        return self._put(topic, t, ns, msg.dumps(message))
 
-    def _put(self, topic: str, t: float, ns: int, data: bytes) -> None:
+    def _put(self, topic: str, t: float, ns: int, data: bytes) -> bool:
         """Add one encoded message (the hot path: keep it lean)."""
         if self._writer is None:
             self._require_start()
@@ -425,17 +442,27 @@ class RunLog:
                 cid = self._channel(topic)
             self._writer.add_message(cid, ns, data, ns)
 
-        self._guarded(add)
+        if not self._guarded(add, droppable=topic in _SAMPLED or topic.endswith("/pose")):
+            return False
         self._counts[topic] = self._counts.get(topic, 0) + 1
         if t > self._t:
             self._t = t
         if time.monotonic() - self._last_flush >= self._flush_interval:
             self.flush()
+        return True
 
-    def _guarded(self, fn: Any) -> None:
-        """Run one writer mutation with signals held; a failure marks the writer broken."""
+    def _guarded(self, fn: Any, droppable: bool = False) -> bool:
+        """Run one writer mutation with signals held (or queue it for the writer thread, where
+        a full queue drops a ``droppable`` sample); a failure marks the writer broken. Returns
+        whether the mutation was taken."""
         if self._broken:
             raise RunLogError(f"the run log {self.path} failed earlier; it is closed as it is")
+        worker = self._worker
+        if worker is not None:
+            if worker.error is not None:
+                self._broken = True
+                raise RunLogError(f"cannot write the run log {self.path}: {worker.error}")
+            return worker.submit(fn, droppable)
         hold = self._hold
         hold.busy = True
         try:
@@ -449,6 +476,59 @@ class RunLog:
             hold.busy = False
         if hold.pending and not hold.closing:
             hold.release()
+        return True
+
+
+_SAMPLED = frozenset({"/joint_states", "/joint_commands"})
+"""Topics whose messages a full writer queue may drop (and every ``.../pose``); appliance
+statuses carry discrete changes and are never dropped."""
+
+
+class _Worker:
+    """The writer thread of a ``RunLog(queue_size=N)``: runs queued writer mutations in order.
+
+    The control loop only encodes and queues; compression and file writes happen here, so a
+    slow disk never stalls a tick. A full queue drops samples (counted in ``dropped``), never
+    events, faults or documents (those wait for room). Signals reach the main thread only, so
+    a mutation here is never cut in half by one.
+    """
+
+    def __init__(self, size: int) -> None:
+        import queue
+        import threading
+
+        self._queue: queue.Queue[Any] = queue.Queue(maxsize=size)
+        self._full = queue.Full
+        self.dropped = 0
+        self.error: BaseException | None = None
+        self._thread = threading.Thread(target=self._run, name="yori-runlog", daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        while True:
+            fn = self._queue.get()
+            if fn is None:
+                return
+            if self.error is None:
+                try:
+                    fn()
+                except BaseException as exc:  # reported to the control loop at its next write
+                    self.error = exc
+
+    def submit(self, fn: Any, droppable: bool) -> bool:
+        if droppable:
+            try:
+                self._queue.put_nowait(fn)
+            except self._full:
+                self.dropped += 1
+                return False
+            return True
+        self._queue.put(fn)
+        return True
+
+    def stop(self) -> None:
+        self._queue.put(None)
+        self._thread.join()
 
 
 def _is_number(v: Any) -> bool:
