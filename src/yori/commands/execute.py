@@ -86,8 +86,10 @@ def _print_infeasible(problems: list[Any]) -> None:
 
 
 LOG_QUEUE = 8192
-"""Messages the log's writer thread may fall behind by (about 3 s of a 1 kHz run) before it
-drops samples (counted in the report's ``log_dropped_samples``)."""
+"""On real hardware the log is written by a thread that may fall behind by this many messages
+(about 3 s at 1 kHz) before it drops samples (the report's ``log_dropped_samples``), so a slow
+disk never stalls a control tick. Simulated and emulated runs write synchronously: with the GIL
+the thread only adds switching (docs/performance.md)."""
 
 
 def shown(text: object) -> str:
@@ -183,7 +185,9 @@ def _execute(
         print(shown(line), flush=True)
 
     try:
-        with RunLog(log_path, cell.robot.joint_names, claim=claim, queue_size=LOG_QUEUE) as log:
+        hardware = args.backend == "bear" and not args.emulate  # paced by the clock
+        queue = LOG_QUEUE if hardware else 0
+        with RunLog(log_path, cell.robot.joint_names, claim=claim, queue_size=queue) as log:
             log.metadata(recipe=str(args.file), backend=args.backend)
             backend = make_backend(args, cell, drills)
             video = VideoRecorder(args.video) if args.video else None

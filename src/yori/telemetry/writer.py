@@ -19,7 +19,8 @@ Decisions (docs/telemetry.md has the long version):
 - *Killed process.* Chunks go to the OS every ``flush_interval`` s, at ``chunk_size`` bytes and
   after every event and fault; :func:`~yori.telemetry.reader.read_log` reads such a prefix.
 - *Writer thread.* ``queue_size=N`` moves compression and file writes off the control loop
-  (``yori-cli execute`` uses 8192); flushes then reach the OS once the queue is written.
+  (``yori-cli execute`` uses 8192 on real hardware); flushes reach the OS once the queue is
+  written.
 - *Ownership.* A run locks its path and writes ``<log>.part``, renamed onto ``<log>`` on close
   (the previous log kept as ``<log>.1``); a second live run on the path is refused
   (:mod:`.ownership`). A killed run's log is its ``.part`` file.
