@@ -60,6 +60,7 @@ from yori.telemetry.schemas import (
     tool_pose_topic,
 )
 from yori.telemetry.signals import SignalHold
+from yori.telemetry.writer_thread import WriterThread
 
 __all__ = ["RunLog", "RunLogError"]
 
@@ -130,7 +131,7 @@ class RunLog:
         self._hold = SignalHold(defer_signals)
         self._broken = False
         self._queue_size = int(queue_size)
-        self._worker: _Worker | None = None
+        self._worker: WriterThread | None = None
         self._dropped = 0
         self._finished_run = False
         self._interrupted = False
@@ -185,7 +186,7 @@ class RunLog:
         self._writer.start(profile="", library=f"yori/{yori.__version__}")
         self._last_flush = time.monotonic()
         if self._queue_size > 0:
-            self._worker = _Worker(self._queue_size)
+            self._worker = WriterThread(self._queue_size)
         self._hold.install()
         return self
 
@@ -483,53 +484,6 @@ class RunLog:
 _SAMPLED = frozenset({"/joint_states", "/joint_commands"})
 """Topics whose messages a full writer queue may drop (and every ``.../pose``); appliance
 statuses carry discrete changes and are never dropped."""
-
-
-class _Worker:
-    """The writer thread of a ``RunLog(queue_size=N)``: runs queued writer mutations in order.
-
-    The control loop only encodes and queues; compression and file writes happen here, so a
-    slow disk never stalls a tick. A full queue drops samples (counted in ``dropped``), never
-    events, faults or documents (those wait for room). Signals reach the main thread only, so
-    a mutation here is never cut in half by one.
-    """
-
-    def __init__(self, size: int) -> None:
-        import queue
-        import threading
-
-        self._queue: queue.Queue[Any] = queue.Queue(maxsize=size)
-        self._full = queue.Full
-        self.dropped = 0
-        self.error: BaseException | None = None
-        self._thread = threading.Thread(target=self._run, name="yori-runlog", daemon=True)
-        self._thread.start()
-
-    def _run(self) -> None:
-        while True:
-            fn = self._queue.get()
-            if fn is None:
-                return
-            if self.error is None:
-                try:
-                    fn()
-                except BaseException as exc:  # reported to the control loop at its next write
-                    self.error = exc
-
-    def submit(self, fn: Any, droppable: bool) -> bool:
-        if droppable:
-            try:
-                self._queue.put_nowait(fn)
-            except self._full:
-                self.dropped += 1
-                return False
-            return True
-        self._queue.put(fn)
-        return True
-
-    def stop(self) -> None:
-        self._queue.put(None)
-        self._thread.join()
 
 
 def _is_number(v: Any) -> bool:
