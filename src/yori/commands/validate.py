@@ -71,5 +71,7 @@ def _run(args: argparse.Namespace) -> int:
     files = [Path(f) for f in args.files]
     report = validate_files(files, level=args.level, jobs=jobs, backend=args.backend)
     text = render(report, args.format)
-    print(text, file=sys.stdout)
+    from yori.telemetry.text import shown
+
+    print(shown(text), file=sys.stdout)
     return report.exit_code

@@ -189,6 +189,7 @@ class Backend(abc.ABC):
     def simulated(self) -> bool:
         """Whether the robot itself is simulated (idle waits may then be fast-forwarded)."""
         return False
+
     #: Largest joint speed (rad/s) of a cell at rest, where the backend's own resolution sets
     #: it (None: the executor's default).
     rest_velocity: float | None = None

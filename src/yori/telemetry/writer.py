@@ -18,6 +18,12 @@ Decisions (docs/telemetry.md has the long version):
   unless already written. SIGINT/SIGTERM during a write wait for it (:mod:`.signals`).
 - *Killed process.* Chunks go to the OS every ``flush_interval`` s, at ``chunk_size`` bytes and
   after every event and fault; :func:`~yori.telemetry.reader.read_log` reads such a prefix.
+- *Writer thread.* ``queue_size=N`` moves compression and file writes off the control loop
+  (``yori-cli execute`` uses 8192 on real hardware); flushes reach the OS once the queue is
+  written.
+- *Ownership.* A run locks its path and writes ``<log>.part``, renamed onto ``<log>`` on close
+  (the previous log kept as ``<log>.1``); a second live run on the path is refused
+  (:mod:`.ownership`). A killed run's log is its ``.part`` file.
 - *Rates.* ``joint_rate`` / ``command_rate`` (1 kHz), ``pose_rate`` (100 Hz), ``appliance_rate``
   (10 Hz, and at once on a non-numeric change), by the message's own ``t``; None: every sample.
 - *Numbers.* ``digits`` significant digits: 17 (exact float64, default) or fewer; NaN -> null.
@@ -39,10 +45,11 @@ from numpy.typing import ArrayLike
 
 import yori
 from yori._optional import require
-from yori.exceptions import InvalidInputError, YoriError
+from yori.exceptions import EXIT_TERMINATED, InvalidInputError, Terminated, YoriError
 from yori.hardware.backend import BackendFault, JointCommand, JointState
 from yori.telemetry import messages as msg
 from yori.telemetry.downsample import Downsampler
+from yori.telemetry.ownership import LogClaim
 from yori.telemetry.schemas import (
     MESSAGE_ENCODING,
     SCHEMA_ENCODING,
@@ -53,6 +60,7 @@ from yori.telemetry.schemas import (
     tool_pose_topic,
 )
 from yori.telemetry.signals import SignalHold
+from yori.telemetry.writer_thread import WriterThread
 
 __all__ = ["RunLog", "RunLogError"]
 
@@ -67,7 +75,10 @@ class RunLog:
     """A context manager writing one run's MCAP log. Construction does no I/O.
 
     Not thread-safe: call it from the control loop's thread (the executor ticks both arms on one
-    loop). Each channel method returns whether the sample was written (downsampling).
+    loop). Each channel method returns whether the sample was written (downsampling, or a full
+    queue). ``queue_size`` > 0: the file is written by a writer thread behind a queue of that
+    many messages, so the control tick only encodes; a full queue drops samples (joint states,
+    commands, poses; counted in :attr:`dropped`), never events, faults or documents.
     """
 
     def __init__(
@@ -85,6 +96,8 @@ class RunLog:
         flush_interval: float = 1.0,
         compression: str = "zstd",
         defer_signals: bool = True,
+        claim: LogClaim | None = None,
+        queue_size: int = 0,
     ) -> None:
         if compression not in _COMPRESSION:
             raise InvalidInputError(f"compression {compression!r}: choose one of {_COMPRESSION}")
@@ -98,6 +111,8 @@ class RunLog:
             if rate is not None and not rate > 0:
                 raise InvalidInputError(f"{name}_rate must be positive or None, got {rate}")
         self.path = Path(path)
+        self.claim = claim if claim is not None else LogClaim(self.path)
+        """The lock and ``.part`` file of this path (:mod:`.ownership`); may be taken early."""
         self.joint_names = tuple(joint_names)
         self.start_ns = start_ns
         self._down = {k: Downsampler(1.0 / r if r else 0.0) for k, r in rates.items()}
@@ -115,6 +130,9 @@ class RunLog:
         self._last_flush = 0.0
         self._hold = SignalHold(defer_signals)
         self._broken = False
+        self._queue_size = int(queue_size)
+        self._worker: WriterThread | None = None
+        self._dropped = 0
         self._finished_run = False
         self._interrupted = False
 
@@ -123,6 +141,21 @@ class RunLog:
     @property
     def is_open(self) -> bool:
         return self._writer is not None
+
+    @property
+    def dropped(self) -> int:
+        """Samples not logged because the writer thread's queue was full (``queue_size``)."""
+        return self._worker.dropped if self._worker is not None else self._dropped
+
+    @property
+    def t(self) -> float:
+        """The latest ``t`` written (s)."""
+        return self._t
+
+    @property
+    def finished_run(self) -> bool:
+        """Whether a ``run_finished`` event was written."""
+        return self._finished_run
 
     @property
     def counts(self) -> Mapping[str, int]:
@@ -136,21 +169,24 @@ class RunLog:
         mcap_writer = require("mcap.writer")
         if self.start_ns is None:
             self.start_ns = time.time_ns()
-        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.claim.acquire()
         compression = {
             "zstd": mcap_writer.CompressionType.ZSTD,
             "lz4": mcap_writer.CompressionType.LZ4,
             "none": mcap_writer.CompressionType.NONE,
         }[self._compression]
         try:
-            self._stream = open(self.path, "wb")  # noqa: SIM115 (closed in close())
+            self._stream = open(self.claim.part_path, "wb")  # noqa: SIM115 (closed in close())
         except OSError as exc:
+            self.claim.release()
             raise RunLogError(f"cannot write the run log {self.path}: {exc}") from exc
         self._writer = mcap_writer.Writer(
             self._stream, chunk_size=self._chunk_size, compression=compression
         )
         self._writer.start(profile="", library=f"yori/{yori.__version__}")
         self._last_flush = time.monotonic()
+        if self._queue_size > 0:
+            self._worker = WriterThread(self._queue_size)
         self._hold.install()
         return self
 
@@ -171,16 +207,23 @@ class RunLog:
             self.close()
 
     def _record_abort(self, exc: BaseException) -> None:
-        interrupt = isinstance(exc, KeyboardInterrupt) or (
-            isinstance(exc, SystemExit) and exc.code not in (0, None)
+        terminated = isinstance(exc, Terminated) or (
+            isinstance(exc, SystemExit) and exc.code == EXIT_TERMINATED
+        )
+        interrupt = (
+            terminated
+            or isinstance(exc, KeyboardInterrupt)
+            or (isinstance(exc, SystemExit) and exc.code not in (0, None))
         )
         text = f"{type(exc).__name__}: {exc}".rstrip(": ")
         if interrupt and not self._interrupted:
             self.event(EventKind.INTERRUPTED, message=text)
         if not self._finished_run:
-            status = "interrupted" if interrupt else "error"
+            status = "terminated" if terminated else "interrupted" if interrupt else "error"
             self.event(
-                EventKind.RUN_FINISHED, message=f"run aborted: {text}", details={"status": status}
+                EventKind.RUN_FINISHED,
+                message=f"run aborted: {text}",
+                details={"status": status, "reason": f"run aborted: {text}"},
             )
 
     def close(self) -> None:
@@ -195,6 +238,11 @@ class RunLog:
         hold = self._hold
         hold.closing = True  # hold signals while finishing
         try:
+            worker, self._worker = self._worker, None
+            if worker is not None:  # write what is queued, then finish here
+                worker.stop()
+                self._dropped = worker.dropped
+                self._broken = self._broken or worker.error is not None
             if not self._broken:
                 writer.finish()
         finally:
@@ -203,11 +251,23 @@ class RunLog:
             try:
                 if stream is not None:
                     stream.close()
+                self._commit()
             finally:
                 previous = hold.restore()
                 hold.closing = False
                 if hold.pending:
                     hold.release(previous)
+
+    def _commit(self) -> None:
+        """Move the finished ``.part`` file onto the log path and drop the lock."""
+        try:
+            self.claim.commit()
+        except OSError as exc:
+            raise RunLogError(
+                f"cannot move the run log into place ({self.claim.part_path} -> {self.path}): {exc}"
+            ) from exc
+        finally:
+            self.claim.release()
 
     def flush(self) -> None:
         """Close the current chunk and hand everything to the OS (a killed process keeps it)."""
@@ -223,8 +283,7 @@ class RunLog:
         if not self._down["joint"].due("/joint_states", t):
             return False
         ns = self._ns(t)
-        self._put("/joint_states", t, ns, self._enc.joint_state(state, ns))
-        return True
+        return self._put("/joint_states", t, ns, self._enc.joint_state(state, ns))
 
     def joint_command(
         self, t: float, command: JointCommand, applied: ArrayLike | None = None
@@ -233,24 +292,21 @@ class RunLog:
         if not self._down["command"].due("/joint_commands", t):
             return False
         ns = self._ns(t)
-        self._put("/joint_commands", t, ns, self._enc.joint_command(t, command, applied, ns))
-        return True
+        return self._put("/joint_commands", t, ns, self._enc.joint_command(t, command, applied, ns))
 
     def tool_pose(self, arm: str, t: float, T: ArrayLike, frame_id: str = "body") -> bool:
         """Log an arm's tool pose, a 4x4 homogeneous transform (downsampled to ``pose_rate``)."""
         topic = tool_pose_topic(arm)
         if not self._down["pose"].due(topic, t):
             return False
-        self._write(topic, t, msg.pose_message(t, T, frame_id, self._stamp(t)))
-        return True
+        return self._write(topic, t, msg.pose_message(t, T, frame_id, self._stamp(t)))
 
     def object_pose(self, name: str, t: float, T: ArrayLike, frame_id: str = "world") -> bool:
         """Log an object's pose (simulation), downsampled to ``pose_rate``."""
         topic = object_pose_topic(name)
         if not self._down["pose"].due(topic, t):
             return False
-        self._write(topic, t, msg.pose_message(t, T, frame_id, self._stamp(t)))
-        return True
+        return self._write(topic, t, msg.pose_message(t, T, frame_id, self._stamp(t)))
 
     def event(
         self,
@@ -373,11 +429,11 @@ class RunLog:
         self._channels[topic] = cid
         return cid
 
-    def _write(self, topic: str, t: float, message: Mapping[str, Any]) -> None:
+    def _write(self, topic: str, t: float, message: Mapping[str, Any]) -> bool:
         ns = self._ns(t)
-        self._put(topic, t, ns, msg.dumps(message))
+        return self._put(topic, t, ns, msg.dumps(message))
 
-    def _put(self, topic: str, t: float, ns: int, data: bytes) -> None:
+    def _put(self, topic: str, t: float, ns: int, data: bytes) -> bool:
         """Add one encoded message (the hot path: keep it lean)."""
         if self._writer is None:
             self._require_start()
@@ -388,17 +444,27 @@ class RunLog:
                 cid = self._channel(topic)
             self._writer.add_message(cid, ns, data, ns)
 
-        self._guarded(add)
+        if not self._guarded(add, droppable=topic in _SAMPLED or topic.endswith("/pose")):
+            return False
         self._counts[topic] = self._counts.get(topic, 0) + 1
         if t > self._t:
             self._t = t
         if time.monotonic() - self._last_flush >= self._flush_interval:
             self.flush()
+        return True
 
-    def _guarded(self, fn: Any) -> None:
-        """Run one writer mutation with signals held; a failure marks the writer broken."""
+    def _guarded(self, fn: Any, droppable: bool = False) -> bool:
+        """Run one writer mutation with signals held (or queue it for the writer thread, where
+        a full queue drops a ``droppable`` sample); a failure marks the writer broken. Returns
+        whether the mutation was taken."""
         if self._broken:
             raise RunLogError(f"the run log {self.path} failed earlier; it is closed as it is")
+        worker = self._worker
+        if worker is not None:
+            if worker.error is not None:
+                self._broken = True
+                raise RunLogError(f"cannot write the run log {self.path}: {worker.error}")
+            return worker.submit(fn, droppable)
         hold = self._hold
         hold.busy = True
         try:
@@ -412,6 +478,12 @@ class RunLog:
             hold.busy = False
         if hold.pending and not hold.closing:
             hold.release()
+        return True
+
+
+_SAMPLED = frozenset({"/joint_states", "/joint_commands"})
+"""Topics whose messages a full writer queue may drop (and every ``.../pose``); appliance
+statuses carry discrete changes and are never dropped."""
 
 
 def _is_number(v: Any) -> bool:

@@ -40,6 +40,10 @@ FAST_FORWARD_MIN = 0.5
 REST_VELOCITY = 2e-3
 """Largest |qvel| (rad/s, m/s) of any simulated dof for the cell to count as at rest."""
 STOP_TICKS = 300
+STEADY_STRIDES = 50
+"""Fast-forward strides (1 s) with every appliance status unchanged after which a wait jumps
+to its end: no heater, timer or dose is running, so no condition can come true meanwhile
+(O(1) wall time for a wait that only runs into its timeout)."""
 OBJECT_LOG_MOVE = 1e-3
 """An object's pose is logged again once any entry of it moved this much (m; rotation entries
 ~0.06 deg) since it was last logged ..."""
@@ -56,6 +60,9 @@ class RunStatus(enum.StrEnum):
     FAULTED = "faulted"
     """The safety guard, the backend or an appliance stopped the run."""
     INTERRUPTED = "interrupted"
+    """Stopped by SIGINT (Ctrl-C)."""
+    TERMINATED = "terminated"
+    """Stopped by SIGTERM or SIGHUP (``docker stop``, systemd, a closed terminal)."""
 
 
 @dataclass
@@ -315,8 +322,8 @@ class Executor:
                 elif self.fast_forward:
                     k = self._fast_forward(rt, tree, k)
                 k += 1
-        except KeyboardInterrupt:
-            status, reason = RunStatus.INTERRUPTED, "interrupted by SIGINT"
+        except KeyboardInterrupt as exc:  # SIGINT, and SIGTERM/SIGHUP as yori.exceptions.Terminated
+            status, reason = _interrupt_status(exc)
             self._emit("interrupted", rt.t, message=reason)
             self._safe_stop(rt, reason)
             raise
@@ -324,11 +331,11 @@ class Executor:
             if status is not RunStatus.COMPLETED:
                 reason = _during(tree, reason) if status is RunStatus.FAULTED else reason
                 tree.cancel(rt, f"run {status}: {reason}")
-                if status is not RunStatus.INTERRUPTED:
+                if status not in (RunStatus.INTERRUPTED, RunStatus.TERMINATED):
                     self._safe_stop(rt, reason)
             else:
                 hold_all(rt)
-            self._emit("run_finished", rt.t, message=f"{status}: {reason}".rstrip(": "))
+            self._finished(rt.t, status, reason)
         return ExecutionResult(
             status,
             rt.t,
@@ -369,11 +376,18 @@ class Executor:
         dt = self.backend.dt
         stride = round(APPLIANCE_PERIOD / dt)
         start = k
+        steady = _Steady()
         while tree.idle_for(rt) > APPLIANCE_PERIOD * 2:
             k += stride
+            if steady.count >= STEADY_STRIDES:  # nothing changes any more: straight to the end
+                k += stride * max(
+                    int((tree.idle_for(rt) - APPLIANCE_PERIOD * 2) / (stride * dt)), 0
+                )
+                steady.count = 0
             rt.t = k * dt
             if self.appliances is not None:
                 self._poll_appliances(rt)
+                steady.see(self.appliances)
             if self.log is not None:  # resting objects: their 1 Hz poses through the skip
                 self._log_objects(self.backend, rt.t)
             if tree.tick(rt) is not Status.RUNNING:
@@ -440,6 +454,14 @@ class Executor:
         rest = self.backend.rest_velocity or REST_VELOCITY  # BEAR: the current is quantised
         return cell.at_rest(rest) and float(np.max(np.abs(rt.q_ref - rt.state.q))) < 2e-3
 
+    def _finished(self, t: float, status: str, reason: str) -> None:
+        """The ``run_finished`` event, with ``status`` and ``reason`` as details for the log."""
+        message = f"{status}: {reason}".rstrip(": ")
+        self.events.append({"kind": "run_finished", "t": t, "message": message})
+        if self.log is not None:
+            details = {"status": status, "reason": reason}
+            self.log.event("run_finished", t, message=message, details=details)
+
     def _safe_stop(self, rt: Runtime, reason: str) -> None:
         """Damping for ``STOP_TICKS`` ticks, then the backend's own safe stop."""
         self._emit("safe_stop", rt.t, message=reason)
@@ -447,19 +469,73 @@ class Executor:
         description = self.ctx.planner.robot.description
         kd = SafetyLimits.from_description(description).damping_gain  # the guard's own gains
         command = JointCommand.damping(self.backend.n, kd)
-        import signal
-        import threading
-
-        main = threading.current_thread() is threading.main_thread()
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
-        try:  # a second Ctrl-C must not cut the damping stop short
+        previous = _ignore_stop_signals()
+        try:  # a second Ctrl-C (or SIGTERM, SIGHUP) must not cut the damping stop short
             for _ in range(STOP_TICKS):
                 self.backend.read_state()
                 self.backend.write_command(command)
         finally:
-            self.backend.safe_stop(reason)
-            if main:
-                signal.signal(signal.SIGINT, previous)
+            try:
+                self.backend.safe_stop(reason)
+                self._late_faults(rt.t)
+            finally:
+                _restore_signals(previous)
+
+    def _late_faults(self, t: float) -> None:
+        """Faults a bus found while the stop ran (another bus, missing replies): logged too."""
+        for bf in self.backend.faults():
+            self._fault(t, bf)
+
+
+class _Steady:
+    """Counts consecutive fast-forward strides in which no appliance status changed."""
+
+    def __init__(self) -> None:
+        self.count = 0
+        self._last: Any = None
+
+    def see(self, appliances: Any) -> None:
+        snap = tuple(
+            (name, None if st is None else tuple(sorted(st.values.items())))
+            for name, st in sorted(appliances.statuses().items())
+        )
+        self.count = self.count + 1 if snap == self._last else 0
+        self._last = snap
+
+
+def _interrupt_status(exc: BaseException) -> tuple[RunStatus, str]:
+    """(status, reason) of an interrupt: ``terminated`` for SIGTERM/SIGHUP, else SIGINT."""
+    signum = getattr(exc, "signum", None)
+    if signum is None:
+        return RunStatus.INTERRUPTED, "interrupted by SIGINT"
+    import signal
+
+    return RunStatus.TERMINATED, f"terminated by {signal.Signals(signum).name}"
+
+
+_STOP_SIGNALS = ("SIGINT", "SIGTERM", "SIGHUP")
+
+
+def _ignore_stop_signals() -> dict[int, Any]:
+    """Ignore SIGINT/SIGTERM/SIGHUP (main thread only) while damping; returns the handlers."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return {}
+    previous: dict[int, Any] = {}
+    for name in _STOP_SIGNALS:
+        if hasattr(signal, name):
+            sig = getattr(signal, name)
+            previous[sig] = signal.signal(sig, signal.SIG_IGN)
+    return previous
+
+
+def _restore_signals(previous: dict[int, Any]) -> None:
+    import signal
+
+    for sig, handler in previous.items():
+        signal.signal(sig, handler if handler is not None else signal.SIG_DFL)
 
 
 def _during(tree: Runner, reason: str) -> str:
