@@ -36,6 +36,8 @@ __all__ = ["BearBusDriver", "BusReadout", "BusStatus", "NodeSpec"]
 
 log = logging.getLogger("yori.hardware.bear")
 
+TORQUE_OFF_REPEATS = 5
+"""Copies of the final broadcast torque-off a stop sends (NMT frames are not acknowledged)."""
 HEARTBEAT_TICKS = 100
 """The realtime cycle adds a broadcast HEARTBEAT every this many ticks (10 Hz at 1 kHz): the
 nodes' slow status (error byte, enable state, temperature, voltage) comes back with it."""
@@ -410,6 +412,9 @@ class BearBusDriver(RegisterClient):
         self.transport.send(cf.make_nmt(TorqueEnable.DAMPING))  # reaches late-comers too
         self._damping_left -= 1
         if self._damping_left <= 0:
-            self.transport.send(cf.make_nmt(TorqueEnable.OFF))
+            # a broadcast NMT is not acknowledged: send it several times so that one lost frame
+            # (a noisy bus) does not leave the nodes in damping
+            for _ in range(TORQUE_OFF_REPEATS):
+                self.transport.send(cf.make_nmt(TorqueEnable.OFF))
             self.status = BusStatus.DISABLED
             log.warning("BEAR bus %s: torque off after damping", self.name)
