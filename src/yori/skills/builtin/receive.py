@@ -20,9 +20,15 @@ outside ``parallel`` blocks) and the fastest minimum-jerk approach within
 :data:`APPROACH_SPEED` of the velocity, acceleration and jerk limits gives the arrival time. Feasible
 candidates reach the pose at least :data:`LEAD_MARGIN` before the box; the cheapest (joint
 travel, plus a pull towards the declared catch point) wins. There is no re-planning from
-measured box positions during the flight (the sim's flight matches the prediction). ``lpt``
-(latent plan transformer) and ``diffusion`` are learned policies of seed chapter 5 that YORI
-does not ship a trained model for: asking for them is an error naming ``mpc``.
+measured box positions during the flight (the sim's flight matches the prediction).
+
+**Learned policies** (``lpt``: latent plan transformer, ``diffusion``: diffusion policy; seed
+chapter 5, trained on human demonstrations, :mod:`yori.learning.receive`). The robot turns so
+that the catching arm's plane contains the flight, moves to the policy's ready pose, and the
+policy (the shipped weights) runs at plan time in closed loop against the predicted flight at
+50 Hz; its actions, interpolated, are the ``policy`` segment (stiff, starts the throw, ends at
+the latch) and the ``absorb`` segment (compliant: what the policy does after the catch, then
+the hold). Needs the ``learning`` extra (torch).
 
 **Segments.** ``intercept`` (stiff, inverse dynamics; starts the throw), ``catch`` (compliant
 at ``stiffness``: waits for the box and ends when the box centre is within
@@ -86,8 +92,8 @@ CANDIDATES = np.linspace(-0.1, 0.1, 9)
 """Intercept times tried around the nominal catch time, s."""
 POLICIES: Mapping[str, str] = {
     "mpc": "model-based intercept planner (available)",
-    "lpt": "latent plan transformer (learned; no trained model ships with YORI)",
-    "diffusion": "diffusion policy (learned; no trained model ships with YORI)",
+    "lpt": "latent plan transformer (learned from demonstrations; needs torch)",
+    "diffusion": "diffusion policy (learned from demonstrations; needs torch)",
 }
 _STIFFNESS = {"soft": 200.0, "medium": 600.0}
 
@@ -238,11 +244,6 @@ class Receive(Skill):
 
     def plan(self, ctx: PlanContext, q_start: FloatArray) -> SkillPlan:
         p = self.params
-        if p.policy != "mpc":
-            raise PolicyUnavailable(
-                f"receive policy {p.policy!r} ({POLICIES[p.policy]}) is not available; "
-                "available: 'mpc' (model-based intercept planner)"
-            )
         ctx.state.q = q_start.copy()
         spec = ctx.layout.objects().get(p.object)
         box_half = float(spec.size[2]) / 2.0 if spec is not None else 0.06
@@ -252,6 +253,8 @@ class Receive(Skill):
             raise InfeasibleError(
                 f"the box flies {flight.flight_time:.2f} s, longer than timeout {p.timeout:g} s"
             )
+        if p.policy != "mpc":
+            return self._plan_learned(ctx, q_start, flight, box_half, mass)
         segments: list[Segment] = []
         q_ready = _ready_pose(ctx, p.arm, flight, q_start)
         if q_ready is not None:
@@ -322,6 +325,87 @@ class Receive(Skill):
         }
         segments += [approach, catch, hold_seg]
         return SkillPlan(tuple(segments), icpt.q.copy(), margins)
+
+
+    def _plan_learned(
+        self, ctx: PlanContext, q_start: FloatArray, flight: Flight, box_half: float, mass: float
+    ) -> SkillPlan:
+        """``policy: lpt | diffusion`` (module docstring)."""
+        from yori.exceptions import MissingExtraError
+
+        p = self.params
+        try:
+            from yori.learning.receive.plan import plan_policy
+
+            pp = plan_policy(
+                ctx, p.arm, p.policy, flight, q_start, box_half, CAPTURE_DISTANCE, self.seed or 0
+            )
+        except MissingExtraError as exc:
+            raise PolicyUnavailable(
+                f"receive policy {p.policy!r} ({POLICIES[p.policy]}): {exc}; 'mpc' needs nothing"
+            ) from exc
+        from yori.planning.trajectory import Trajectory
+
+        names = ctx.robot.joint_names
+        k = int(np.searchsorted(pp.times, pp.latch))
+        stiffness = p.stiffness if isinstance(p.stiffness, float) else _STIFFNESS[p.stiffness]
+        carried = payloads(ctx)
+        t_ready = ctx.planner.duration_for(q_start, pp.q_ready)
+        ready = Segment(
+            label="ready to catch (facing the throw)",
+            duration=t_ready,
+            trajectory=ctx.planner.segment(q_start, pp.q_ready, t_ready),
+            modes={p.arm: ControlMode.stiff()},
+            payloads=carried,
+        )
+        near, missed, still_held = _conditions(p.arm, p.object, box_half)
+        reach_end = min(k + round(CATCH_SLACK / pp.times[1]), pp.times.size - 1)
+        reach = Segment(
+            label=f"{p.policy} policy: reach for {p.object} (latch at {pp.latch:.2f} s)",
+            duration=float(pp.times[reach_end]),
+            trajectory=Trajectory.from_samples(pp.times[: reach_end + 1], pp.q[: reach_end + 1], names),
+            modes={p.arm: ControlMode.stiff()},
+            start=(
+                Action(
+                    "throw",
+                    target=p.object,
+                    args={"position": flight.launch.copy(), "velocity": flight.velocity.copy()},
+                ),
+            ),
+            until=near,
+            check=missed,
+            payloads=carried,
+        )
+        q_end = pp.q[-1]
+        T_box = np.eye(4)
+        T_box[:3, 3] = ctx.tcp(p.arm, pp.q[k])[:3, 3] - np.array([0.0, 0.0, box_half])
+        ctx.state.q = q_end.copy()
+        tcp_box = np.asarray(np.linalg.solve(ctx.tcp(p.arm, pp.q[k]), T_box), dtype=np.float64)
+        ctx.state.held[p.arm] = Held(p.object, tcp_box, mass)
+        ctx.state.poses[p.object] = ctx.tcp(p.arm, q_end) @ tcp_box
+        hold_for = max(float(p.hold), 0.02)
+        t_abs = np.append(pp.times[k:] - pp.times[k], pp.times[-1] - pp.times[k] + hold_for)
+        absorb = Segment(
+            label=f"absorb and hold {p.object} {p.hold:g} s",
+            duration=float(t_abs[-1]),
+            trajectory=Trajectory.from_samples(t_abs, np.vstack([pp.q[k:], q_end]), names),
+            modes={p.arm: ControlMode.compliant(stiffness)},
+            start=(Action("attach", arm=p.arm, target=p.object),),
+            check=still_held,
+            payloads=payloads(ctx),
+        )
+        walls = pp.rollout.act_seconds
+        margins = {
+            "intercept_time_s": pp.latch,
+            "policy_closest_m": pp.rollout.closest,
+            "policy_act_mean_s": float(walls.mean()),
+            "policy_act_max_s": float(walls.max()),
+            "catch_offset_m": float(
+                np.linalg.norm(flight.catch_point - ctx.frame(p.catch_zone)[:3, 3])
+            ),
+            "impact_speed_m_s": float(np.linalg.norm(flight.speed_at(pp.latch))),
+        }
+        return SkillPlan((ready, reach, absorb), q_end.copy(), margins)
 
 
 def _ready_pose(ctx: PlanContext, arm: str, flight: Flight, q0: FloatArray) -> FloatArray | None:

@@ -1,0 +1,91 @@
+"""A learned receive policy as a plan: the ``receive`` skill's ``policy: diffusion | lpt``.
+
+The skill's executor runs precomputed segments in its 1 kHz loop, so the policy runs at plan
+time in closed loop against the predicted flight (the simulated flight follows it to the
+integrator's error) at its own rate, and the segments carry its actions interpolated into a
+C2 trajectory (quintic Hermite between the 50 Hz actions). The box's observed state during
+execution is not fed back (that needs the executor to call the runner online; see
+``docs/receive.md``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from yori.exceptions import InfeasibleError
+from yori.learning.receive.retarget import ArmPlane
+from yori.learning.receive.runtime import Rollout, align, make_runner, rollout
+from yori.learning.receive.weights_io import LoadedPolicy, shipped
+
+__all__ = ["PolicyPlan", "plan_policy", "shipped_policy"]
+
+FloatArray = NDArray[np.float64]
+AFTER_LATCH = 0.5
+"""How long the policy keeps absorbing after the predicted latch, s."""
+OFF_PLANE = 0.02
+"""Largest distance of the catch point from the arm's plane after alignment, m."""
+
+
+@lru_cache(maxsize=4)
+def shipped_policy(kind: str) -> LoadedPolicy:
+    return shipped(kind)
+
+
+@dataclass(frozen=True)
+class PolicyPlan:
+    q_ready: FloatArray
+    times: FloatArray
+    """Knot times from the throw, s."""
+    q: FloatArray
+    """Full configurations at the knots, (N, nq)."""
+    latch: float
+    rollout: Rollout
+
+
+def plan_policy(ctx: Any, arm: str, kind: str, flight: Any, q_start: FloatArray,
+                box_half: float, capture: float, seed: int = 0,
+                policy: LoadedPolicy | None = None) -> PolicyPlan:
+    """Align the arm with the flight, then roll the policy out (module docstring)."""
+    pol = policy or shipped_policy(kind)
+    robot = ctx.robot
+    lim = ctx.planner.limits
+    lo, hi = np.asarray(lim.lower, dtype=float), np.asarray(lim.upper, dtype=float)
+    up = np.array([0.0, 0.0, box_half])
+
+    def body(p: FloatArray) -> FloatArray:
+        T = np.eye(4)
+        T[:3, 3] = p
+        return np.asarray(ctx.to_body(T)[:3, 3], dtype=float)
+
+    R = np.asarray(ctx.to_body(np.eye(4))[:3, :3], dtype=float)
+    catch = body(flight.catch_point + up)
+    direction = R @ flight.speed_at(flight.flight_time)
+    q_al, off = align(robot, arm, q_start, catch, direction, ctx.with_waist, lo, hi)
+    if off > OFF_PLANE:
+        raise InfeasibleError(
+            f"the {arm} arm's plane cannot be turned onto the box's flight ({off:.3f} m off "
+            f"it at the catch point, at most {OFF_PLANE} m; inside 'parallel' the waist is fixed)"
+        )
+    plane = ArmPlane.of(robot, arm, q_al)
+    q_ready = plane.full(np.clip(pol.q0, plane.lower, plane.upper))
+
+    def box(t: float) -> tuple[FloatArray, FloatArray]:
+        p = plane.to_plane(body(flight.position(t) + up))
+        v = R @ flight.speed_at(t)
+        return p, np.array([float(v @ plane.u_axis), float(v[2])])
+
+    horizon = flight.flight_time + 0.3 + AFTER_LATCH
+    ro = rollout(make_runner(pol, seed), plane, box, q_ready[list(plane.index)], horizon,
+                 capture, plane.lower, plane.upper)
+    if ro.latch is None:
+        raise InfeasibleError(
+            f"the {kind} policy's motion passes {ro.closest:.3f} m from the box at its closest "
+            f"(the latch needs {capture} m)"
+        )
+    end = min(ro.times.size, int(np.ceil((ro.latch + AFTER_LATCH) / ro.times[1])) + 1)
+    return PolicyPlan(q_ready, ro.times[:end], plane.full(ro.q[:end]), ro.latch, ro)
