@@ -11,7 +11,6 @@ import pytest
 from yori.engine.session import Cell
 from yori.skills.builtin.receive import (
     LEAD_MARGIN,
-    PolicyUnavailable,
     Receive,
     catch_offset,
     plan_throw,
@@ -62,11 +61,17 @@ def test_intercept_is_planned_in_time(cell: Cell) -> None:
 
 
 @pytest.mark.parametrize("policy", ["lpt", "diffusion"])
-def test_learned_policies_are_refused_naming_mpc(cell: Cell, policy: str) -> None:
+def test_learned_policies_plan_a_catch(cell: Cell, policy: str) -> None:
+    pytest.importorskip("torch")
     call = cell.plan.root.steps[0]  # type: ignore[attr-defined]
     params = call.params.model_copy(update={"policy": policy})
-    with pytest.raises(PolicyUnavailable, match="available: 'mpc'"):
-        Receive(params).plan(cell.context(), np.zeros(cell.robot.nq))
+    plan = Receive(params, seed=2).plan(cell.context(), np.zeros(cell.robot.nq))
+    kinds = [s.modes["right"].kind for s in plan.segments]
+    assert kinds == ["stiff", "stiff", "compliant", "compliant", "stiff"]
+    assert plan.segments[1].start[0].kind == "throw"
+    assert plan.segments[2].until is not None and plan.segments[3].start[0].kind == "attach"
+    assert plan.margins["policy_closest_m"] < 0.05  # the latch distance
+    assert 0.4 < plan.margins["intercept_time_s"] < 0.9
 
 
 @pytest.mark.slow

@@ -61,11 +61,16 @@ def generate(
             for mitigating in (False, True):
                 for k in range(trials):
                     trial = sample_trial(rng, mitigating, mass)
-                    t = np.arange(-0.1, trial.flight + AFTER_CONTACT, 1.0 / 100.0)
+                    t = np.arange(-0.1, trial.flight + AFTER_CONTACT, 1.0 / 100.0, dtype=np.float64)
                     hand, angle, box = simulate(trial, t)
                     stream, _ = render(arm, hand, angle, box, t, rng)
-                    meta = {"box_type": b, "box_name": name, "loaded": loaded,
-                            "mitigating": mitigating, "trial": k}
+                    meta = {
+                        "box_type": b,
+                        "box_name": name,
+                        "loaded": loaded,
+                        "mitigating": mitigating,
+                        "trial": k,
+                    }
                     demos.append(process(stream, robot, plane, mass, meta=meta))
     return demos
 
@@ -74,9 +79,19 @@ def save(path: str | Path, demos: Sequence[Demonstration]) -> None:
     """Write ``demos`` in the format of the module docstring."""
     if not demos:
         raise InvalidInputError("no demonstrations to save")
-    cols: dict[str, list[np.ndarray]] = {k: [] for k in (
-        "timestamp", "episode_index", "frame_index", "observation.state", "observation.box",
-        "action", "effort", "acceleration")}
+    cols: dict[str, list[np.ndarray]] = {
+        k: []
+        for k in (
+            "timestamp",
+            "episode_index",
+            "frame_index",
+            "observation.state",
+            "observation.box",
+            "action",
+            "effort",
+            "acceleration",
+        )
+    }
     for i, d in enumerate(demos):
         n = d.times.size
         cols["timestamp"].append(d.times)
@@ -89,18 +104,25 @@ def save(path: str | Path, demos: Sequence[Demonstration]) -> None:
         cols["acceleration"].append(d.ddq)
     arrays = {k: np.concatenate(v) for k, v in cols.items()}
     meta = [d.meta for d in demos]
-    arrays.update({
-        "episode.contact": np.array([d.contact for d in demos]),
-        "episode.box_mass": np.array([d.box_mass for d in demos]),
-        "episode.scale": np.array([d.scale for d in demos]),
-        "episode.clipped": np.array([d.clipped for d in demos]),
-        "episode.mitigating": np.array([bool(m.get("mitigating", False)) for m in meta]),
-        "episode.box_type": np.array([int(m.get("box_type", -1)) for m in meta]),
-        "episode.trial": np.array([int(m.get("trial", -1)) for m in meta]),
-    })
-    info = {"format": "yori-receive-demos", "version": FORMAT_VERSION, "fps": RATE,
-            "joints": list(PITCH_JOINTS), "units": {"angle": "rad", "length": "m",
-            "torque": "N m", "time": "s", "mass": "kg"}, "episodes": len(demos)}
+    arrays.update(
+        {
+            "episode.contact": np.array([d.contact for d in demos]),
+            "episode.box_mass": np.array([d.box_mass for d in demos]),
+            "episode.scale": np.array([d.scale for d in demos]),
+            "episode.clipped": np.array([d.clipped for d in demos]),
+            "episode.mitigating": np.array([bool(m.get("mitigating", False)) for m in meta]),
+            "episode.box_type": np.array([int(m.get("box_type", -1)) for m in meta]),
+            "episode.trial": np.array([int(m.get("trial", -1)) for m in meta]),
+        }
+    )
+    info = {
+        "format": "yori-receive-demos",
+        "version": FORMAT_VERSION,
+        "fps": RATE,
+        "joints": list(PITCH_JOINTS),
+        "units": {"angle": "rad", "length": "m", "torque": "N m", "time": "s", "mass": "kg"},
+        "episodes": len(demos),
+    }
     arrays["info"] = np.array(json.dumps(info))
     np.savez_compressed(Path(path), **arrays)  # type: ignore[arg-type]
 
@@ -123,11 +145,26 @@ def load(path: str | Path) -> list[Demonstration]:
     for i in range(int(info["episodes"])):
         m = ep == i
         st, bx = a["observation.state"][m], a["observation.box"][m]
-        meta = {"box_type": int(a["episode.box_type"][i]), "trial": int(a["episode.trial"][i]),
-                "mitigating": bool(a["episode.mitigating"][i]),
-                "loaded": bool(a["episode.box_mass"][i] > LOAD)}
-        demos.append(Demonstration(
-            a["timestamp"][m], st[:, :3], st[:, 3:], a["acceleration"][m], a["effort"][m],
-            bx[:, :2], bx[:, 2:], int(a["episode.contact"][i]), float(a["episode.box_mass"][i]),
-            float(a["episode.scale"][i]), int(a["episode.clipped"][i]), meta))
+        meta = {
+            "box_type": int(a["episode.box_type"][i]),
+            "trial": int(a["episode.trial"][i]),
+            "mitigating": bool(a["episode.mitigating"][i]),
+            "loaded": bool(a["episode.box_mass"][i] > LOAD),
+        }
+        demos.append(
+            Demonstration(
+                a["timestamp"][m],
+                st[:, :3],
+                st[:, 3:],
+                a["acceleration"][m],
+                a["effort"][m],
+                bx[:, :2],
+                bx[:, 2:],
+                int(a["episode.contact"][i]),
+                float(a["episode.box_mass"][i]),
+                float(a["episode.scale"][i]),
+                int(a["episode.clipped"][i]),
+                meta,
+            )
+        )
     return demos

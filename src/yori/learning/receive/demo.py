@@ -119,6 +119,16 @@ def process(
     contact = _contact(hand, box, CONTACT_DISTANCE)
     tau = inverse_dynamics(robot, plane, q, dq, ddq, contact, box_mass)
     return Demonstration(
-        t, q, dq, ddq, tau, box, box_v, contact, float(box_mass), rt.scale, rt.clipped,
+        t,
+        q,
+        dq,
+        ddq,
+        tau,
+        box,
+        box_v,
+        contact,
+        float(box_mass),
+        rt.scale,
+        rt.clipped,
         dict(meta or {}),
     )

@@ -19,8 +19,16 @@ import numpy as np
 from yori._optional import require
 from yori.learning.receive.episodes import ACT_DIM, OBS_DIM, Episodes
 
-__all__ = ["EXEC_STEPS", "HORIZON", "OBS_STEPS", "build_diffusion", "diffusion_windows",
-           "sample_chunk", "diffusion_loss", "schedule"]
+__all__ = [
+    "EXEC_STEPS",
+    "HORIZON",
+    "OBS_STEPS",
+    "build_diffusion",
+    "diffusion_loss",
+    "diffusion_windows",
+    "sample_chunk",
+    "schedule",
+]
 
 HORIZON = 16
 OBS_STEPS = 2
@@ -44,11 +52,15 @@ def build_diffusion(channels: tuple[int, int] = (16, 32), cond: int = 32) -> Any
     torch = require("torch")
     nn = torch.nn
 
-    class Block(nn.Module):  # type: ignore[misc]
+    class Block(nn.Module):  # type: ignore[misc,name-defined]
         def __init__(self, cin: int, cout: int) -> None:
             super().__init__()
-            self.c1 = nn.Sequential(nn.Conv1d(cin, cout, 5, padding=2), nn.GroupNorm(8, cout), nn.Mish())
-            self.c2 = nn.Sequential(nn.Conv1d(cout, cout, 5, padding=2), nn.GroupNorm(8, cout), nn.Mish())
+            self.c1 = nn.Sequential(
+                nn.Conv1d(cin, cout, 5, padding=2), nn.GroupNorm(8, cout), nn.Mish()
+            )
+            self.c2 = nn.Sequential(
+                nn.Conv1d(cout, cout, 5, padding=2), nn.GroupNorm(8, cout), nn.Mish()
+            )
             self.film = nn.Linear(cond, 2 * cout)
             self.skip = nn.Conv1d(cin, cout, 1) if cin != cout else nn.Identity()
 
@@ -58,12 +70,13 @@ def build_diffusion(channels: tuple[int, int] = (16, 32), cond: int = 32) -> Any
             h = self.c2(h * (1 + scale) + bias)
             return h + self.skip(x)
 
-    class UNet(nn.Module):  # type: ignore[misc]
+    class UNet(nn.Module):  # type: ignore[misc,name-defined]
         def __init__(self) -> None:
             super().__init__()
             c1, c2 = channels
-            self.cond = nn.Sequential(nn.Linear(OBS_STEPS * OBS_DIM + 32, cond), nn.Mish(),
-                                      nn.Linear(cond, cond))
+            self.cond = nn.Sequential(
+                nn.Linear(OBS_STEPS * OBS_DIM + 32, cond), nn.Mish(), nn.Linear(cond, cond)
+            )
             self.down1, self.down2 = Block(ACT_DIM, c1), Block(c1, c2)
             self.pool = nn.Conv1d(c2, c2, 3, stride=2, padding=1)
             self.mid = Block(c2, c2)

@@ -5,7 +5,8 @@ rate :data:`POLICY_DT` (every second 100 Hz frame):
 
 * observation ``o_t`` (10): the box centre and velocity in the arm's plane (u, w; after the
   catch the box is in the hand) and the three pitch joints' angles and velocities -- what a
-  camera and the joint encoders give; the seed's policies take images through a visual encoder,
+  camera and the joint encoders give (the velocities as the run time measures them: backward
+  differences over one policy step); the seed's policies take images through a visual encoder,
   YORI's take the low-dimensional state the keypoint pipeline produces;
 * action ``a_t`` (3): the pitch joints' change over the next policy step, ``q_{t+1} - q_t``;
 * return ``y`` (one per episode): minus the impact impulse, ``-m |v_box - v_hand|`` at contact
@@ -26,7 +27,15 @@ from numpy.typing import NDArray
 from yori.learning.receive.demo import RATE, Demonstration
 from yori.learning.receive.retarget import ArmPlane
 
-__all__ = ["OBS_DIM", "ACT_DIM", "POLICY_DT", "Episodes", "Normaliser", "observation", "to_episodes"]
+__all__ = [
+    "ACT_DIM",
+    "OBS_DIM",
+    "POLICY_DT",
+    "Episodes",
+    "Normaliser",
+    "observation",
+    "to_episodes",
+]
 
 FloatArray = NDArray[np.float64]
 POLICY_DT = 0.02
@@ -69,8 +78,14 @@ class Normaliser:
     @classmethod
     def from_dict(cls, d: dict[str, list[float]]) -> Normaliser:
         a = {k: np.asarray(v, dtype=float) for k, v in d.items()}
-        return cls(a["obs_mean"], a["obs_std"], a["act_mean"], a["act_std"],
-                   float(a["ret_mean"][0]), float(a["ret_std"][0]))
+        return cls(
+            a["obs_mean"],
+            a["obs_std"],
+            a["act_mean"],
+            a["act_std"],
+            float(a["ret_mean"][0]),
+            float(a["ret_std"][0]),
+        )
 
 
 @dataclass(frozen=True)
@@ -105,7 +120,9 @@ def to_episodes(demos: Sequence[Demonstration], plane: ArmPlane) -> Episodes:
         v_hand = np.gradient(hand, d.times, axis=0)
         box = np.where((np.arange(d.times.size) >= d.contact)[:, None], hand, d.box)
         box_v = np.where((np.arange(d.times.size) >= d.contact)[:, None], v_hand, d.box_velocity)
-        o = observation(box[idx], box_v[idx], d.q[idx], d.dq[idx])
+        qi = d.q[idx]
+        dq = np.vstack([np.zeros((1, ACT_DIM)), np.diff(qi, axis=0) / POLICY_DT])  # as measured
+        o = observation(box[idx], box_v[idx], qi, dq)
         a = np.diff(d.q[idx], axis=0)
         obs_l.append(o[:-1])
         act_l.append(a)
@@ -119,6 +136,12 @@ def to_episodes(demos: Sequence[Demonstration], plane: ArmPlane) -> Episodes:
     for i, (o, a) in enumerate(zip(obs_l, act_l, strict=True)):
         obs[i, : len(o)], act[i, : len(a)], mask[i, : len(o)] = o, a, True
     o_all, a_all, ret = obs[mask], act[mask], np.array(ret_l)
-    norm = Normaliser(o_all.mean(0), o_all.std(0) + 1e-6, a_all.mean(0), a_all.std(0) + 1e-6,
-                      float(ret.mean()), float(ret.std() + 1e-6))
+    norm = Normaliser(
+        o_all.mean(0),
+        o_all.std(0) + 1e-6,
+        a_all.mean(0),
+        a_all.std(0) + 1e-6,
+        float(ret.mean()),
+        float(ret.std() + 1e-6),
+    )
     return Episodes(obs, act, mask, ret, np.mean(q0_l, axis=0), norm)

@@ -93,8 +93,15 @@ def sample_trial(rng: np.random.Generator, mitigating: bool, box_mass: float) ->
     )
 
 
-def _quintic(t: FloatArray, t0: float, t1: float, p0: FloatArray, v0: FloatArray,
-             p1: FloatArray, v1: FloatArray) -> FloatArray:
+def _quintic(
+    t: FloatArray,
+    t0: float,
+    t1: float,
+    p0: FloatArray,
+    v0: FloatArray,
+    p1: FloatArray,
+    v1: FloatArray,
+) -> FloatArray:
     """Quintic Hermite (zero end accelerations) from (p0, v0) at t0 to (p1, v1) at t1."""
     from yori.planning.trajectory import quintic_hermite_coefficients
 
@@ -163,22 +170,30 @@ def render(
     """Keypoints of the arm and box in the image (and the exact segment angles, (T, 3))."""
     a = arm_angles(arm, hand, angle)
     sh = np.asarray(arm.shoulder)
-    steps = [l * np.column_stack([np.cos(a[:, i]), np.sin(a[:, i])])
-             for i, l in enumerate((arm.upper, arm.fore, arm.hand))]
+    steps = [
+        l * np.column_stack([np.cos(a[:, i]), np.sin(a[:, i])])
+        for i, l in enumerate((arm.upper, arm.fore, arm.hand))
+    ]
     elbow = sh + steps[0]
     wrist = elbow + steps[1]
     finger = wrist + steps[2]
     T = times.size
-    pts = [np.broadcast_to(np.asarray(arm.hip), (T, 2)), np.broadcast_to(sh, (T, 2)),
-           elbow, wrist, finger, box + sh]
+    pts = [
+        np.broadcast_to(np.asarray(arm.hip), (T, 2)),
+        np.broadcast_to(sh, (T, 2)),
+        elbow,
+        wrist,
+        finger,
+        box + sh,
+    ]
     xy = np.stack([np.column_stack([p[:, 0], -p[:, 1]]) / PIXEL_SIZE for p in pts], axis=1)
     xy = xy + np.array([200.0, 360.0])
     conf = np.ones(xy.shape[:2])
     if rng is not None:
         xy = xy + rng.normal(0.0, noise_px, xy.shape)
-        conf = rng.uniform(0.7, 1.0, conf.shape)
-        drop = rng.random(conf.shape) < dropout
-        drop[0] = drop[-1] = False
+        conf = np.asarray(rng.uniform(0.7, 1.0, conf.shape), dtype=float)
+        drop: NDArray[np.bool_] = rng.random(conf.shape) < dropout
+        drop[[0, -1]] = False
         conf[drop] = rng.uniform(0.0, 0.2, int(drop.sum()))
         xy[drop] += rng.normal(0.0, 20.0, (int(drop.sum()), 2))
     return KeypointStream(times.copy(), xy, conf, ARM_KEYPOINTS, PIXEL_SIZE), a

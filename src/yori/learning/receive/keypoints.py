@@ -90,7 +90,9 @@ def lowpass(x: FloatArray, rate: float, cutoff: float, order: int = 2) -> FloatA
     return np.asarray(filtfilt(b, a, x, axis=0, padlen=pad), dtype=float)
 
 
-def _fill(t: FloatArray, x: FloatArray, ok: NDArray[np.bool_], name: str, max_gap: float) -> FloatArray:
+def _fill(
+    t: FloatArray, x: FloatArray, ok: NDArray[np.bool_], name: str, max_gap: float
+) -> FloatArray:
     if ok.sum() < 2:
         raise InvalidInputError(f"keypoint {name!r} is confidently detected in < 2 frames")
     good = np.flatnonzero(ok)

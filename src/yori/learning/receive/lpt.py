@@ -4,8 +4,13 @@
 
 * the prior ``z = U_alpha(z0)``, ``z0 ~ N(0, I)`` (an MLP, :data:`LATENT` dimensions);
 * the policy generator ``p_beta(a_t | o_<=t, a_<t, z)``: a causal transformer over per-step
-  tokens (observation + previous action embeddings) after a plan token made from z; Gaussian
-  actions with a fixed spread (``sigma``), i.e. a mean-squared error;
+  observation tokens after a plan token made from z; Gaussian actions with a fixed spread
+  (``sigma``), i.e. a mean-squared error. The previous actions enter through the observed
+  joint velocities (``a_{t-1} = dq_t dt``) rather than as tokens of their own: fed the
+  demonstrated actions, the network learned to copy the last one (teacher-forced error 0.015,
+  normalised) and drifted 17 cm off the box in closed loop. Training adds Gaussian noise
+  (:data:`OBS_NOISE`, normalised units) to the observations, so the generator learns to come
+  back to the demonstrations from states near them;
 * the return head ``p_gamma(y | z)``: an MLP, Gaussian.
 
 Training is maximum likelihood with posterior inference by short-run Langevin dynamics in
@@ -30,6 +35,8 @@ LATENT = 16
 CONTEXT = 96
 SIGMA_A = 0.3
 """Spread of an action (normalised units) in the generator's likelihood."""
+OBS_NOISE = 0.1
+"""Spread of the noise added to the (normalised) observations in training."""
 SIGMA_Y = 0.3
 """Spread of the return (normalised units) in the return head's likelihood."""
 
@@ -39,16 +46,16 @@ def build_lpt(width: int = 48, layers: int = 2, heads: int = 4) -> Any:
     torch = require("torch")
     nn = torch.nn
 
-    class LPT(nn.Module):  # type: ignore[misc]
+    class LPT(nn.Module):  # type: ignore[misc,name-defined]
         def __init__(self) -> None:
             super().__init__()
             self.prior = nn.Sequential(nn.Linear(LATENT, 64), nn.GELU(), nn.Linear(64, LATENT))
             self.plan = nn.Linear(LATENT, width)
             self.obs = nn.Linear(OBS_DIM, width)
-            self.prev = nn.Linear(ACT_DIM, width)
             self.pos = nn.Parameter(torch.zeros(CONTEXT + 1, width))
-            layer = nn.TransformerEncoderLayer(width, heads, 2 * width, dropout=0.0,
-                                               batch_first=True, norm_first=True)
+            layer = nn.TransformerEncoderLayer(
+                width, heads, 2 * width, dropout=0.0, batch_first=True, norm_first=True
+            )
             self.body = nn.TransformerEncoder(layer, layers, enable_nested_tensor=False)
             self.head = nn.Sequential(nn.LayerNorm(width), nn.Linear(width, ACT_DIM))
             self.ret = nn.Sequential(nn.Linear(LATENT, 64), nn.GELU(), nn.Linear(64, 1))
@@ -57,10 +64,10 @@ def build_lpt(width: int = 48, layers: int = 2, heads: int = 4) -> Any:
         def z(self, z0: Any) -> Any:
             return z0 + self.prior(z0)
 
-        def forward(self, z0: Any, obs: Any, prev: Any) -> Any:
-            """Action means (B, T, 3) for observations (B, T, 10) and previous actions."""
+        def forward(self, z0: Any, obs: Any) -> Any:
+            """Action means (B, T, 3) for observations (B, T, 10)."""
             T = obs.shape[1]
-            tok = torch.cat([self.plan(self.z(z0)).unsqueeze(1), self.obs(obs) + self.prev(prev)], 1)
+            tok = torch.cat([self.plan(self.z(z0)).unsqueeze(1), self.obs(obs)], 1)
             tok = tok + self.pos[: T + 1]
             causal = torch.triu(torch.full((T + 1, T + 1), float("-inf")), diagonal=1)
             return self.head(self.body(tok, mask=causal, is_causal=True))[:, 1:]
@@ -73,9 +80,7 @@ def build_lpt(width: int = 48, layers: int = 2, heads: int = 4) -> Any:
 
 def lpt_energy(model: Any, z0: Any, obs: Any, act: Any, mask: Any, ret: Any | None) -> Any:
     """``-log p(z0, tau, y)`` per sequence (up to constants); ``ret=None`` leaves y out."""
-    torch = require("torch")
-    prev = torch.cat([torch.zeros_like(act[:, :1]), act[:, :-1]], 1)
-    mean = model(z0, obs, prev)
+    mean = model(z0, obs)
     nll = (((mean - act) ** 2).sum(-1) * mask).sum(-1) / (2 * SIGMA_A**2)
     e = nll + 0.5 * (z0**2).sum(-1)
     if ret is not None:
@@ -84,8 +89,16 @@ def lpt_energy(model: Any, z0: Any, obs: Any, act: Any, mask: Any, ret: Any | No
 
 
 def langevin(
-    model: Any, z0: Any, obs: Any, act: Any, mask: Any, ret: Any | None,
-    steps: int, step_size: float, gen: Any, noise: bool = True,
+    model: Any,
+    z0: Any,
+    obs: Any,
+    act: Any,
+    mask: Any,
+    ret: Any | None,
+    steps: int,
+    step_size: float,
+    gen: Any,
+    noise: bool = True,
 ) -> Any:
     """Short-run Langevin dynamics on ``p(z0 | tau, y)`` from ``z0`` (module docstring)."""
     torch = require("torch")

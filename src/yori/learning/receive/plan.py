@@ -27,6 +27,9 @@ __all__ = ["PolicyPlan", "plan_policy", "shipped_policy"]
 FloatArray = NDArray[np.float64]
 AFTER_LATCH = 0.5
 """How long the policy keeps absorbing after the predicted latch, s."""
+SPEED = 0.8
+"""Fraction of the joints' velocity limits a policy step may use (the executor's guard trips
+at the limit; the interpolation and the impact add some)."""
 OFF_PLANE = 0.02
 """Largest distance of the catch point from the arm's plane after alignment, m."""
 
@@ -47,9 +50,17 @@ class PolicyPlan:
     rollout: Rollout
 
 
-def plan_policy(ctx: Any, arm: str, kind: str, flight: Any, q_start: FloatArray,
-                box_half: float, capture: float, seed: int = 0,
-                policy: LoadedPolicy | None = None) -> PolicyPlan:
+def plan_policy(
+    ctx: Any,
+    arm: str,
+    kind: str,
+    flight: Any,
+    q_start: FloatArray,
+    box_half: float,
+    capture: float,
+    seed: int = 0,
+    policy: LoadedPolicy | None = None,
+) -> PolicyPlan:
     """Align the arm with the flight, then roll the policy out (module docstring)."""
     pol = policy or shipped_policy(kind)
     robot = ctx.robot
@@ -80,8 +91,18 @@ def plan_policy(ctx: Any, arm: str, kind: str, flight: Any, q_start: FloatArray,
         return p, np.array([float(v @ plane.u_axis), float(v[2])])
 
     horizon = flight.flight_time + 0.3 + AFTER_LATCH
-    ro = rollout(make_runner(pol, seed), plane, box, q_ready[list(plane.index)], horizon,
-                 capture, plane.lower, plane.upper)
+    speed = SPEED * np.asarray(lim.velocity, dtype=float)[list(plane.index)]
+    ro = rollout(
+        make_runner(pol, seed),
+        plane,
+        box,
+        q_ready[list(plane.index)],
+        horizon,
+        capture,
+        plane.lower,
+        plane.upper,
+        speed,
+    )
     if ro.latch is None:
         raise InfeasibleError(
             f"the {kind} policy's motion passes {ro.closest:.3f} m from the box at its closest "

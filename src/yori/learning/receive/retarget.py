@@ -81,8 +81,18 @@ class ArmPlane:
         hi = np.array([robot.model.upperPositionLimit[i] for i in idx])
         lateral = float((pts[3] - origin) @ np.cross(np.array([0.0, 0.0, 1.0]), u))
         return cls(
-            arm, q0, idx, origin, u, lengths, offsets, float(np.sign(moved)), lo, hi, lateral
-        )  # type: ignore[arg-type]
+            arm,
+            q0,
+            (idx[0], idx[1], idx[2]),
+            origin,
+            u,
+            (lengths[0], lengths[1], lengths[2]),
+            (offsets[0], offsets[1], offsets[2]),
+            float(np.sign(moved)),
+            lo,
+            hi,
+            lateral,
+        )
 
     @property
     def reach(self) -> float:

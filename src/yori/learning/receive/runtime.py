@@ -51,7 +51,9 @@ class DiffusionRunner:
         torch = require("torch")
         self.history.append(self.p.norm.obs(obs))
         if not self.queue:
-            win = [self.history[max(len(self.history) - OBS_STEPS + i, 0)] for i in range(OBS_STEPS)]
+            win = [
+                self.history[max(len(self.history) - OBS_STEPS + i, 0)] for i in range(OBS_STEPS)
+            ]
             o = torch.tensor(np.array(win)[None], dtype=torch.float32)
             chunk = sample_chunk(self.p.model, o, self.gen)[0].numpy().astype(float)
             self.queue = [self.p.norm.unact(a) for a in chunk[:EXEC_STEPS]]
@@ -61,8 +63,14 @@ class DiffusionRunner:
 class LPTRunner:
     """Latent Plan Transformer at run time: replan z0 (Langevin), then one action."""
 
-    def __init__(self, policy: LoadedPolicy, seed: int = 0, replan_steps: int = 2,
-                 plan_steps: int = 20, step_size: float = 0.05) -> None:
+    def __init__(
+        self,
+        policy: LoadedPolicy,
+        seed: int = 0,
+        replan_steps: int = 2,
+        plan_steps: int = 20,
+        step_size: float = 0.05,
+    ) -> None:
         self.p = policy
         self.seed = seed
         self.replan_steps, self.plan_steps, self.step_size = replan_steps, plan_steps, step_size
@@ -84,7 +92,7 @@ class LPTRunner:
         torch = require("torch")
         self.obs.append(self.p.norm.obs(obs))
         o = np.array(self.obs[-CONTEXT:])
-        known = self.act_hist[-(len(o) - 1):] if len(o) > 1 else []
+        known = self.act_hist[-(len(o) - 1) :] if len(o) > 1 else []
         a = np.vstack([*known, np.zeros(ACT_DIM)]) if known else np.zeros((1, ACT_DIM))
         m = np.ones(len(o))
         m[-1] = 0.0  # the action to come is not known yet
@@ -92,11 +100,11 @@ class LPTRunner:
         at = torch.tensor(a[None], dtype=torch.float32)
         mt = torch.tensor(m[None], dtype=torch.float32)
         steps = self.plan_steps if len(self.obs) == 1 else self.replan_steps
-        self.z0 = langevin(self.p.model, self.z0, ot, at, mt, self.y, steps, self.step_size,
-                           self.gen, noise=False)
+        self.z0 = langevin(
+            self.p.model, self.z0, ot, at, mt, self.y, steps, self.step_size, self.gen, noise=False
+        )
         with torch.no_grad():
-            prev = torch.cat([torch.zeros_like(at[:, :1]), at[:, :-1]], 1)
-            mean = self.p.model(self.z0, ot, prev)[0, -1].numpy().astype(float)
+            mean = self.p.model(self.z0, ot)[0, -1].numpy().astype(float)
         self.act_hist.append(mean)
         return self.p.norm.unact(mean)
 
@@ -118,9 +126,19 @@ class Rollout:
     """Wall time of each :meth:`act` call, s."""
 
 
-def rollout(runner: Any, plane: ArmPlane, box: BoxState, q0: FloatArray, duration: float,
-            capture: float, lower: FloatArray, upper: FloatArray) -> Rollout:
-    """Closed-loop rollout (module docstring); the box is in the hand from the latch on."""
+def rollout(
+    runner: Any,
+    plane: ArmPlane,
+    box: BoxState,
+    q0: FloatArray,
+    duration: float,
+    capture: float,
+    lower: FloatArray,
+    upper: FloatArray,
+    max_speed: FloatArray | None = None,
+) -> Rollout:
+    """Closed-loop rollout (module docstring); the box is in the hand from the latch on; each
+    action is clipped to ``max_speed`` (rad/s) and the joint limits."""
     import time
 
     runner.reset()
@@ -141,6 +159,8 @@ def rollout(runner: Any, plane: ArmPlane, box: BoxState, q0: FloatArray, duratio
         w0 = time.perf_counter()
         a = runner.act(observation(b, bv, q[-1], dq))
         walls.append(time.perf_counter() - w0)
+        if max_speed is not None:  # the joints' speed limits bound each step
+            a = np.clip(a, -max_speed * POLICY_DT, max_speed * POLICY_DT)
         q_next = np.clip(q[-1] + a, lower, upper)
         dq = (q_next - q[-1]) / POLICY_DT
         if latch is None:
@@ -156,8 +176,16 @@ def rollout(runner: Any, plane: ArmPlane, box: BoxState, q0: FloatArray, duratio
     return Rollout(times, np.array(q), latch, closest, np.array(walls))
 
 
-def align(robot: RobotModel, arm: str, q: FloatArray, point: FloatArray, direction: FloatArray,
-          with_waist: bool, lower: FloatArray, upper: FloatArray) -> tuple[FloatArray, float]:
+def align(
+    robot: RobotModel,
+    arm: str,
+    q: FloatArray,
+    point: FloatArray,
+    direction: FloatArray,
+    with_waist: bool,
+    lower: FloatArray,
+    upper: FloatArray,
+) -> tuple[FloatArray, float]:
     """Waist and shoulder yaw putting ``point`` (body frame) in the arm's plane with the plane's
     u axis against the horizontal ``direction`` the box flies in; (configuration, residual m)."""
     from scipy.optimize import least_squares

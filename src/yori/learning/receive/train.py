@@ -11,7 +11,7 @@ from yori._optional import require
 from yori.exceptions import InvalidInputError
 from yori.learning.receive.diffusion import build_diffusion, diffusion_loss, diffusion_windows
 from yori.learning.receive.episodes import Episodes
-from yori.learning.receive.lpt import LATENT, build_lpt, langevin, lpt_energy
+from yori.learning.receive.lpt import LATENT, OBS_NOISE, build_lpt, langevin, lpt_energy
 
 __all__ = ["TrainConfig", "train_diffusion", "train_lpt"]
 
@@ -20,7 +20,7 @@ __all__ = ["TrainConfig", "train_diffusion", "train_lpt"]
 class TrainConfig:
     """Training settings; the defaults made the shipped weights."""
 
-    steps: int = 1200
+    steps: int = 1500
     batch: int = 64
     lr: float = 2e-3
     seed: int = 0
@@ -80,10 +80,20 @@ def train_lpt(ep: Episodes, cfg: TrainConfig) -> tuple[Any, list[float]]:
     losses = []
     for _ in range(cfg.steps):
         i = torch.randperm(obs.shape[0], generator=gen)[:batch]
-        z = langevin(model, chains[i], obs[i], act[i], mask[i], ret[i],
-                     cfg.langevin_steps, cfg.langevin_size, gen)
+        o = obs[i] + OBS_NOISE * torch.randn(obs[i].shape, generator=gen) * mask[i, :, None]
+        z = langevin(
+            model,
+            chains[i],
+            o,
+            act[i],
+            mask[i],
+            ret[i],
+            cfg.langevin_steps,
+            cfg.langevin_size,
+            gen,
+        )
         chains[i] = z
-        e = lpt_energy(model, z, obs[i], act[i], mask[i], ret[i]) - 0.5 * (z**2).sum(-1)
+        e = lpt_energy(model, z, o, act[i], mask[i], ret[i]) - 0.5 * (z**2).sum(-1)
         loss = (e / mask[i].sum(-1).clamp(min=1.0)).mean()
         opt.zero_grad()
         loss.backward()

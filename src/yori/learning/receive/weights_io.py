@@ -20,7 +20,7 @@ from yori._optional import require
 from yori.exceptions import InvalidInputError, YoriError
 from yori.learning.receive.episodes import Normaliser
 
-__all__ = ["KINDS", "LoadedPolicy", "load_policy", "save_policy", "shipped", "sha256"]
+__all__ = ["KINDS", "LoadedPolicy", "load_policy", "save_policy", "sha256", "shipped"]
 
 KINDS = ("diffusion", "lpt")
 WEIGHTS = Path(__file__).resolve().parent / "weights"
@@ -39,11 +39,17 @@ def sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def save_policy(path: str | Path, kind: str, model: Any, norm: Normaliser, q0: Any,
-                target_return: float = 0.0) -> None:
+def save_policy(
+    path: str | Path, kind: str, model: Any, norm: Normaliser, q0: Any, target_return: float = 0.0
+) -> None:
     torch = require("torch")
-    blob = {"kind": kind, "state": model.state_dict(), "norm": norm.to_dict(),
-            "q0": [float(x) for x in q0], "target_return": float(target_return)}
+    blob = {
+        "kind": kind,
+        "state": model.state_dict(),
+        "norm": norm.to_dict(),
+        "q0": [float(x) for x in q0],
+        "target_return": float(target_return),
+    }
     torch.save(blob, Path(path))
 
 
@@ -59,19 +65,24 @@ def load_policy(path: str | Path) -> LoadedPolicy:
     try:
         blob = torch.load(p, map_location="cpu", weights_only=True)
         kind = blob["kind"]
-        model = {"diffusion": build_diffusion, "lpt": build_lpt}[kind]()
+        model = build_diffusion() if kind == "diffusion" else build_lpt()
+        if kind not in KINDS:
+            raise KeyError(f"kind {kind!r}")
         model.load_state_dict(blob["state"])
         norm = Normaliser.from_dict(blob["norm"])
     except (RuntimeError, KeyError, OSError, TypeError, ValueError) as exc:
         raise InvalidInputError(f"{p} is not a receive policy file: {exc}") from None
-    return LoadedPolicy(kind, model.eval(), norm, np.asarray(blob["q0"], dtype=float),
-                        float(blob["target_return"]))
+    return LoadedPolicy(
+        kind, model.eval(), norm, np.asarray(blob["q0"], dtype=float), float(blob["target_return"])
+    )
 
 
 def shipped(kind: str) -> LoadedPolicy:
     """The policy shipped with YORI, hash-checked against ``weights/SHA256SUMS``."""
     if kind not in KINDS:
-        raise InvalidInputError(f"unknown receive policy {kind!r}; learned ones: {', '.join(KINDS)}")
+        raise InvalidInputError(
+            f"unknown receive policy {kind!r}; learned ones: {', '.join(KINDS)}"
+        )
     path = WEIGHTS / f"{kind}.pt"
     sums = WEIGHTS / "SHA256SUMS"
     if not path.is_file() or not sums.is_file():

@@ -26,9 +26,10 @@ measured box positions during the flight (the sim's flight matches the predictio
 chapter 5, trained on human demonstrations, :mod:`yori.learning.receive`). The robot turns so
 that the catching arm's plane contains the flight, moves to the policy's ready pose, and the
 policy (the shipped weights) runs at plan time in closed loop against the predicted flight at
-50 Hz; its actions, interpolated, are the ``policy`` segment (stiff, starts the throw, ends at
-the latch) and the ``absorb`` segment (compliant: what the policy does after the catch, then
-the hold). Needs the ``learning`` extra (torch).
+50 Hz; its actions, interpolated, are the ``reach`` segment (stiff, starts the throw), the
+``catch`` segment (compliant from :data:`IMPACT_LEAD` before the predicted latch, ends at the
+latch), the ``absorb`` segment (compliant: what the policy does after the catch) and a stiff
+``hold``. Needs the ``learning`` extra (torch).
 
 **Segments.** ``intercept`` (stiff, inverse dynamics; starts the throw), ``catch`` (compliant
 at ``stiffness``: waits for the box and ends when the box centre is within
@@ -81,6 +82,9 @@ APPROACH_SPEED = 0.9
 """Fraction of the velocity, acceleration and jerk limits the intercept approach may use."""
 CATCH_SLACK = 0.3
 """How long after the predicted arrival the catch segment still waits, s."""
+IMPACT_LEAD = 0.08
+"""Learned policies: the arm turns compliant this long before the predicted latch, s (the box
+touches the gripper before its centre is within the latch distance)."""
 DROP_DISTANCE = 0.05
 """At the end of ``hold`` the box centre must be within this of where it was latched, m."""
 AXIS_WEIGHT = 0.3
@@ -326,7 +330,6 @@ class Receive(Skill):
         segments += [approach, catch, hold_seg]
         return SkillPlan(tuple(segments), icpt.q.copy(), margins)
 
-
     def _plan_learned(
         self, ctx: PlanContext, q_start: FloatArray, flight: Flight, box_half: float, mass: float
     ) -> SkillPlan:
@@ -360,18 +363,26 @@ class Receive(Skill):
         )
         near, missed, still_held = _conditions(p.arm, p.object, box_half)
         reach_end = min(k + round(CATCH_SLACK / pp.times[1]), pp.times.size - 1)
+        c = max(1, int(np.searchsorted(pp.times, pp.latch - IMPACT_LEAD)))
+        throw = Action(
+            "throw",
+            target=p.object,
+            args={"position": flight.launch.copy(), "velocity": flight.velocity.copy()},
+        )
         reach = Segment(
-            label=f"{p.policy} policy: reach for {p.object} (latch at {pp.latch:.2f} s)",
-            duration=float(pp.times[reach_end]),
-            trajectory=Trajectory.from_samples(pp.times[: reach_end + 1], pp.q[: reach_end + 1], names),
+            label=f"{p.policy} policy: reach for {p.object}",
+            duration=float(pp.times[c]),
+            trajectory=Trajectory.from_samples(pp.times[: c + 1], pp.q[: c + 1], names),
             modes={p.arm: ControlMode.stiff()},
-            start=(
-                Action(
-                    "throw",
-                    target=p.object,
-                    args={"position": flight.launch.copy(), "velocity": flight.velocity.copy()},
-                ),
-            ),
+            start=(throw,),
+            payloads=carried,
+        )
+        t_catch = pp.times[c : reach_end + 1] - pp.times[c]
+        catch = Segment(
+            label=f"{p.policy} policy: catch {p.object} (latch at {pp.latch:.2f} s)",
+            duration=float(t_catch[-1]),
+            trajectory=Trajectory.from_samples(t_catch, pp.q[c : reach_end + 1], names),
+            modes={p.arm: ControlMode.compliant(stiffness)},
             until=near,
             check=missed,
             payloads=carried,
@@ -384,13 +395,20 @@ class Receive(Skill):
         ctx.state.held[p.arm] = Held(p.object, tcp_box, mass)
         ctx.state.poses[p.object] = ctx.tcp(p.arm, q_end) @ tcp_box
         hold_for = max(float(p.hold), 0.02)
-        t_abs = np.append(pp.times[k:] - pp.times[k], pp.times[-1] - pp.times[k] + hold_for)
+        t_abs = pp.times[k:] - pp.times[k]
         absorb = Segment(
-            label=f"absorb and hold {p.object} {p.hold:g} s",
+            label=f"{p.policy} policy: absorb {p.object}",
             duration=float(t_abs[-1]),
-            trajectory=Trajectory.from_samples(t_abs, np.vstack([pp.q[k:], q_end]), names),
+            trajectory=Trajectory.from_samples(t_abs, pp.q[k:], names),
             modes={p.arm: ControlMode.compliant(stiffness)},
             start=(Action("attach", arm=p.arm, target=p.object),),
+            payloads=payloads(ctx),
+        )
+        hold_seg = Segment(  # stiff: the low rotational stiffness lets the wrist sag
+            label=f"hold {p.object} {p.hold:g} s",
+            duration=hold_for,
+            trajectory=ctx.planner.segment(q_end, q_end, hold_for),
+            modes={p.arm: ControlMode.stiff()},
             check=still_held,
             payloads=payloads(ctx),
         )
@@ -405,7 +423,7 @@ class Receive(Skill):
             ),
             "impact_speed_m_s": float(np.linalg.norm(flight.speed_at(pp.latch))),
         }
-        return SkillPlan((ready, reach, absorb), q_end.copy(), margins)
+        return SkillPlan((ready, reach, catch, absorb, hold_seg), q_end.copy(), margins)
 
 
 def _ready_pose(ctx: PlanContext, arm: str, flight: Flight, q0: FloatArray) -> FloatArray | None:
