@@ -1,4 +1,8 @@
-"""Training both policies on CPU (seeded): DDPM for the diffusion policy, Langevin-EM for LPT."""
+"""Training both policies on CPU (seeded): DDPM for the diffusion policy, Langevin-EM for LPT.
+
+Both add Gaussian noise (``OBS_NOISE``, normalised units) to the observations they are
+conditioned on, so that in closed loop, off the demonstrated states, they steer back.
+"""
 
 from __future__ import annotations
 
@@ -54,7 +58,8 @@ def train_diffusion(ep: Episodes, cfg: TrainConfig) -> tuple[Any, list[float]]:
     losses = []
     for _ in range(cfg.steps):
         i = torch.randint(0, obs.shape[0], (min(cfg.batch, obs.shape[0]),), generator=gen)
-        loss = diffusion_loss(model, obs[i], act[i], gen)
+        o = obs[i] + OBS_NOISE * torch.randn(obs[i].shape, generator=gen)
+        loss = diffusion_loss(model, o, act[i], gen)
         opt.zero_grad()
         loss.backward()
         opt.step()
