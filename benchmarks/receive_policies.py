@@ -49,7 +49,9 @@ def throws(n: int) -> list[dict[str, Any]]:
 def _recipe(tmp: Path, mass: float) -> Path:
     shutil.copytree(RECIPE.parent / "kitchens", tmp / "kitchens", dirs_exist_ok=True)
     k = tmp / "kitchens" / "catch_cell.yaml"
-    text = k.read_text().replace("{name: box, type: box, mass: 0.2,", f"{{name: box, type: box, mass: {mass},")
+    text = k.read_text().replace(
+        "{name: box, type: box, mass: 0.2,", f"{{name: box, type: box, mass: {mass},"
+    )
     k.write_text(text)
     out = tmp / "receive.yaml"
     out.write_text(RECIPE.read_text())
@@ -67,7 +69,9 @@ def run(policy: str, throw: dict[str, Any], tmp: Path) -> dict[str, Any]:
         def throw(self, ctx: Any) -> Any:
             p = self.params
             c = ctx.frame(p.catch_zone)[:3, 3] + catch_offset(float(p.radius), throw["seed"])
-            return plan_throw(c, ctx.world_T_body[:2, 3], throw["flight"], throw["speed"], throw["sink"])
+            return plan_throw(
+                c, ctx.world_T_body[:2, 3], throw["flight"], throw["speed"], throw["sink"]
+            )
 
     cell = Cell.from_recipe(_recipe(tmp, throw["mass"]))
 
@@ -80,24 +84,37 @@ def run(policy: str, throw: dict[str, Any], tmp: Path) -> dict[str, Any]:
     backend.connect()
     trace: list[tuple[float, np.ndarray, np.ndarray]] = []
     write = backend.write_command
-    arm = [cell.robot.joint_names.index(f"right_{j}") for j in
-           ("shoulder_yaw", "shoulder_pitch", "elbow", "wrist_pitch", "wrist_roll")]
+    arm = [
+        cell.robot.joint_names.index(f"right_{j}")
+        for j in ("shoulder_yaw", "shoulder_pitch", "elbow", "wrist_pitch", "wrist_roll")
+    ]
 
     def recording(command: Any) -> None:
         write(command)
-        trace.append((float(backend.data.time), backend.object_pose("box")[:3, 3].copy(),
-                      np.asarray(command.tau_ff)[arm].copy()))
+        trace.append(
+            (
+                float(backend.data.time),
+                backend.object_pose("box")[:3, 3].copy(),
+                np.asarray(command.tau_ff)[arm].copy(),
+            )
+        )
 
     backend.write_command = recording  # type: ignore[method-assign]
     try:
-        ex = Executor(cell.plan.root, cell.context(), backend, factory,
-                      appliances=CellAppliances(cell.layout))
+        ex = Executor(
+            cell.plan.root, cell.context(), backend, factory, appliances=CellAppliances(cell.layout)
+        )
         result = ex.run()
     finally:
         backend.close()
     ev = {e["name"].split()[0]: e["t"] for e in ex.events if e["kind"] == "action"}
-    row: dict[str, Any] = {"caught": result.status == "completed", "reason": result.reason,
-                           "peak": np.nan, "rms": np.nan, "force": np.nan}
+    row: dict[str, Any] = {
+        "caught": result.status == "completed",
+        "reason": result.reason,
+        "peak": np.nan,
+        "rms": np.nan,
+        "force": np.nan,
+    }
     if trace and "throw" in ev:
         t = np.array([x[0] for x in trace])
         tau = np.array([x[2] for x in trace])
@@ -109,7 +126,9 @@ def run(policy: str, throw: dict[str, Any], tmp: Path) -> dict[str, Any]:
             v = np.gradient(p, t, axis=0)
             a = np.gradient(v, t, axis=0)
             win = (t >= ev["attach"] - 0.002) & (t <= ev["attach"] + 0.2)
-            row["force"] = float((throw["mass"] * np.linalg.norm(a[win] - [0, 0, -9.81], axis=1)).max())
+            row["force"] = float(
+                (throw["mass"] * np.linalg.norm(a[win] - [0, 0, -9.81], axis=1)).max()
+            )
     return row
 
 
@@ -159,7 +178,9 @@ def main() -> None:
     ap.add_argument("--policies", default="mpc,diffusion,lpt")
     args = ap.parse_args()
     cases = throws(args.throws)
-    print("| policy | caught | peak torque N m | RMS torque N m | impact force N | replan + 1 action s (Hz) | 300 actions s | seed (Table 5.1) |")
+    print(
+        "| policy | caught | peak torque N m | RMS torque N m | impact force N | replan + 1 action s (Hz) | 300 actions s | seed (Table 5.1) |"
+    )
     print("|---|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as d:
         for policy in args.policies.split(","):
@@ -168,13 +189,17 @@ def main() -> None:
                 if not r["caught"]:
                     print(f"<!-- {policy} throw {c['seed']}: {r['reason'][:90]} -->")
             ok = [r for r in rows if r["caught"]]
-            med = {k: float(np.median([r[k] for r in ok])) if ok else float("nan")
-                   for k in ("peak", "rms", "force")}
+            med = {
+                k: float(np.median([r[k] for r in ok])) if ok else float("nan")
+                for k in ("peak", "rms", "force")
+            }
             one, many = timings(policy)
             seed = SEED_TIMES.get(policy, (None, None))
             seed_txt = ", ".join(f"{x} s" for x in seed if x is not None) or "-"
-            print(f"| {policy} | {len(ok)}/{len(rows)} | {med['peak']:.1f} | {med['rms']:.2f} | "
-                  f"{med['force']:.1f} | {one:.4f} ({1 / one:.0f}) | {many:.2f} | {seed_txt} |")
+            print(
+                f"| {policy} | {len(ok)}/{len(rows)} | {med['peak']:.1f} | {med['rms']:.2f} | "
+                f"{med['force']:.1f} | {one:.4f} ({1 / one:.0f}) | {many:.2f} | {seed_txt} |"
+            )
 
 
 if __name__ == "__main__":

@@ -3,11 +3,12 @@
 Usage::
 
     yori-cli policy train --kind lpt|diffusion --out policy.pt [--demos demos.npz]
-                          [--steps N] [--seed 0]
+                          [--trials 10] [--steps N] [--seed 0]
     yori-cli policy eval POLICY|lpt|diffusion [--trials 1] [--seed 1]
 
 ``train`` fits a Diffusion Policy or a Latent Plan Transformer on a demonstration file (made by
-``yori-cli demo generate``; default: the seed-0 set, generated on the fly) and saves it.
+``yori-cli demo generate``; default: the seed-0 set with ``--trials`` per condition, generated
+on the fly) and saves it.
 ``eval`` scores a saved policy, or the shipped one named ``lpt`` / ``diffusion``, on held-out
 demonstrations (another seed of the human model): closed-loop catches on their throws, the
 closest approach and the time per action. Exit codes: 0 ok, 2 bad input, 5 torch missing.
@@ -32,7 +33,18 @@ def register(sub: Any) -> None:
     tr.add_argument("--kind", required=True, choices=("diffusion", "lpt"))
     tr.add_argument("--out", required=True, help="where to save the policy (.pt)")
     tr.add_argument("--demos", help="demonstration file (default: generate the seed-0 set)")
-    tr.add_argument("--steps", type=int, help="training steps (default: diffusion 1200, lpt 300)")
+    tr.add_argument("--steps", type=int, help="training steps (default: diffusion 1500, lpt 500)")
+    tr.add_argument(
+        "--trials",
+        type=int,
+        help="trials per condition of the generated set "
+        "(default: what made the shipped weights, diffusion 5, lpt 10)",
+    )
+    tr.add_argument(
+        "--obs-noise",
+        type=float,
+        help="observation noise in training (default: diffusion 0, lpt 0.1, normalised units)",
+    )
     tr.add_argument("--seed", type=int, default=0)
     tr.set_defaults(func=_train)
     ev = psub.add_parser("eval", help="score a policy on held-out demonstrations")
@@ -55,17 +67,26 @@ def _plane() -> Any:
 def _train(args: argparse.Namespace) -> int:
     import numpy as np
 
+    from yori._optional import require
     from yori.learning.receive.dataset import generate, load
     from yori.learning.receive.episodes import to_episodes
-    from yori.learning.receive.train import TrainConfig, train_diffusion, train_lpt
+    from yori.learning.receive.train import SHIPPED, TrainConfig, train_diffusion, train_lpt
     from yori.learning.receive.weights_io import save_policy
 
-    steps = args.steps or (1200 if args.kind == "diffusion" else 300)
-    if steps < 1:
-        raise InvalidInputError(f"--steps must be at least 1, got {steps}")
-    demos = load(args.demos) if args.demos else generate(5, 0)
+    torch = require("torch")
+    torch.set_num_threads(1)  # small networks: one thread is the fastest, and shares the CPU
+    dflt = SHIPPED[args.kind]
+    steps = int(args.steps if args.steps is not None else dflt["steps"])
+    trials = int(args.trials if args.trials is not None else dflt["trials"])
+    noise = float(args.obs_noise if args.obs_noise is not None else dflt["obs_noise"])
+    if steps < 1 or trials < 1 or noise < 0.0:
+        raise InvalidInputError(
+            f"--steps and --trials must be at least 1 and --obs-noise >= 0 (got {steps}, "
+            f"{trials}, {noise})"
+        )
+    demos = load(args.demos) if args.demos else generate(trials, 0)
     ep = to_episodes(demos, _plane())
-    cfg = TrainConfig(steps=steps, seed=args.seed)
+    cfg = TrainConfig(steps=steps, seed=args.seed, obs_noise=noise)
     if args.kind == "diffusion":
         model, losses = train_diffusion(ep, cfg)
         save_policy(args.out, "diffusion", model, ep.norm, ep.q0)

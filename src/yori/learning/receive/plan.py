@@ -62,6 +62,9 @@ def plan_policy(
     policy: LoadedPolicy | None = None,
 ) -> PolicyPlan:
     """Align the arm with the flight, then roll the policy out (module docstring)."""
+    from yori._optional import require
+
+    require("torch").set_num_threads(1)  # small networks: intra-op threads only add overhead
     pol = policy or shipped_policy(kind)
     robot = ctx.robot
     lim = ctx.planner.limits

@@ -17,19 +17,28 @@ from yori.learning.receive.diffusion import build_diffusion, diffusion_loss, dif
 from yori.learning.receive.episodes import Episodes
 from yori.learning.receive.lpt import LATENT, OBS_NOISE, build_lpt, langevin, lpt_energy
 
-__all__ = ["TrainConfig", "train_diffusion", "train_lpt"]
+__all__ = ["SHIPPED", "TrainConfig", "train_diffusion", "train_lpt"]
+
+SHIPPED: dict[str, dict[str, float]] = {
+    "diffusion": {"trials": 5, "steps": 1500, "obs_noise": 0.0},
+    "lpt": {"trials": 10, "steps": 500, "obs_noise": OBS_NOISE},
+}
+"""What made the shipped weights (``yori-cli policy train``'s defaults): demonstrations per
+condition of the seed-0 set, training steps, observation noise. The diffusion policy trained
+on the 200-demonstration set with noise caught fewer held-out throws (13/20 against 17/20)."""
 
 
 @dataclass(frozen=True)
 class TrainConfig:
-    """Training settings; the defaults made the shipped weights."""
+    """Training settings (:data:`SHIPPED` has what differs per policy for the shipped weights)."""
 
-    steps: int = 1500
+    steps: int = 2000
     batch: int = 64
     lr: float = 2e-3
     seed: int = 0
     langevin_steps: int = 4
     langevin_size: float = 0.05
+    obs_noise: float = OBS_NOISE
 
     def __post_init__(self) -> None:
         if self.steps < 1 or self.batch < 1 or not self.lr > 0.0:
@@ -58,7 +67,7 @@ def train_diffusion(ep: Episodes, cfg: TrainConfig) -> tuple[Any, list[float]]:
     losses = []
     for _ in range(cfg.steps):
         i = torch.randint(0, obs.shape[0], (min(cfg.batch, obs.shape[0]),), generator=gen)
-        o = obs[i] + OBS_NOISE * torch.randn(obs[i].shape, generator=gen)
+        o = obs[i] + cfg.obs_noise * torch.randn(obs[i].shape, generator=gen)
         loss = diffusion_loss(model, o, act[i], gen)
         opt.zero_grad()
         loss.backward()
@@ -85,7 +94,7 @@ def train_lpt(ep: Episodes, cfg: TrainConfig) -> tuple[Any, list[float]]:
     losses = []
     for _ in range(cfg.steps):
         i = torch.randperm(obs.shape[0], generator=gen)[:batch]
-        o = obs[i] + OBS_NOISE * torch.randn(obs[i].shape, generator=gen) * mask[i, :, None]
+        o = obs[i] + cfg.obs_noise * torch.randn(obs[i].shape, generator=gen) * mask[i, :, None]
         z = langevin(
             model,
             chains[i],

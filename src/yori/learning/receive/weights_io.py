@@ -9,6 +9,7 @@ dict, the normaliser, the ready pose ``q0`` and the wanted return (LPT). It is l
 from __future__ import annotations
 
 import hashlib
+import pickle
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -70,7 +71,15 @@ def load_policy(path: str | Path) -> LoadedPolicy:
             raise KeyError(f"kind {kind!r}")
         model.load_state_dict(blob["state"])
         norm = Normaliser.from_dict(blob["norm"])
-    except (RuntimeError, KeyError, OSError, TypeError, ValueError) as exc:
+    except (
+        RuntimeError,
+        KeyError,
+        OSError,
+        TypeError,
+        ValueError,
+        EOFError,
+        pickle.UnpicklingError,
+    ) as exc:
         raise InvalidInputError(f"{p} is not a receive policy file: {exc}") from None
     return LoadedPolicy(
         kind, model.eval(), norm, np.asarray(blob["q0"], dtype=float), float(blob["target_return"])
