@@ -135,16 +135,18 @@ def run(policy: str, throw: dict[str, Any], tmp: Path) -> dict[str, Any]:
 def timings(policy: str) -> tuple[float, float]:
     """(replan + 1 action, 300 actions) wall times, s."""
     from yori.engine.session import Cell
-    from yori.skills.builtin.receive import Receive, plan_intercept
+    from yori.skills.builtin.receive import Receive, _ready_pose, plan_intercept
 
-    if policy == "mpc":
+    if policy == "mpc":  # the intercept search from the ready pose (the MPC's replan)
         cell = Cell.from_recipe(RECIPE)
         ctx = cell.context()
         call = cell.plan.root.steps[0]  # type: ignore[attr-defined]
         flight = Receive(call.params, seed=0).throw(ctx)
+        q_ready = _ready_pose(ctx, "right", flight, np.zeros(cell.robot.nq))
+        assert q_ready is not None
         t0 = time.perf_counter()
         for _ in range(5):
-            plan_intercept(ctx, "right", flight, np.zeros(cell.robot.nq), 0.06)
+            plan_intercept(ctx, "right", flight, q_ready, 0.06)
         return (time.perf_counter() - t0) / 5, float("nan")
     from yori.learning.receive.episodes import OBS_DIM
     from yori.learning.receive.runtime import make_runner

@@ -22,6 +22,8 @@ _EXTRAS: dict[str, tuple[str, str]] = {
     "mcap": ("mcap", "mcap"),
     "torch": ("torch", "learning"),
     "PIL": ("pillow", "learning"),
+    "mediapipe": ("mediapipe", "pose"),
+    "cv2": ("opencv-contrib-python", "pose"),
     "matplotlib": ("matplotlib", "plot"),
     "jsonschema": ("jsonschema", "dev"),
     "imageio": ("imageio", "video"),

@@ -4,12 +4,16 @@ Usage::
 
     yori-cli demo generate --out demos.npz [--trials 5] [--seed 0]
     yori-cli demo show demos.npz
+    yori-cli demo extract VIDEO|FRAMES_DIR --out keypoints.npz [--fps F] [--pixel-size M]
 
 ``generate`` makes the seed's set (5 box types x 2 weights x 2 motion types x ``--trials``)
 with the human receiving model and runs it through the keypoint pipeline (confidence gating,
 zero-lag low-pass, simplified skeleton, retargeting, inverse dynamics); ``show`` summarises a
-file per motion type (peak torque, clipped frames). Format: ``docs/receive.md``. Exit codes:
-0 ok, 2 bad input (unreadable file, bad option).
+file per motion type (peak torque, clipped frames); ``extract`` runs BlazePose (mediapipe
+0.10.14, its models inside the wheel: offline) on every frame and writes the right arm's
+keypoints (``times``, ``xy`` pixels, ``confidence``, ``names``, ``pixel_size``) and prints how
+often each was seen. Format: ``docs/receive.md``. Exit codes: 0 ok, 2 bad input (unreadable
+file, bad option), 5 mediapipe / opencv missing.
 """
 
 from __future__ import annotations
@@ -34,6 +38,17 @@ def register(sub: Any) -> None:
     show = dsub.add_parser("show", help="summarise a demonstration file")
     show.add_argument("file", help="a file written by 'demo generate'")
     show.set_defaults(func=_show)
+    ex = dsub.add_parser("extract", help="BlazePose keypoints of a video or a frame directory")
+    ex.add_argument("source", help="a video file, or a directory of images (sorted by name)")
+    ex.add_argument("--out", required=True, help="where to write the keypoints (.npz)")
+    ex.add_argument("--fps", type=float, help="frame rate (default: the video's; frames 100)")
+    ex.add_argument(
+        "--pixel-size",
+        type=float,
+        default=0.006,
+        help="metres per pixel in the plane of the throw (default 0.006)",
+    )
+    ex.set_defaults(func=_extract)
 
 
 def _generate(args: argparse.Namespace) -> int:
@@ -70,4 +85,28 @@ def _show(args: argparse.Namespace) -> int:
             print(
                 f"| {name} | {'yes' if loaded else 'no'} | {len(part)} | {peak:.1f} | {clipped} |"
             )
+    return 0
+
+
+def _extract(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from yori.learning.receive.detect import BLAZEPOSE, detect_frames, frames_of
+
+    if not args.pixel_size > 0.0 or (args.fps is not None and not args.fps > 0.0):
+        raise InvalidInputError("--pixel-size and --fps must be positive")
+    frames, rate = frames_of(args.source, args.fps)
+    xy, conf = detect_frames(frames)
+    np.savez_compressed(
+        args.out,
+        times=np.arange(xy.shape[0]) / rate,
+        xy=xy,
+        confidence=conf,
+        names=np.array(list(BLAZEPOSE)),
+        pixel_size=np.array(args.pixel_size),
+    )
+    seen = ", ".join(
+        f"{n} {float(np.mean(conf[:, k] >= 0.3)):.0%}" for k, n in enumerate(BLAZEPOSE)
+    )
+    print(f"{xy.shape[0]} frames at {rate:g} Hz; seen (confidence >= 0.3): {seen}; {args.out}")
     return 0
