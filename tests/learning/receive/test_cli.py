@@ -39,3 +39,12 @@ def test_bad_input_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
     assert main(["policy", "eval", str(tmp_path / "x.pt")]) == EXIT_INVALID
     assert "is not a receive policy file" in capsys.readouterr().err
     assert main(["demo", "generate", "--out", str(tmp_path / "d.npz"), "--trials", "0"]) == 2
+
+
+def test_extract_without_the_pose_extra_exits_5(tmp_path: Path) -> None:
+    import importlib.util
+
+    if importlib.util.find_spec("mediapipe") is not None:
+        pytest.skip("mediapipe is installed (test_detect.py runs the detector)")
+    (tmp_path / "f").mkdir()
+    assert main(["demo", "extract", str(tmp_path / "f"), "--out", str(tmp_path / "k.npz")]) == 5

@@ -2,7 +2,8 @@
 
 For each held-out demonstration the box's recorded flight before the catch (ballistic, so it is
 extended as a parabola through its state at the throw) is replayed to the policy in closed loop
-from the policy's ready pose; a catch is the tool point coming within the latch distance. Also
+from the policy's ready pose, within the joints' motion limits (as in the ``receive`` skill); a
+catch is the tool point coming within the latch distance. Also
 reported: the policy's one-step action error on the demonstrations (teacher forcing is not
 used: the error is of the rollout's first action) and the wall time per action.
 """
@@ -49,6 +50,10 @@ def evaluate(
     policy: LoadedPolicy, demos: Sequence[Demonstration], plane: ArmPlane, seed: int = 0
 ) -> PolicyScore:
     """Closed-loop catches on the demonstrations' throws (module docstring)."""
+    from yori.learning.receive.plan import motion_limits
+    from yori.planning.limits import JointLimits
+
+    bounds = motion_limits(JointLimits.from_description(), plane.index)
     closest, walls, caught = [], [], 0
     runner = make_runner(policy, seed)
     for d in demos:
@@ -70,6 +75,7 @@ def evaluate(
             CONTACT_DISTANCE,
             plane.lower,
             plane.upper,
+            bounds,
         )
         caught += ro.latch is not None
         closest.append(ro.closest)

@@ -19,19 +19,30 @@ from numpy.typing import NDArray
 
 from yori.exceptions import InfeasibleError
 from yori.learning.receive.retarget import ArmPlane
-from yori.learning.receive.runtime import Rollout, align, make_runner, rollout
+from yori.learning.receive.runtime import MotionLimits, Rollout, align, make_runner, rollout
 from yori.learning.receive.weights_io import LoadedPolicy, shipped
+from yori.planning.trajectory import Trajectory
 
-__all__ = ["PolicyPlan", "plan_policy", "shipped_policy"]
+__all__ = ["PolicyPlan", "motion_limits", "plan_policy", "shipped_policy"]
 
 FloatArray = NDArray[np.float64]
 AFTER_LATCH = 0.5
 """How long the policy keeps absorbing after the predicted latch, s."""
-SPEED = 0.8
-"""Fraction of the joints' velocity limits a policy step may use (the executor's guard trips
-at the limit; the interpolation and the impact add some)."""
+SPEED = 0.9
+"""Fraction of the joints' velocity, acceleration and jerk limits the policy's motion may use
+(the MPC intercept's ``APPROACH_SPEED``)."""
 OFF_PLANE = 0.02
 """Largest distance of the catch point from the arm's plane after alignment, m."""
+
+
+def motion_limits(lim: Any, index: tuple[int, ...]) -> MotionLimits:
+    """:data:`SPEED` x the velocity, acceleration and jerk limits of the joints ``index``."""
+    idx = list(index)
+    return MotionLimits(
+        SPEED * np.asarray(lim.velocity, dtype=float)[idx],
+        SPEED * np.asarray(lim.acceleration, dtype=float)[idx],
+        SPEED * np.asarray(lim.jerk, dtype=float)[idx],
+    )
 
 
 @lru_cache(maxsize=4)
@@ -48,6 +59,21 @@ class PolicyPlan:
     """Full configurations at the knots, (N, nq)."""
     latch: float
     rollout: Rollout
+    index: tuple[int, ...]
+    """The pitch joints' indices in the configuration."""
+
+    def trajectory(self, start: int, stop: int, names: tuple[str, ...]) -> Trajectory:
+        """Knots ``start..stop`` as a trajectory of all joints (times from knot ``start``):
+        the rollout's own velocities, accelerations and jerks, so the quintic interpolation
+        between them is the piecewise-cubic motion the limits were applied to."""
+        sl = slice(start, stop + 1)
+        derivs = []
+        for a in (self.rollout.dq, self.rollout.ddq, self.rollout.jerk):
+            full = np.zeros((stop + 1 - start, self.q.shape[1]))
+            full[:, list(self.index)] = a[sl]
+            derivs.append(full)
+        t = self.times[sl] - self.times[start]
+        return Trajectory(t, self.q[sl], derivs[0], derivs[1], derivs[2], names)
 
 
 def plan_policy(
@@ -94,7 +120,7 @@ def plan_policy(
         return p, np.array([float(v @ plane.u_axis), float(v[2])])
 
     horizon = flight.flight_time + 0.3 + AFTER_LATCH
-    speed = SPEED * np.asarray(lim.velocity, dtype=float)[list(plane.index)]
+    bounds = motion_limits(lim, plane.index)
     ro = rollout(
         make_runner(pol, seed),
         plane,
@@ -104,7 +130,7 @@ def plan_policy(
         capture,
         plane.lower,
         plane.upper,
-        speed,
+        bounds,
     )
     if ro.latch is None:
         raise InfeasibleError(
@@ -112,4 +138,4 @@ def plan_policy(
             f"(the latch needs {capture} m)"
         )
     end = min(ro.times.size, int(np.ceil((ro.latch + AFTER_LATCH) / ro.times[1])) + 1)
-    return PolicyPlan(q_ready, ro.times[:end], plane.full(ro.q[:end]), ro.latch, ro)
+    return PolicyPlan(q_ready, ro.times[:end], plane.full(ro.q[:end]), ro.latch, ro, plane.index)

@@ -25,7 +25,15 @@ from yori.learning.receive.retarget import ArmPlane
 from yori.learning.receive.weights_io import LoadedPolicy
 from yori.robot.model import RobotModel
 
-__all__ = ["DiffusionRunner", "LPTRunner", "Rollout", "align", "make_runner", "rollout"]
+__all__ = [
+    "DiffusionRunner",
+    "LPTRunner",
+    "MotionLimits",
+    "Rollout",
+    "align",
+    "make_runner",
+    "rollout",
+]
 
 FloatArray = NDArray[np.float64]
 BoxState = Callable[[float], tuple[FloatArray, FloatArray]]
@@ -119,11 +127,37 @@ class Rollout:
 
     times: FloatArray
     q: FloatArray
+    dq: FloatArray
+    ddq: FloatArray
+    jerk: FloatArray
+    """Constant over each step (the knots are a piecewise-cubic motion)."""
     latch: float | None
     """When the tool point first comes within the latch distance of the box, s."""
     closest: float
     act_seconds: FloatArray
     """Wall time of each :meth:`act` call, s."""
+
+
+@dataclass(frozen=True)
+class MotionLimits:
+    """Per-joint velocity, acceleration and jerk bounds of the pitch joints."""
+
+    velocity: FloatArray
+    acceleration: FloatArray
+    jerk: FloatArray
+
+
+def _step(
+    q: FloatArray, v: FloatArray, a: FloatArray, target: FloatArray, lim: MotionLimits, dt: float
+) -> FloatArray:
+    """The jerk (constant over ``dt``) that heads for ``target`` within the limits."""
+    v_want = (target - q) / dt
+    j = np.clip(((v_want - v) / dt - a) / dt, -lim.jerk, lim.jerk)
+    j = np.clip(j, (-lim.acceleration - a) / dt, (lim.acceleration - a) / dt)
+    j = np.clip(
+        j, (-lim.velocity - v - a * dt) / (dt * dt / 2), (lim.velocity - v - a * dt) / (dt * dt / 2)
+    )
+    return np.asarray(np.clip(j, -lim.jerk, lim.jerk), dtype=float)
 
 
 def rollout(
@@ -135,45 +169,70 @@ def rollout(
     capture: float,
     lower: FloatArray,
     upper: FloatArray,
-    max_speed: FloatArray | None = None,
+    limits: MotionLimits | None = None,
 ) -> Rollout:
-    """Closed-loop rollout (module docstring); the box is in the hand from the latch on; each
-    action is clipped to ``max_speed`` (rad/s) and the joint limits."""
+    """Closed-loop rollout (module docstring); the box is in the hand from the latch on. Each
+    action is a position target for the next step; with ``limits`` the joints move towards it
+    with a jerk constant over the step and clipped to the jerk, acceleration and velocity
+    bounds (the knots are then a piecewise-cubic motion inside them), else straight there."""
     import time
 
     runner.reset()
-    n = int(np.ceil(duration / POLICY_DT))
-    q = [np.asarray(q0, dtype=float)]
-    dq = np.zeros(ACT_DIM)
+    dt = POLICY_DT
+    n = int(np.ceil(duration / dt))
+    q, v, acc = [np.asarray(q0, dtype=float)], [np.zeros(ACT_DIM)], [np.zeros(ACT_DIM)]
+    jerks = []
     latch: float | None = None
     closest = np.inf
     walls = []
     for k in range(n):
-        t = k * POLICY_DT
+        t = k * dt
         tcp = plane.fk(q[-1])[2]
         if latch is None:
             b, bv = box(t)
         else:
             b = tcp
-            bv = (tcp - plane.fk(q[-2])[2]) / POLICY_DT if len(q) > 1 else np.zeros(2)
+            bv = (tcp - plane.fk(q[-2])[2]) / dt if len(q) > 1 else np.zeros(2)
         w0 = time.perf_counter()
-        a = runner.act(observation(b, bv, q[-1], dq))
+        dq_seen = (q[-1] - q[-2]) / dt if len(q) > 1 else np.zeros(ACT_DIM)
+        step = runner.act(observation(b, bv, q[-1], dq_seen))
         walls.append(time.perf_counter() - w0)
-        if max_speed is not None:  # the joints' speed limits bound each step
-            a = np.clip(a, -max_speed * POLICY_DT, max_speed * POLICY_DT)
-        q_next = np.clip(q[-1] + a, lower, upper)
-        dq = (q_next - q[-1]) / POLICY_DT
+        target = np.clip(q[-1] + step, lower, upper)
+        if limits is None:
+            j = np.zeros(ACT_DIM)
+            q_next, v_next, a_next = target, (target - q[-1]) / dt, np.zeros(ACT_DIM)
+        else:
+            j = _step(q[-1], v[-1], acc[-1], target, limits, dt)
+            a_next = acc[-1] + j * dt
+            v_next = v[-1] + acc[-1] * dt + j * dt * dt / 2
+            q_next = q[-1] + v[-1] * dt + acc[-1] * dt * dt / 2 + j * dt**3 / 6
         if latch is None:
             for s in np.linspace(0.0, 1.0, 11)[1:]:
-                ts = t + s * POLICY_DT
-                d = float(np.linalg.norm(plane.fk(q[-1] + s * (q_next - q[-1]))[2] - box(ts)[0]))
+                h = s * dt
+                qs = q[-1] + v[-1] * h + acc[-1] * h * h / 2 + j * h**3 / 6
+                if limits is None:
+                    qs = q[-1] + s * (q_next - q[-1])
+                d = float(np.linalg.norm(plane.fk(qs)[2] - box(t + h)[0]))
                 closest = min(closest, d)
                 if d < capture:
-                    latch = ts
+                    latch = t + h
                     break
         q.append(q_next)
-    times = np.arange(n + 1) * POLICY_DT
-    return Rollout(times, np.array(q), latch, closest, np.array(walls))
+        v.append(v_next)
+        acc.append(a_next)
+        jerks.append(j)
+    jerks.append(np.zeros(ACT_DIM))
+    times = np.arange(n + 1) * dt
+    return Rollout(
+        times,
+        np.array(q),
+        np.array(v),
+        np.array(acc),
+        np.array(jerks),
+        latch,
+        closest,
+        np.array(walls),
+    )
 
 
 def align(

@@ -347,8 +347,6 @@ class Receive(Skill):
             raise PolicyUnavailable(
                 f"receive policy {p.policy!r} ({POLICIES[p.policy]}): {exc}; 'mpc' needs nothing"
             ) from exc
-        from yori.planning.trajectory import Trajectory
-
         names = ctx.robot.joint_names
         k = int(np.searchsorted(pp.times, pp.latch))
         stiffness = p.stiffness if isinstance(p.stiffness, float) else _STIFFNESS[p.stiffness]
@@ -372,16 +370,15 @@ class Receive(Skill):
         reach = Segment(
             label=f"{p.policy} policy: reach for {p.object}",
             duration=float(pp.times[c]),
-            trajectory=Trajectory.from_samples(pp.times[: c + 1], pp.q[: c + 1], names),
+            trajectory=pp.trajectory(0, c, names),
             modes={p.arm: ControlMode.stiff()},
             start=(throw,),
             payloads=carried,
         )
-        t_catch = pp.times[c : reach_end + 1] - pp.times[c]
         catch = Segment(
             label=f"{p.policy} policy: catch {p.object} (latch at {pp.latch:.2f} s)",
-            duration=float(t_catch[-1]),
-            trajectory=Trajectory.from_samples(t_catch, pp.q[c : reach_end + 1], names),
+            duration=float(pp.times[reach_end] - pp.times[c]),
+            trajectory=pp.trajectory(c, reach_end, names),
             modes={p.arm: ControlMode.compliant(stiffness)},
             until=near,
             check=missed,
@@ -395,11 +392,10 @@ class Receive(Skill):
         ctx.state.held[p.arm] = Held(p.object, tcp_box, mass)
         ctx.state.poses[p.object] = ctx.tcp(p.arm, q_end) @ tcp_box
         hold_for = max(float(p.hold), 0.02)
-        t_abs = pp.times[k:] - pp.times[k]
         absorb = Segment(
             label=f"{p.policy} policy: absorb {p.object}",
-            duration=float(t_abs[-1]),
-            trajectory=Trajectory.from_samples(t_abs, pp.q[k:], names),
+            duration=float(pp.times[-1] - pp.times[k]),
+            trajectory=pp.trajectory(k, pp.times.size - 1, names),
             modes={p.arm: ControlMode.compliant(stiffness)},
             start=(Action("attach", arm=p.arm, target=p.object),),
             payloads=payloads(ctx),
