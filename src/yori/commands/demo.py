@@ -27,7 +27,7 @@ __all__ = ["register"]
 
 
 def register(sub: Any) -> None:
-    p = sub.add_parser("demo", help="box-receiving demonstrations (generate, show)")
+    p = sub.add_parser("demo", help="box-receiving demonstrations (generate, show, extract)")
     dsub = p.add_subparsers(dest="demo_command", metavar="DEMO_COMMAND")
     dsub.required = True
     gen = dsub.add_parser("generate", help="make the demonstration set with the human model")

@@ -333,93 +333,18 @@ class Receive(Skill):
     def _plan_learned(
         self, ctx: PlanContext, q_start: FloatArray, flight: Flight, box_half: float, mass: float
     ) -> SkillPlan:
-        """``policy: lpt | diffusion`` (module docstring)."""
+        """``policy: lpt | diffusion`` (module docstring; :mod:`yori.learning.receive.segments`)."""
         from yori.exceptions import MissingExtraError
 
-        p = self.params
         try:
-            from yori.learning.receive.plan import plan_policy
+            from yori.learning.receive.segments import learned_plan
 
-            pp = plan_policy(
-                ctx, p.arm, p.policy, flight, q_start, box_half, CAPTURE_DISTANCE, self.seed or 0
-            )
+            return learned_plan(self, ctx, q_start, flight, box_half, mass)
         except MissingExtraError as exc:
+            p = self.params
             raise PolicyUnavailable(
                 f"receive policy {p.policy!r} ({POLICIES[p.policy]}): {exc}; 'mpc' needs nothing"
             ) from exc
-        names = ctx.robot.joint_names
-        k = int(np.searchsorted(pp.times, pp.latch))
-        stiffness = p.stiffness if isinstance(p.stiffness, float) else _STIFFNESS[p.stiffness]
-        carried = payloads(ctx)
-        t_ready = ctx.planner.duration_for(q_start, pp.q_ready)
-        ready = Segment(
-            label="ready to catch (facing the throw)",
-            duration=t_ready,
-            trajectory=ctx.planner.segment(q_start, pp.q_ready, t_ready),
-            modes={p.arm: ControlMode.stiff()},
-            payloads=carried,
-        )
-        near, missed, still_held = _conditions(p.arm, p.object, box_half)
-        reach_end = min(k + round(CATCH_SLACK / pp.times[1]), pp.times.size - 1)
-        c = max(1, int(np.searchsorted(pp.times, pp.latch - IMPACT_LEAD)))
-        throw = Action(
-            "throw",
-            target=p.object,
-            args={"position": flight.launch.copy(), "velocity": flight.velocity.copy()},
-        )
-        reach = Segment(
-            label=f"{p.policy} policy: reach for {p.object}",
-            duration=float(pp.times[c]),
-            trajectory=pp.trajectory(0, c, names),
-            modes={p.arm: ControlMode.stiff()},
-            start=(throw,),
-            payloads=carried,
-        )
-        catch = Segment(
-            label=f"{p.policy} policy: catch {p.object} (latch at {pp.latch:.2f} s)",
-            duration=float(pp.times[reach_end] - pp.times[c]),
-            trajectory=pp.trajectory(c, reach_end, names),
-            modes={p.arm: ControlMode.compliant(stiffness)},
-            until=near,
-            check=missed,
-            payloads=carried,
-        )
-        q_end = pp.q[-1]
-        T_box = np.eye(4)
-        T_box[:3, 3] = ctx.tcp(p.arm, pp.q[k])[:3, 3] - np.array([0.0, 0.0, box_half])
-        ctx.state.q = q_end.copy()
-        tcp_box = np.asarray(np.linalg.solve(ctx.tcp(p.arm, pp.q[k]), T_box), dtype=np.float64)
-        ctx.state.held[p.arm] = Held(p.object, tcp_box, mass)
-        ctx.state.poses[p.object] = ctx.tcp(p.arm, q_end) @ tcp_box
-        hold_for = max(float(p.hold), 0.02)
-        absorb = Segment(
-            label=f"{p.policy} policy: absorb {p.object}",
-            duration=float(pp.times[-1] - pp.times[k]),
-            trajectory=pp.trajectory(k, pp.times.size - 1, names),
-            modes={p.arm: ControlMode.compliant(stiffness)},
-            start=(Action("attach", arm=p.arm, target=p.object),),
-            payloads=payloads(ctx),
-        )
-        hold_seg = Segment(  # stiff: the low rotational stiffness lets the wrist sag
-            label=f"hold {p.object} {p.hold:g} s",
-            duration=hold_for,
-            trajectory=ctx.planner.segment(q_end, q_end, hold_for),
-            modes={p.arm: ControlMode.stiff()},
-            check=still_held,
-            payloads=payloads(ctx),
-        )
-        walls = pp.rollout.act_seconds
-        margins = {
-            "intercept_time_s": pp.latch,
-            "policy_closest_m": pp.rollout.closest,
-            "policy_act_mean_s": float(walls.mean()),
-            "policy_act_max_s": float(walls.max()),
-            "catch_offset_m": float(
-                np.linalg.norm(flight.catch_point - ctx.frame(p.catch_zone)[:3, 3])
-            ),
-            "impact_speed_m_s": float(np.linalg.norm(flight.speed_at(pp.latch))),
-        }
-        return SkillPlan((ready, reach, catch, absorb, hold_seg), q_end.copy(), margins)
 
 
 def _ready_pose(ctx: PlanContext, arm: str, flight: Flight, q0: FloatArray) -> FloatArray | None:
