@@ -20,9 +20,16 @@ outside ``parallel`` blocks) and the fastest minimum-jerk approach within
 :data:`APPROACH_SPEED` of the velocity, acceleration and jerk limits gives the arrival time. Feasible
 candidates reach the pose at least :data:`LEAD_MARGIN` before the box; the cheapest (joint
 travel, plus a pull towards the declared catch point) wins. There is no re-planning from
-measured box positions during the flight (the sim's flight matches the prediction). ``lpt``
-(latent plan transformer) and ``diffusion`` are learned policies of seed chapter 5 that YORI
-does not ship a trained model for: asking for them is an error naming ``mpc``.
+measured box positions during the flight (the sim's flight matches the prediction).
+
+**Learned policies** (``lpt``: latent plan transformer, ``diffusion``: diffusion policy; seed
+chapter 5, trained on human demonstrations, :mod:`yori.learning.receive`). The robot turns so
+that the catching arm's plane contains the flight, moves to the policy's ready pose, and the
+policy (the shipped weights) runs at plan time in closed loop against the predicted flight at
+50 Hz; its actions, interpolated, are the ``reach`` segment (stiff, starts the throw), the
+``catch`` segment (compliant from :data:`IMPACT_LEAD` before the predicted latch, ends at the
+latch), the ``absorb`` segment (compliant: what the policy does after the catch) and a stiff
+``hold``. Needs the ``learning`` extra (torch).
 
 **Segments.** ``intercept`` (stiff, inverse dynamics; starts the throw), ``catch`` (compliant
 at ``stiffness``: waits for the box and ends when the box centre is within
@@ -75,6 +82,9 @@ APPROACH_SPEED = 0.9
 """Fraction of the velocity, acceleration and jerk limits the intercept approach may use."""
 CATCH_SLACK = 0.3
 """How long after the predicted arrival the catch segment still waits, s."""
+IMPACT_LEAD = 0.08
+"""Learned policies: the arm turns compliant this long before the predicted latch, s (the box
+touches the gripper before its centre is within the latch distance)."""
 DROP_DISTANCE = 0.05
 """At the end of ``hold`` the box centre must be within this of where it was latched, m."""
 AXIS_WEIGHT = 0.3
@@ -86,8 +96,8 @@ CANDIDATES = np.linspace(-0.1, 0.1, 9)
 """Intercept times tried around the nominal catch time, s."""
 POLICIES: Mapping[str, str] = {
     "mpc": "model-based intercept planner (available)",
-    "lpt": "latent plan transformer (learned; no trained model ships with YORI)",
-    "diffusion": "diffusion policy (learned; no trained model ships with YORI)",
+    "lpt": "latent plan transformer (learned from demonstrations; needs torch)",
+    "diffusion": "diffusion policy (learned from demonstrations; needs torch)",
 }
 _STIFFNESS = {"soft": 200.0, "medium": 600.0}
 
@@ -238,11 +248,6 @@ class Receive(Skill):
 
     def plan(self, ctx: PlanContext, q_start: FloatArray) -> SkillPlan:
         p = self.params
-        if p.policy != "mpc":
-            raise PolicyUnavailable(
-                f"receive policy {p.policy!r} ({POLICIES[p.policy]}) is not available; "
-                "available: 'mpc' (model-based intercept planner)"
-            )
         ctx.state = ctx.state.with_q(q_start.copy())
         spec = ctx.layout.objects().get(p.object)
         box_half = float(spec.size[2]) / 2.0 if spec is not None else 0.06
@@ -252,6 +257,8 @@ class Receive(Skill):
             raise InfeasibleError(
                 f"the box flies {flight.flight_time:.2f} s, longer than timeout {p.timeout:g} s"
             )
+        if p.policy != "mpc":
+            return self._plan_learned(ctx, q_start, flight, box_half, mass)
         segments: list[Segment] = []
         q_ready = _ready_pose(ctx, p.arm, flight, q_start)
         if q_ready is not None:
@@ -322,6 +329,22 @@ class Receive(Skill):
         }
         segments += [approach, catch, hold_seg]
         return SkillPlan(tuple(segments), icpt.q.copy(), margins)
+
+    def _plan_learned(
+        self, ctx: PlanContext, q_start: FloatArray, flight: Flight, box_half: float, mass: float
+    ) -> SkillPlan:
+        """``policy: lpt | diffusion`` (module docstring; :mod:`yori.skills.builtin.receive_learned`)."""
+        from yori.exceptions import MissingExtraError
+
+        try:
+            from yori.skills.builtin.receive_learned import learned_plan
+
+            return learned_plan(self, ctx, q_start, flight, box_half, mass)
+        except MissingExtraError as exc:
+            p = self.params
+            raise PolicyUnavailable(
+                f"receive policy {p.policy!r} ({POLICIES[p.policy]}): {exc}; 'mpc' needs nothing"
+            ) from exc
 
 
 def _ready_pose(ctx: PlanContext, arm: str, flight: Flight, q0: FloatArray) -> FloatArray | None:
