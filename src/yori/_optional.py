@@ -20,6 +20,7 @@ _EXTRAS: dict[str, tuple[str, str]] = {
     "can": ("python-can", "can"),
     "serial": ("pyserial", "can"),
     "mcap": ("mcap", "mcap"),
+    "ompl": ("ompl", "paths"),
     "torch": ("torch", "learning"),
     "PIL": ("pillow", "learning"),
     "matplotlib": ("matplotlib", "plot"),

@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 
 from yori._optional import require
 
-__all__ = ["CollisionChecker", "Contact"]
+__all__ = ["CollisionChecker", "Contact", "StateQuery"]
 
 FloatArray = NDArray[np.float64]
 PART_BITS = {"left": 8, "right": 16, "torso": 32}
@@ -57,6 +57,26 @@ class _Masks(NamedTuple):
     conaffinity: NDArray[np.int32]
     load: NDArray[np.bool_]
     owner: NDArray[np.int_]
+
+
+@dataclass(frozen=True)
+class StateQuery:
+    """A prepared whole-robot state check (see :meth:`CollisionChecker.state_query`): the
+    collision filter that also generates robot-robot pairs, which geom pairs count, and how
+    each carried body rides on the last link of its arm."""
+
+    contype: NDArray[np.int32]
+    conaffinity: NDArray[np.int32]
+    mine: NDArray[np.bool_]
+    skip: NDArray[np.bool_]
+    owner: NDArray[np.int_]
+    load: NDArray[np.bool_]
+    loads: tuple[tuple[int, int, FloatArray], ...]
+    """(load body id, carrying link body id, link_T_body) of each carried body."""
+
+
+ARM_LINK = {"left": "left_link6", "right": "right_link6"}
+"""The body a carried load rides on (the tool changer's link)."""
 
 
 class CollisionChecker:
@@ -262,6 +282,151 @@ class CollisionChecker:
             if found:
                 return i, max(found, key=lambda c: c.depth)
         return None
+
+
+    # whole-robot state checks (planning): arm-arm and arm-self pairs too ------------------
+    def self_pairs(self) -> NDArray[np.bool_]:
+        """(ngeom, ngeom) robot geom pairs that count as self contact: different bodies that
+        are not parent and child (adjacent links: MuJoCo's parent filter never generates them)
+        and do not touch at the home pose (pairs built in contact, none in the shipped robot)."""
+        if getattr(self, "_self_pairs", None) is None:
+            mj, m, d = self._mj, self.model, self.data
+            robot = self._robot_geom
+            body = self._geom_body
+            parent = m.body_parentid[body]
+            ok = robot[:, None] & robot[None, :] & (body[:, None] != body[None, :])
+            ok &= (parent[:, None] != body[None, :]) & (parent[None, :] != body[:, None])
+            self.model.geom_contype[:] = np.where(robot, 2, 1)
+            self.model.geom_conaffinity[:] = np.where(robot, 3, 2)
+            self._applied = None
+            keep = d.qpos.copy()
+            d.qpos[self._qadr_array] = 0.0
+            mj.mj_kinematics(m, d)
+            mj.mj_collision(m, d)
+            for g1, g2 in d.contact.geom[: d.ncon]:
+                ok[g1, g2] = ok[g2, g1] = False
+            d.qpos[:] = keep
+            self._self_pairs = ok
+        return self._self_pairs
+
+    def state_query(
+        self,
+        q: FloatArray,
+        carried: Mapping[str, FloatArray],
+        holders: Mapping[str, str],
+        ignore: Iterable[str] = (),
+    ) -> StateQuery:
+        """Prepare :meth:`valid` / :meth:`state_contacts` for one motion.
+
+        ``carried`` (body -> world pose at configuration ``q``) and ``holders`` (body -> arm)
+        name what the arms hold: each load rides rigidly on its arm's last link from here on,
+        and counts against the cell, the other arm, the torso and the other arm's load. Every
+        robot geom also counts against every other robot geom except its own body, its parent
+        and child, and the pairs of :meth:`self_pairs`. ``ignore``: bodies left out entirely.
+        Free bodies not carried stay where :meth:`place` put them."""
+        mj, m, d = self._mj, self.model, self.data
+        self.self_pairs()
+        masks = self._masks(carried, ignore, None, holders)
+        robot_bits = sum(PART_BITS.values())
+        contype = np.where(self._robot_geom, self._contype, masks.contype)
+        conaffinity = np.where(self._robot_geom, 1 | robot_bits, masks.conaffinity)
+        skip = masks.skip
+        contype = np.where(skip, 0, contype).astype(self._contype.dtype)
+        conaffinity = np.where(skip, 0, conaffinity).astype(self._conaffinity.dtype)
+        d.qpos[self._qadr_array] = q
+        mj.mj_kinematics(m, d)
+        loads = []
+        for name, T in carried.items():
+            arm = holders.get(name)
+            if arm not in ARM_LINK or name not in self._body_id:
+                continue
+            link = self._body_id[ARM_LINK[arm]]
+            world_T_link = _pose(d.xpos[link], d.xmat[link])
+            loads.append((self._body_id[name], link, np.linalg.solve(world_T_link, T)))
+        return StateQuery(
+            contype, conaffinity, masks.mine, skip, masks.owner, masks.load, tuple(loads)
+        )
+
+    def state_contacts(self, q: FloatArray, query: StateQuery) -> list[Contact]:
+        """Every counting contact at ``q`` (11 joints) under ``query``: robot or load against
+        the cell, a load against the other arm / torso / load, and arm-arm / arm-self."""
+        if self._collide(q, query) == 0:
+            return []
+        keep, ours, other, dist = self._counting(query)
+        m = self.model
+        return [
+            Contact(_name(m, int(ours[k])), _name(m, int(other[k])), float(-dist[k]))
+            for k in np.flatnonzero(keep)
+        ]
+
+    def valid(self, q: FloatArray, query: StateQuery) -> bool:
+        """Whether ``q`` is free of every contact :meth:`state_contacts` counts (the fast
+        path a sampling planner calls for each state)."""
+        return self._collide(q, query) == 0 or not bool(self._counting(query)[0].any())
+
+    def _collide(self, q: FloatArray, query: StateQuery) -> int:
+        mj, m, d = self._mj, self.model, self.data
+        d.qpos[self._qadr_array] = q
+        if self._applied is not query:
+            m.geom_contype[:] = query.contype
+            m.geom_conaffinity[:] = query.conaffinity
+            self._applied = query
+        mj.mj_kinematics(m, d)
+        for body, link, link_T_body in query.loads:
+            self._carry(body, _pose(d.xpos[link], d.xmat[link]) @ link_T_body)
+        mj.mj_collision(m, d)
+        return int(d.ncon)
+
+    def _counting(self, query: StateQuery) -> tuple[NDArray[np.bool_], Any, Any, Any]:
+        """Which of the last query's contacts count, with each one's robot-side geom, the other
+        geom and the signed distance."""
+        d = self.data
+        geom = d.contact.geom[: d.ncon]
+        dist = d.contact.dist[: d.ncon]
+        g1, g2 = geom[:, 0], geom[:, 1]
+        mine, load, owner = query.mine, query.load, query.owner
+        both = mine[g1] & mine[g2]
+        load_pair = both & (load[g1] | load[g2]) & (owner[g1] != owner[g2])
+        limit = np.where(load_pair, -ARM_PENETRATION, -PENETRATION)
+        pair = (mine[g1] != mine[g2]) | self.self_pairs()[g1, g2] | load_pair
+        first = np.where(both, load[g1] | ~load[g2], mine[g1])  # a load is ours, else g1
+        return (dist < limit) & pair, np.where(first, g1, g2), np.where(first, g2, g1), dist
+
+    def _carry(self, body: int, T: FloatArray) -> None:
+        """Move carried ``body`` (and its geoms) to world pose ``T`` after the kinematics
+        (cheaper than a second kinematics pass; the collision pass reads only these)."""
+        m, d = self.model, self.data
+        R, p = T[:3, :3], T[:3, 3]
+        d.xpos[body] = p
+        d.xmat[body] = R.reshape(9)
+        adr, num = int(m.body_geomadr[body]), int(m.body_geomnum[body])
+        if adr < 0:
+            return
+        local = self._local_geoms(body, adr, num)
+        for k in range(num):
+            Rg, pg = local[k]
+            d.geom_xpos[adr + k] = R @ pg + p
+            d.geom_xmat[adr + k] = (R @ Rg).reshape(9)
+
+    def _local_geoms(self, body: int, adr: int, num: int) -> list[tuple[FloatArray, FloatArray]]:
+        memo: dict[int, list[tuple[FloatArray, FloatArray]]] = self.__dict__.setdefault(
+            "_local_memo", {}
+        )
+        if body not in memo:
+            out = []
+            for g in range(adr, adr + num):
+                R = np.zeros(9)
+                self._mj.mju_quat2Mat(R, self.model.geom_quat[g])
+                out.append((R.reshape(3, 3), np.array(self.model.geom_pos[g])))
+            memo[body] = out
+        return memo[body]
+
+
+def _pose(p: FloatArray, xmat: FloatArray) -> FloatArray:
+    T = np.eye(4)
+    T[:3, :3] = np.asarray(xmat).reshape(3, 3)
+    T[:3, 3] = p
+    return T
 
 
 def _quaternions(poses: list[FloatArray]) -> list[FloatArray]:
