@@ -127,6 +127,7 @@ class CollisionChecker:
         self._contype = np.where(robot, 2 | part, 1).astype(m.geom_contype.dtype)
         self._conaffinity = np.where(robot, 1, 2).astype(m.geom_conaffinity.dtype)
         self._applied: Any = None
+        self._body_filter = (m.body_contype.copy(), m.body_conaffinity.copy())
 
     def reset(self) -> None:
         """Back to the scene's initial state (every body where the scene file puts it)."""
@@ -193,6 +194,8 @@ class CollisionChecker:
         if self._applied is not masks:
             self.model.geom_contype[:] = masks.contype
             self.model.geom_conaffinity[:] = masks.conaffinity
+            self.model.body_contype[:] = self._body_filter[0]  # as compiled (see _collide)
+            self.model.body_conaffinity[:] = self._body_filter[1]
             self._applied = masks
 
     def _query(
@@ -283,21 +286,21 @@ class CollisionChecker:
                 return i, max(found, key=lambda c: c.depth)
         return None
 
-
     # whole-robot state checks (planning): arm-arm and arm-self pairs too ------------------
     def self_pairs(self) -> NDArray[np.bool_]:
-        """(ngeom, ngeom) robot geom pairs that count as self contact: different bodies that
-        are not parent and child (adjacent links: MuJoCo's parent filter never generates them)
-        and do not touch at the home pose (pairs built in contact, none in the shipped robot)."""
+        """(ngeom, ngeom) robot geom pairs that count as self contact: different bodies at
+        least three joints apart in the tree (adjacent links and the actuator stack of one
+        joint group -- the shoulder's yaw, pitch and roll cylinders, which overlap as the
+        joints turn -- are left out) that do not touch at the home pose."""
         if getattr(self, "_self_pairs", None) is None:
             mj, m, d = self._mj, self.model, self.data
             robot = self._robot_geom
             body = self._geom_body
-            parent = m.body_parentid[body]
             ok = robot[:, None] & robot[None, :] & (body[:, None] != body[None, :])
-            ok &= (parent[:, None] != body[None, :]) & (parent[None, :] != body[:, None])
-            self.model.geom_contype[:] = np.where(robot, 2, 1)
-            self.model.geom_conaffinity[:] = np.where(robot, 3, 2)
+            up = m.body_parentid[body]
+            for near in (up, m.body_parentid[up]):  # parent and grandparent, both ways
+                ok &= (near[:, None] != body[None, :]) & (near[None, :] != body[:, None])
+            self._apply(np.where(robot, 2, 1), np.where(robot, 3, 2))
             self._applied = None
             keep = d.qpos.copy()
             d.qpos[self._qadr_array] = 0.0
@@ -335,14 +338,15 @@ class CollisionChecker:
         conaffinity = np.where(skip, 0, conaffinity).astype(self._conaffinity.dtype)
         d.qpos[self._qadr_array] = q
         mj.mj_kinematics(m, d)
-        loads = []
+        loads: list[tuple[int, int, FloatArray]] = []
         for name, T in carried.items():
             arm = holders.get(name)
             if arm not in ARM_LINK or name not in self._body_id:
                 continue
             link = self._body_id[ARM_LINK[arm]]
             world_T_link = _pose(d.xpos[link], d.xmat[link])
-            loads.append((self._body_id[name], link, np.linalg.solve(world_T_link, T)))
+            link_T_body = np.asarray(np.linalg.solve(world_T_link, T), dtype=float)
+            loads.append((self._body_id[name], link, link_T_body))
         return StateQuery(
             contype, conaffinity, masks.mine, skip, masks.owner, masks.load, tuple(loads)
         )
@@ -368,8 +372,7 @@ class CollisionChecker:
         mj, m, d = self._mj, self.model, self.data
         d.qpos[self._qadr_array] = q
         if self._applied is not query:
-            m.geom_contype[:] = query.contype
-            m.geom_conaffinity[:] = query.conaffinity
+            self._apply(query.contype, query.conaffinity)
             self._applied = query
         mj.mj_kinematics(m, d)
         for body, link, link_T_body in query.loads:
@@ -391,6 +394,18 @@ class CollisionChecker:
         pair = (mine[g1] != mine[g2]) | self.self_pairs()[g1, g2] | load_pair
         first = np.where(both, load[g1] | ~load[g2], mine[g1])  # a load is ours, else g1
         return (dist < limit) & pair, np.where(first, g1, g2), np.where(first, g2, g1), dist
+
+    def _apply(self, contype: NDArray[np.integer], conaffinity: NDArray[np.integer]) -> None:
+        """Set the geoms' collision filter and the bodies' to match: MuJoCo skips a body pair
+        by the bodies' masks (the OR of their geoms' masks, as compiled) before it looks at the
+        geoms, so robot-robot pairs need them widened (:meth:`_filter` puts them back)."""
+        m = self.model
+        m.geom_contype[:] = contype
+        m.geom_conaffinity[:] = conaffinity
+        m.body_contype[:] = 0
+        m.body_conaffinity[:] = 0
+        np.bitwise_or.at(m.body_contype, self._geom_body, m.geom_contype)
+        np.bitwise_or.at(m.body_conaffinity, self._geom_body, m.geom_conaffinity)
 
     def _carry(self, body: int, T: FloatArray) -> None:
         """Move carried ``body`` (and its geoms) to world pose ``T`` after the kinematics

@@ -71,9 +71,7 @@ class PathPlanner:
             raise UnknownNameError("joint group", group, GROUPS)
         names = self.limits.joint_names
         arms = ("left", "right") if group == "both" else (group,)
-        return tuple(
-            i for i, n in enumerate(names) if n == "waist" or n.split("_", 1)[0] in arms
-        )
+        return tuple(i for i, n in enumerate(names) if n == "waist" or n.split("_", 1)[0] in arms)
 
     def plan(
         self,
@@ -201,7 +199,7 @@ class _Query:
             left = budget - (time.perf_counter() - t0)
             piece, _ = self.search(a, b, left, self.planner.dense_step)
             if piece is None or any(
-                self.first_invalid(p, r) is not None for p, r in zip(piece, piece[1:])
+                self.first_invalid(p, r) is not None for p, r in zip(piece, piece[1:], strict=False)
             ):
                 blocker = self.blocker([bad], "path")
                 return self.result(out, t0, PathFailure(FailureReason.DENSE_CHECK, blocker), raw)
