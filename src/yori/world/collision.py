@@ -75,6 +75,26 @@ class StateQuery:
     """(load body id, carrying link body id, link_T_body) of each carried body."""
 
 
+SELF_BITS = {
+    "base": 256,
+    "waist_link": 512,
+    "left_upper": 1024,
+    "left_lower": 2048,
+    "right_upper": 4096,
+    "right_lower": 8192,
+}
+"""Self-contact groups of the robot's bodies (upper: links 2-3, lower: links 4-6 of an arm)."""
+SELF_PARTNERS = {
+    "base": ("left_upper", "left_lower", "right_upper", "right_lower"),
+    "waist_link": ("left_lower", "right_lower"),
+    "left_upper": ("base", "right_upper", "right_lower", "left_lower"),
+    "right_upper": ("base", "left_upper", "left_lower", "right_lower"),
+    "left_lower": ("base", "waist_link", "left_upper", "right_upper", "right_lower"),
+    "right_lower": ("base", "waist_link", "right_upper", "left_upper", "left_lower"),
+}
+"""Which groups' geoms may touch (symmetric)."""
+
+
 ARM_LINK = {"left": "left_link6", "right": "right_link6"}
 """The body a carried load rides on (the tool changer's link)."""
 
@@ -312,6 +332,26 @@ class CollisionChecker:
             self._self_pairs = ok
         return self._self_pairs
 
+    def _self_bits(self) -> tuple[NDArray[np.int_], NDArray[np.int_]]:
+        """Per robot geom, its group's self-contact bit and the bits of the groups it may touch:
+        the broad phase then never generates the pairs of one joint stack (the waist's shoulder
+        actuators against the upper arms, whose cylinders overlap by construction) nor links of
+        one group; :meth:`self_pairs` then drops the few remaining adjacent pairs."""
+        m = self.model
+        names = [m.body(int(b)).name for b in self._geom_body]
+        group = []
+        for name, robot in zip(names, self._robot_geom, strict=True):
+            if not robot:
+                group.append("")
+            elif name in ("base", "waist_link"):
+                group.append(name)
+            else:
+                side, link = name.split("_link", 1)
+                group.append(side + ("_upper" if int(link) <= 3 else "_lower"))
+        own = np.array([SELF_BITS.get(g, 0) for g in group])
+        partners = np.array([sum(SELF_BITS[p] for p in SELF_PARTNERS.get(g, ())) for g in group])
+        return own, partners
+
     def state_query(
         self,
         q: FloatArray,
@@ -330,9 +370,9 @@ class CollisionChecker:
         mj, m, d = self._mj, self.model, self.data
         self.self_pairs()
         masks = self._masks(carried, ignore, None, holders)
-        robot_bits = sum(PART_BITS.values())
-        contype = np.where(self._robot_geom, self._contype, masks.contype)
-        conaffinity = np.where(self._robot_geom, 1 | robot_bits, masks.conaffinity)
+        own, partners = self._self_bits()
+        contype = np.where(self._robot_geom, self._contype | own, masks.contype)
+        conaffinity = np.where(self._robot_geom, 1 | partners, masks.conaffinity)
         skip = masks.skip
         contype = np.where(skip, 0, contype).astype(self._contype.dtype)
         conaffinity = np.where(skip, 0, conaffinity).astype(self._conaffinity.dtype)
