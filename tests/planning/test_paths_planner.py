@@ -206,3 +206,35 @@ def test_bad_input_is_a_clear_error(planner: PathPlanner) -> None:
     res = planner.plan(START, far, "left")
     assert res.failure is not None and res.failure.reason is FailureReason.OUT_OF_LIMITS
     assert "waist" in res.failure.detail
+
+
+def _box_on_left(cell: Any, q: np.ndarray) -> dict[str, np.ndarray]:
+    import mujoco
+
+    ch = cell.collisions()
+    ch.data.qpos[ch._qadr_array] = q
+    mujoco.mj_kinematics(ch.model, ch.data)
+    b = ch.model.body("left_link6").id
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = ch.data.xmat[b].reshape(3, 3), ch.data.xpos[b]
+    off = np.eye(4)
+    off[2, 3] = 0.16
+    return {"box": T @ off}
+
+
+def test_both_arms_with_a_held_box(cell: Any, planner: PathPlanner) -> None:
+    ch = cell.collisions()
+    box = _box_on_left(cell, START)
+    holders = {"box": "left"}
+    goal = GOAL.copy()
+    goal[6:] = [1.0, -1.2, -0.5, -0.8, 1.0]
+    query = ch.state_query(START, box, holders)
+    line = _dense(START, goal)
+    assert any(c.robot_geom == "box/body" for q in line for c in ch.state_contacts(q, query))
+    res = planner.plan(START, goal, "both", carried=box, holders=holders, seed=2, budget=5.0)
+    assert res.ok, res.failure
+    assert len(res.joint_names) == 11 and len(res.waypoints) >= 3
+    states = np.vstack(
+        [_dense(a, b) for a, b in zip(res.waypoints, res.waypoints[1:], strict=False)]
+    )
+    assert all(ch.valid(q, query) for q in states)
