@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from collections import Counter
 from pathlib import Path
 from typing import Any
 
@@ -54,10 +55,14 @@ def _state_cost(ch: Any, lim: Any, rng: np.random.Generator) -> None:
         ("box in the left hand", _box_on_left(ch, np.zeros(11)), {"box": "left"}),
     ):
         query = ch.state_query(np.zeros(11), carried, holders)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         ok = [ch.valid(q, query) for q in qs]
         us = (time.perf_counter() - t0) / len(qs) * 1e6
-        print(f"state check, {label:22s} {us:7.1f} us/state   ({np.mean(ok):.0%} valid)")
+        cpu = (time.process_time() - c0) / len(qs) * 1e6
+        print(
+            f"state check, {label:22s} {us:6.1f} us/state wall, {cpu:6.1f} us CPU "
+            f"({np.mean(ok):.0%} valid)"
+        )
 
 
 def _queries(ch: Any, lim: Any, group: str, n: int, rng: np.random.Generator) -> list[Any]:
@@ -92,10 +97,15 @@ def _pct(x: list[float], p: float) -> float:
 
 def _run(pp: PathPlanner, group: str, queries: list[Any], budget: float, seed: int) -> None:
     times, searched, ratio, raw, repaired, ok = [], [], [], [], 0, 0
+    cpu: list[float] = []
+    failures: Counter[str] = Counter()
     for k, (a, b, carried, holders) in enumerate(queries):
+        c0 = time.process_time()
         r = pp.plan(a, b, group, carried=carried, holders=holders, budget=budget, seed=seed + k)
+        cpu.append(time.process_time() - c0)
         times.append(r.planning_time)
         if not r.ok:
+            failures[str(r.failure)] += 1
             continue
         ok += 1
         repaired += r.repaired
@@ -107,7 +117,8 @@ def _run(pp: PathPlanner, group: str, queries: list[Any], budget: float, seed: i
     name = {"left": "left arm + waist", "both": "both arms + waist + box"}[group]
     print(
         f"{name:26s} {ok}/{n} ok ({ok / n:.1%}); all: median {_pct(times, 50):.0f} ms, "
-        f"p95 {_pct(times, 95):.0f} ms, max {_pct(times, 100):.0f} ms"
+        f"p95 {_pct(times, 95):.0f} ms, max {_pct(times, 100):.0f} ms (CPU median "
+        f"{_pct(cpu, 50):.0f} ms, p95 {_pct(cpu, 95):.0f} ms)"
     )
     print(
         f"{'':26s} searched {len(searched)}: median {_pct(searched, 50):.0f} ms, p95 "
@@ -117,6 +128,8 @@ def _run(pp: PathPlanner, group: str, queries: list[Any], budget: float, seed: i
         f"simplification median {np.median(raw) if raw else 0:.0f}; "
         f"dense re-check repaired {repaired} segment(s)"
     )
+    for text, count in failures.most_common():
+        print(f"{'':26s} failed x{count}: {text}")
 
 
 def main() -> None:

@@ -416,7 +416,7 @@ class CollisionChecker:
             self._applied = query
         mj.mj_kinematics(m, d)
         for body, link, link_T_body in query.loads:
-            self._carry(body, _pose(d.xpos[link], d.xmat[link]) @ link_T_body)
+            self._carry(body, link, link_T_body)
         mj.mj_collision(m, d)
         return int(d.ncon)
 
@@ -447,33 +447,31 @@ class CollisionChecker:
         np.bitwise_or.at(m.body_contype, self._geom_body, m.geom_contype)
         np.bitwise_or.at(m.body_conaffinity, self._geom_body, m.geom_conaffinity)
 
-    def _carry(self, body: int, T: FloatArray) -> None:
-        """Move carried ``body`` (and its geoms) to world pose ``T`` after the kinematics
-        (cheaper than a second kinematics pass; the collision pass reads only these)."""
+    def _carry(self, body: int, link: int, link_T_body: FloatArray) -> None:
+        """Move carried ``body`` (and its geoms) to ``link``'s pose times ``link_T_body`` after
+        the kinematics (cheaper than a second kinematics pass; collision reads only these)."""
         m, d = self.model, self.data
-        R, p = T[:3, :3], T[:3, 3]
+        R_link = d.xmat[link].reshape(3, 3)
+        R = R_link @ link_T_body[:3, :3]
+        p = R_link @ link_T_body[:3, 3] + d.xpos[link]
         d.xpos[body] = p
         d.xmat[body] = R.reshape(9)
         adr, num = int(m.body_geomadr[body]), int(m.body_geomnum[body])
         if adr < 0:
             return
-        local = self._local_geoms(body, adr, num)
-        for k in range(num):
-            Rg, pg = local[k]
-            d.geom_xpos[adr + k] = R @ pg + p
-            d.geom_xmat[adr + k] = (R @ Rg).reshape(9)
+        local_R, local_p = self._local_geoms(body, adr, num)
+        d.geom_xpos[adr : adr + num] = local_p @ R.T + p
+        d.geom_xmat[adr : adr + num] = (R @ local_R).reshape(num, 9)
 
-    def _local_geoms(self, body: int, adr: int, num: int) -> list[tuple[FloatArray, FloatArray]]:
-        memo: dict[int, list[tuple[FloatArray, FloatArray]]] = self.__dict__.setdefault(
-            "_local_memo", {}
-        )
+    def _local_geoms(self, body: int, adr: int, num: int) -> tuple[FloatArray, FloatArray]:
+        """Rotations (num, 3, 3) and positions (num, 3) of ``body``'s geoms in its frame."""
+        memo: dict[int, tuple[FloatArray, FloatArray]] = self.__dict__.setdefault("_local_memo", {})
         if body not in memo:
-            out = []
-            for g in range(adr, adr + num):
-                R = np.zeros(9)
-                self._mj.mju_quat2Mat(R, self.model.geom_quat[g])
-                out.append((R.reshape(3, 3), np.array(self.model.geom_pos[g])))
-            memo[body] = out
+            rots = np.zeros((num, 9))
+            for k in range(num):
+                self._mj.mju_quat2Mat(rots[k], self.model.geom_quat[adr + k])
+            pos = np.array(self.model.geom_pos[adr : adr + num], dtype=float)
+            memo[body] = (rots.reshape(num, 3, 3), pos)
         return memo[body]
 
 
