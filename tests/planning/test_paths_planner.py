@@ -238,3 +238,18 @@ def test_both_arms_with_a_held_box(cell: Any, planner: PathPlanner) -> None:
         [_dense(a, b) for a, b in zip(res.waypoints, res.waypoints[1:], strict=False)]
     )
     assert all(ch.valid(q, query) for q in states)
+
+
+def test_dense_recheck_repairs_a_coarsely_checked_path(cell: Any) -> None:
+    # OMPL checking motions every 0.5 rad misses thin contacts; the dense re-check finds and
+    # re-plans those segments, so the result is still clear at the fine resolution
+    ch = cell.collisions()
+    coarse = PathPlanner(ch, cell.limits, motion_step=0.5)
+    res = coarse.plan(START, GOAL, "left", seed=1, budget=5.0)
+    assert res.ok, res.failure
+    assert res.repaired >= 1 and res.dense_step == DENSE_STEP
+    query = ch.state_query(START, {}, {})
+    states = np.vstack(
+        [_dense(a, b) for a, b in zip(res.waypoints, res.waypoints[1:], strict=False)]
+    )
+    assert all(ch.valid(q, query) for q in states)

@@ -189,7 +189,13 @@ class _Query:
         return None
 
     def dense(self, states: list[FloatArray], raw: int, t0: float, budget: float) -> PathResult:
-        """Re-check every segment densely; re-plan a failing one at the dense resolution."""
+        """Re-check every segment densely; re-plan a failing one at the dense resolution.
+
+        A vertex the simplifier left in contact (its partial shortcuts check the motions they
+        make, at the coarse resolution) is dropped first: its neighbours' segment is then
+        checked, and re-planned when it fails, like any other."""
+        clear = [q for q in states[1:-1] if self.valid_full(q)]
+        states = [states[0], *clear, states[-1]]
         out = [states[0]]
         for a, b in zip(states[:-1], states[1:], strict=True):
             bad = self.first_invalid(a, b)
