@@ -179,7 +179,7 @@ class Cell:
         predicted: list[PredictedStep] | None = None,
     ) -> Any:
         """Run the plan; returns :class:`~yori.engine.runtime.executor.ExecutionResult`."""
-        from yori.engine.runtime.executor import Executor
+        from yori.engine.runtime.executor import ExecutionOptions, Executor
         from yori.world.appliances import CellAppliances
 
         if backend is None:
@@ -192,19 +192,22 @@ class Cell:
             # step from the configuration it was planned from; otherwise -- a retry, a recovery
             # -- the step plans afresh from where the robot is)
             validated = {s.key: (s.plan, s.after) for s in (predicted or ()) if s.plan is not None}
+            options = ExecutionOptions(
+                realtime=realtime,
+                fast_forward=fast_forward,
+                estimate=estimate,
+                progress=progress,
+                observers=observers,
+            )
             executor = Executor(
                 self.plan.root,
                 self.context(),
                 backend,
                 make_skill,
+                options,
                 appliances=CellAppliances(self.layout),
                 log=log,
-                realtime=realtime,
-                fast_forward=fast_forward,
-                observers=observers,
-                estimate=estimate,
                 validated=validated,
-                progress=progress,
             )
             return executor.run()
         finally:

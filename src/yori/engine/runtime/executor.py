@@ -10,29 +10,31 @@ channels) to the end.
 
 from __future__ import annotations
 
-import enum
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
-from yori.control.inverse_dynamics import InverseDynamicsController
 from yori.control.profile import ControlProfile
 from yori.control.reference import Reference
 from yori.control.safety import SafetyGuard, SafetyLimits
+from yori.engine.runtime.command import CommandLaw
 from yori.engine.runtime.composites import make_runner
-from yori.engine.runtime.handover import Handover
 from yori.engine.runtime.log_sink import LogSink
+from yori.engine.runtime.run import ExecutionOptions, ExecutionResult, RunStatus
 from yori.engine.runtime.runners import Runner, hold_all
+from yori.engine.runtime.stop_signals import (
+    ignore_stop_signals,
+    interrupt_reason,
+    restore_signals,
+)
 from yori.hardware.backend import Backend, BackendFault, JointCommand
-from yori.robot.model import RobotModel
-from yori.skills.base import Action, ControlMode, Outcome, Status
+from yori.skills.base import Action, ControlMode, Status
 from yori.skills.context import PlanContext, Runtime
-from yori.world.loads import Payload, loaded_model, payload
 
-__all__ = ["ExecutionResult", "Executor"]
+__all__ = ["ExecutionOptions", "ExecutionResult", "Executor", "RunStatus"]
 
 APPLIANCE_PERIOD = 0.02
 FAST_FORWARD_MIN = 0.5
@@ -51,34 +53,19 @@ OBJECT_LOG_KEEP = 1.0
 """... or this long (s) after: a resting object costs the log one message a second."""
 
 
-class RunStatus(enum.StrEnum):
-    """How a run ended."""
-
-    COMPLETED = "completed"
-    FAILED = "failed"
-    """A step failed (or the run exceeded its time limit)."""
-    FAULTED = "faulted"
-    """The safety guard, the backend or an appliance stopped the run."""
-    INTERRUPTED = "interrupted"
-    """Stopped by SIGINT (Ctrl-C)."""
-    TERMINATED = "terminated"
-    """Stopped by SIGTERM or SIGHUP (``docker stop``, systemd, a closed terminal)."""
-
-
 @dataclass
-class ExecutionResult:
-    """How a run ended."""
+class _End:
+    """How the run is ending, filled in by the tick that ends it."""
 
-    status: RunStatus
-    duration: float
-    outcomes: list[tuple[str, Any, Outcome]] = field(default_factory=list)
+    status: RunStatus = RunStatus.COMPLETED
     reason: str = ""
     fault: Any = None
-    max_tracking_error: float = 0.0
-    """Largest joint tracking error (rad) under stiff control (compliant arms excluded)."""
-    wall_time: float = 0.0
-    fast_forwarded: float = 0.0
-    """Simulated seconds of idle waits skipped without stepping the physics."""
+    done: bool = False
+    max_err: float = 0.0
+    next_appliance: float = 0.0
+
+    def finish(self, status: RunStatus, reason: str, fault: Any = None) -> None:
+        self.status, self.reason, self.fault, self.done = status, reason, fault, True
 
 
 class Executor:
@@ -90,53 +77,28 @@ class Executor:
         ctx: PlanContext,
         backend: Backend,
         factory: Callable[[Any], Any],
+        options: ExecutionOptions | None = None,
         *,
         appliances: Any = None,
         log: LogSink | None = None,
-        realtime: bool = False,
-        fast_forward: bool = True,
-        observers: tuple[Callable[[Runtime], None], ...] = (),
-        estimate: float | None = None,
         validated: dict[Any, Any] | None = None,
-        progress: Callable[[str], None] | None = None,
-        max_duration: float = 3600.0,
     ) -> None:
         self.root = root
         self.ctx = ctx
         self.backend = backend
         self.factory = factory
+        self.options = options or ExecutionOptions()
         self.appliances = appliances
         self.log = log
-        self.realtime = realtime
-        self.fast_forward = fast_forward
-        self.observers = observers
-        self.estimate = estimate
         self.validated = dict(validated or {})
         """Pre-planned (plan, belief after) per call key, from the checks (see Cell.execute)."""
-        """Planned duration of the whole run (s), for the progress display."""
-        """Called with the runtime after every simulated tick (video, probes)."""
         self.skipped = 0.0
         """Simulated seconds fast-forwarded through idle waits."""
-        self.progress = progress
-        self.max_duration = max_duration
         self.events: list[dict[str, Any]] = []
-        self._models: dict[tuple[Any, ...], RobotModel] = {}
-        desc = ctx.planner.robot.description
-        self._arm_joints = {arm: list(desc.chain_indices(arm))[1:] for arm in ("left", "right")}
         # gains, compliant arm and guard limits: one profile for every backend (and validate)
-        self._profile = ControlProfile.for_robot(desc)
-        self._kp, self._kd = self._profile.kp, self._profile.kd
-        self._load_keys: dict[str, tuple[str, float]] = {}
-        self._handover = Handover(self._arm_joints)
+        self._profile = ControlProfile.for_robot(ctx.planner.robot.description)
+        self._law = CommandLaw(ctx, self._profile)
         self._objects_logged: dict[str, tuple[float, np.ndarray]] = {}
-
-    # ---------------------------------------------------------------------------------------
-    def _model(self, payloads: dict[str, Payload]) -> RobotModel:
-        """The robot model with what each arm carries (mass, centre and inertia, tool frame)."""
-        key = tuple(sorted(payloads.items()))
-        if key not in self._models:
-            self._models[key] = loaded_model(self.ctx.planner.robot, dict(key))
-        return self._models[key]
 
     def _log_objects(self, backend: Backend, t: float) -> None:
         """Object poses of a simulated cell (a backend with ``objects``: hardware has no such
@@ -169,10 +131,16 @@ class Executor:
                 arms=tuple(fields.get("arms", ())),
                 message=str(fields.get("message", "")),
             )
-        if self.progress is not None and kind in ("step_started", "step_failed", "fault", "retry"):
+        if self.options.progress is not None and kind in (
+            "step_started",
+            "step_failed",
+            "fault",
+            "retry",
+        ):
             arms = "/".join(fields.get("arms", ())) or "-"
-            left = f" (~{max(self.estimate - t, 0.0):.0f} s left)" if self.estimate else ""
-            self.progress(
+            estimate = self.options.estimate
+            left = f" (~{max(estimate - t, 0.0):.0f} s left)" if estimate else ""
+            self.options.progress(
                 f"[{t:8.2f} s] {kind:14s} {fields.get('step', ''):12s} {arms:10s} "
                 f"{fields.get('name', '')} {fields.get('message', '')}".rstrip()
                 + left
@@ -185,7 +153,7 @@ class Executor:
         if action.kind == "attach" and action.arm is not None:
             if cell is not None:
                 cell.attach(action.arm, action.target)
-            rt.payloads[action.arm] = self._payload(action.target)
+            rt.payloads[action.arm] = self._law.payload(action.target)
         elif action.kind == "detach" and action.arm is not None:
             if cell is not None:
                 cell.detach(action.arm)
@@ -193,7 +161,7 @@ class Executor:
             loads.pop(action.arm, None)
             held = self.ctx.state.held
             for arm in [a for a in loads if a in held]:  # let go into a held container
-                loads[arm] = self._payload(held[arm].name)
+                loads[arm] = self._law.payload(held[arm].name)
         elif action.kind == "throw":
             if cell is None:
                 rt.stop = "receive needs the simulated box: no perception on hardware yet"
@@ -205,46 +173,43 @@ class Executor:
                 rt.stop = problem
         self._emit("action", rt.t, name=f"{action.kind} {action.target}", message=action.command)
 
-    def _command(self, rt: Runtime, controllers: dict[Any, Any]) -> JointCommand:
-        """Inverse dynamics on every joint; compliant arms' joints from the impedance law.
-
-        Controllers are built once per (payload, compliance) combination and reused: they are
-        cheap, but not free at 1 kHz. Impedance gains: the rotational stiffness is low and the
-        apparent inertia matches the light BEAR wrist (Koala) so the damping stays stable at
-        1 kHz (a larger apparent inertia drives the wrist roll unstable).
-        """
-        payloads = self._sync_payloads(rt)
-        pkey = tuple(sorted(payloads.items()))
-        model = self._model(payloads)
-        ref = self._handover.reference(rt)
-        rt.tracked = ref.q
-        stiff = controllers.get(("id", pkey))
-        if stiff is None:
-            stiff = controllers[("id", pkey)] = InverseDynamicsController(
-                model, kp=self._kp, kd=self._kd
-            )
-        tau = stiff.compute(rt.state, ref).tau_ff
-        compliant = {arm: m for arm, m in rt.modes.items() if m.kind == "compliant"}
-        if not compliant:
-            return JointCommand.torque(tau)
-        ckey = ("imp", pkey, tuple(sorted((a, m.stiffness) for a, m in compliant.items())))
-        imp = controllers.get(ckey)
-        if imp is None:
-            stiffness = {arm: m.stiffness for arm, m in compliant.items()}
-            imp = controllers[ckey] = self._profile.impedance(model, stiffness)
-        tau_c = imp.compute(rt.state, ref).tau_ff
-        for arm, mode in compliant.items():
-            if mode.press_force:  # a known contact force at the tool point, fed forward (J^T F)
-                J = model.jacobian(rt.state.q, f"{arm}_tcp")
-                tau_c = tau_c + J[:3].T @ np.array([0.0, 0.0, -mode.press_force])
-            idx = self._arm_joints[arm]
-            tau[idx] = tau_c[idx]
-        return JointCommand.torque(tau)
-
     # ---------------------------------------------------------------------------------------
     def run(self) -> ExecutionResult:
-        backend = self.backend
+        """Tick the plan until it ends, fails, faults or is interrupted; always a safe end."""
         wall0 = time.perf_counter()
+        rt = self._runtime()
+        tree: Runner = make_runner(self.root, self.factory)
+        guard = SafetyGuard(self._profile.limits, self.backend.joint_names)
+        end = _End()
+        k = 0
+        self._emit("run_started", 0.0, name=self.root.label)
+        try:
+            while not end.done:
+                self._tick(rt, tree, guard, k, end)
+                if end.done:
+                    break
+                k = self._pace(rt, tree, k, wall0) + 1
+        except KeyboardInterrupt as exc:  # SIGINT, and SIGTERM/SIGHUP as yori.exceptions.Terminated
+            terminated, end.reason = interrupt_reason(exc)
+            end.status = RunStatus.TERMINATED if terminated else RunStatus.INTERRUPTED
+            self._emit("interrupted", rt.t, message=end.reason)
+            self._safe_stop(rt, end.reason)
+            raise
+        finally:
+            self._close(rt, tree, end)
+        return ExecutionResult(
+            end.status,
+            rt.t,
+            tree.outcomes(),
+            end.reason,
+            end.fault,
+            end.max_err,
+            time.perf_counter() - wall0,
+            self.skipped,
+        )
+
+    def _runtime(self) -> Runtime:
+        backend = self.backend
         state = backend.read_state()
         rt = Runtime(
             backend=backend,
@@ -259,103 +224,78 @@ class Executor:
         )
         rt.act = lambda action: self._act(rt, action)
         rt.validated = self.validated
-        tree: Runner = make_runner(self.root, self.factory)
-        guard = SafetyGuard(self._profile.limits, backend.joint_names)
-        controllers: dict[Any, Any] = {}
-        dt = backend.dt
-        k = 0
-        status, reason, fault = RunStatus.COMPLETED, "", None
-        max_err = 0.0
-        next_appliance = 0.0
-        self._emit("run_started", 0.0, name=self.root.label)
-        try:
-            while True:
-                rt.t = k * dt
-                rt.state = backend.read_state()
-                if self.appliances is not None and rt.t >= next_appliance:
-                    self._poll_appliances(rt)
-                    next_appliance = rt.t + APPLIANCE_PERIOD
-                tree_status = tree.tick(rt)
-                command = self._command(rt, controllers)
-                ref = Reference(rt.t, rt.q_ref, rt.dq_ref, rt.ddq_ref)
-                backend_faults = backend.faults()
-                for bf in backend_faults:
-                    self._fault(rt.t, bf)
-                f = guard.check(rt.state, command, ref, backend_faults)
-                if f is None and rt.stop is not None:
-                    reason, rt.stop = rt.stop, None
-                    status = RunStatus.FAULTED
-                    self._fault(rt.t, BackendFault(None, reason, "appliance"))
-                    break
-                if f is not None:
-                    fault, reason, status = f, f.reason, RunStatus.FAULTED
-                    if not backend_faults:  # the guard's own finding (limits, tracking, stale)
-                        self._fault(rt.t, BackendFault(f.joint, f.reason, str(f.code)))
-                    break
-                max_err = max(max_err, self._stiff_error(rt))
-                backend.write_command(command)
-                if self.log is not None:
-                    self.log.joint_state(replace(rt.state, t=rt.t))
-                    self.log.joint_command(
-                        rt.t, command, applied=command.effort(rt.state.q, rt.state.dq)
-                    )
-                    if k % 10 == 0:
-                        for arm in ("left", "right"):
-                            self.log.tool_pose(
-                                arm, rt.t, self.ctx.planner.robot.fk(rt.state.q, f"{arm}_tcp")
-                            )
-                        self._log_objects(backend, rt.t)
-                for observe in self.observers:
-                    observe(rt)
-                if tree_status is not Status.RUNNING:
-                    if tree_status is Status.FAILURE:
-                        status = RunStatus.FAILED
-                        reason = tree.outcome.reason if tree.outcome else "failed"
-                    break
-                if rt.t > self.max_duration:
-                    status, reason = RunStatus.FAILED, f"run exceeded {self.max_duration:g} s"
-                    break
-                if self.realtime:
-                    lag = wall0 + (k + 1) * dt - time.perf_counter()
-                    if lag > 0:
-                        time.sleep(lag)
-                elif self.fast_forward:
-                    k = self._fast_forward(rt, tree, k)
-                k += 1
-        except KeyboardInterrupt as exc:  # SIGINT, and SIGTERM/SIGHUP as yori.exceptions.Terminated
-            status, reason = _interrupt_status(exc)
-            self._emit("interrupted", rt.t, message=reason)
-            self._safe_stop(rt, reason)
-            raise
-        finally:
-            if status is not RunStatus.COMPLETED:
-                reason = _during(tree, reason) if status is RunStatus.FAULTED else reason
-                tree.cancel(rt, f"run {status}: {reason}")
-                if status not in (RunStatus.INTERRUPTED, RunStatus.TERMINATED):
-                    self._safe_stop(rt, reason)
-            else:
-                hold_all(rt)
-            self._finished(rt.t, status, reason)
-        return ExecutionResult(
-            status,
-            rt.t,
-            tree.outcomes(),
-            reason,
-            fault,
-            max_err,
-            time.perf_counter() - wall0,
-            self.skipped,
-        )
+        return rt
 
-    def _stiff_error(self, rt: Runtime) -> float:
-        """Largest |q_ref - q| over the joints under stiff control (a compliant arm gives way
-        by design: tossing, pressing, absorbing a catch)."""
-        tracked = rt.q_ref if rt.tracked is None else rt.tracked
-        err = np.abs(tracked - rt.state.q)
-        for arm, mode in rt.modes.items():
-            if mode.kind == "compliant":
-                err[self._arm_joints[arm]] = 0.0
-        return float(np.max(err))
+    def _tick(self, rt: Runtime, tree: Runner, guard: SafetyGuard, k: int, end: _End) -> None:
+        """One control tick (module docstring); sets ``end`` when the run is over."""
+        backend = self.backend
+        rt.t = k * backend.dt
+        rt.state = backend.read_state()
+        if self.appliances is not None and rt.t >= end.next_appliance:
+            self._poll_appliances(rt)
+            end.next_appliance = rt.t + APPLIANCE_PERIOD
+        tree_status = tree.tick(rt)
+        command = self._law.command(rt)
+        ref = Reference(rt.t, rt.q_ref, rt.dq_ref, rt.ddq_ref)
+        backend_faults = backend.faults()
+        for bf in backend_faults:
+            self._fault(rt.t, bf)
+        f = guard.check(rt.state, command, ref, backend_faults)
+        if f is None and rt.stop is not None:
+            end.finish(RunStatus.FAULTED, rt.stop)
+            rt.stop = None
+            self._fault(rt.t, BackendFault(None, end.reason, "appliance"))
+            return
+        if f is not None:
+            end.finish(RunStatus.FAULTED, f.reason, f)
+            if not backend_faults:  # the guard's own finding (limits, tracking, stale)
+                self._fault(rt.t, BackendFault(f.joint, f.reason, str(f.code)))
+            return
+        end.max_err = max(end.max_err, self._law.stiff_error(rt))
+        backend.write_command(command)
+        self._record(rt, command, k)
+        for observe in self.options.observers:
+            observe(rt)
+        if tree_status is not Status.RUNNING:
+            if tree_status is Status.FAILURE:
+                end.finish(RunStatus.FAILED, tree.outcome.reason if tree.outcome else "failed")
+            else:
+                end.done = True
+        elif rt.t > self.options.max_duration:
+            end.finish(RunStatus.FAILED, f"run exceeded {self.options.max_duration:g} s")
+
+    def _record(self, rt: Runtime, command: JointCommand, k: int) -> None:
+        """This tick's records: joint state and command, tool and object poses at 100 Hz."""
+        if self.log is None:
+            return
+        self.log.joint_state(replace(rt.state, t=rt.t))
+        self.log.joint_command(rt.t, command, applied=command.effort(rt.state.q, rt.state.dq))
+        if k % 10 == 0:
+            for arm in ("left", "right"):
+                self.log.tool_pose(arm, rt.t, self.ctx.planner.robot.fk(rt.state.q, f"{arm}_tcp"))
+            self._log_objects(self.backend, rt.t)
+
+    def _pace(self, rt: Runtime, tree: Runner, k: int, wall0: float) -> int:
+        """Wait for the wall clock (``realtime``) or skip an idle wait (``fast_forward``)."""
+        if self.options.realtime:
+            lag = wall0 + (k + 1) * self.backend.dt - time.perf_counter()
+            if lag > 0:
+                time.sleep(lag)
+        elif self.options.fast_forward:
+            k = self._fast_forward(rt, tree, k)
+        return k
+
+    def _close(self, rt: Runtime, tree: Runner, end: _End) -> None:
+        """The end of every run: cancel what runs and stop safely, or hold on success."""
+        if end.status is not RunStatus.COMPLETED:
+            if end.status is RunStatus.FAULTED:
+                end.reason = _during(tree, end.reason)
+            tree.cancel(rt, f"run {end.status}: {end.reason}")
+            if end.status not in (RunStatus.INTERRUPTED, RunStatus.TERMINATED):
+                self._safe_stop(rt, end.reason)
+        else:
+            hold_all(rt)
+        self._finished(rt.t, end.status, end.reason)
 
     def _fast_forward(self, rt: Runtime, tree: Runner, k: int) -> int:
         """Skip ahead through a wait in simulation while nothing can move.
@@ -397,26 +337,6 @@ class Executor:
         self.skipped += (k - start) * dt
         return k
 
-    def _sync_payloads(self, rt: Runtime) -> dict[str, Payload]:
-        """What each arm carries, kept to the belief: a step that declares the load it carries
-        (``transport: {payload: ...}``) changes the held mass the checks planned with."""
-        loads = rt.payloads
-        held = self.ctx.state.held
-        for arm in [a for a in loads if a in held]:
-            key = (held[arm].name, float(held[arm].mass))
-            if self._load_keys.get(arm) != key:
-                self._load_keys[arm] = key
-                loads[arm] = payload(self.ctx.load_properties(arm))
-        return loads
-
-    def _payload(self, name: str) -> Payload:
-        """What the arm that just latched ``name`` carries (with what rests in it)."""
-        for arm, held in self.ctx.state.held.items():
-            if held.name == name:
-                return payload(self.ctx.load_properties(arm))
-        spec = self.ctx.layout.body(name)
-        return (float(spec.mass) if spec is not None else 0.0), (0.0, 0.0, 0.0), (0.0,) * 6
-
     def _fault(self, t: float, fault: BackendFault) -> None:
         """Record a fault: in memory, and on the log's /faults channel plus a fault event."""
         self.events.append(
@@ -428,8 +348,8 @@ class Executor:
                 "code": fault.code,
             }
         )
-        if self.progress is not None:
-            self.progress(f"[{t:8.2f} s] fault          {fault.joint or ''} {fault.reason}")
+        if self.options.progress is not None:
+            self.options.progress(f"[{t:8.2f} s] fault          {fault.joint or ''} {fault.reason}")
         if self.log is not None:
             self.log.fault(t, fault)
 
@@ -445,9 +365,6 @@ class Executor:
                     self.log.appliance(rt.t, name, status.type_name, dict(status.values))
 
     def _at_rest(self, rt: Runtime) -> bool:
-        cell = self.backend.cell()
-        if cell is None:
-            return False
         cell = self.backend.cell()
         if cell is None:
             return False
@@ -469,7 +386,7 @@ class Executor:
         description = self.ctx.planner.robot.description
         kd = SafetyLimits.from_description(description).damping_gain  # the guard's own gains
         command = JointCommand.damping(self.backend.n, kd)
-        previous = _ignore_stop_signals()
+        previous = ignore_stop_signals()
         try:  # a second Ctrl-C (or SIGTERM, SIGHUP) must not cut the damping stop short
             for _ in range(STOP_TICKS):
                 self.backend.read_state()
@@ -479,7 +396,7 @@ class Executor:
                 self.backend.safe_stop(reason)
                 self._late_faults(rt.t)
             finally:
-                _restore_signals(previous)
+                restore_signals(previous)
 
     def _late_faults(self, t: float) -> None:
         """Faults a bus found while the stop ran (another bus, missing replies): logged too."""
@@ -501,41 +418,6 @@ class _Steady:
         )
         self.count = self.count + 1 if snap == self._last else 0
         self._last = snap
-
-
-def _interrupt_status(exc: BaseException) -> tuple[RunStatus, str]:
-    """(status, reason) of an interrupt: ``terminated`` for SIGTERM/SIGHUP, else SIGINT."""
-    signum = getattr(exc, "signum", None)
-    if signum is None:
-        return RunStatus.INTERRUPTED, "interrupted by SIGINT"
-    import signal
-
-    return RunStatus.TERMINATED, f"terminated by {signal.Signals(signum).name}"
-
-
-_STOP_SIGNALS = ("SIGINT", "SIGTERM", "SIGHUP")
-
-
-def _ignore_stop_signals() -> dict[int, Any]:
-    """Ignore SIGINT/SIGTERM/SIGHUP (main thread only) while damping; returns the handlers."""
-    import signal
-    import threading
-
-    if threading.current_thread() is not threading.main_thread():
-        return {}
-    previous: dict[int, Any] = {}
-    for name in _STOP_SIGNALS:
-        if hasattr(signal, name):
-            sig = getattr(signal, name)
-            previous[sig] = signal.signal(sig, signal.SIG_IGN)
-    return previous
-
-
-def _restore_signals(previous: dict[int, Any]) -> None:
-    import signal
-
-    for sig, handler in previous.items():
-        signal.signal(sig, handler if handler is not None else signal.SIG_DFL)
 
 
 def _during(tree: Runner, reason: str) -> str:
