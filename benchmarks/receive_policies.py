@@ -59,12 +59,11 @@ def _recipe(tmp: Path, mass: float) -> Path:
 
 
 def run(policy: str, throw: dict[str, Any], tmp: Path) -> dict[str, Any]:
-    from yori.engine.cell_appliances import CellAppliances
-    from yori.engine.executor import Executor
-    from yori.engine.session import Cell, make_skill
-
+    from yori.engine.cell import Cell, make_skill
+    from yori.engine.runtime.executor import Executor
     from yori.hardware.sim import MujocoBackend, SimOptions
     from yori.skills.builtin.receive import Receive, catch_offset, plan_throw
+    from yori.world.appliances import CellAppliances
 
     class HeldOut(Receive):
         def throw(self, ctx: Any) -> Any:
@@ -135,8 +134,7 @@ def run(policy: str, throw: dict[str, Any], tmp: Path) -> dict[str, Any]:
 
 def timings(policy: str) -> tuple[float, float]:
     """(replan + 1 action, 300 actions) wall times, s."""
-    from yori.engine.session import Cell
-
+    from yori.engine.cell import Cell
     from yori.skills.builtin.receive import Receive, _ready_pose, plan_intercept
 
     if policy == "mpc":  # the intercept search from the ready pose (the MPC's replan)

@@ -75,12 +75,11 @@ def test_shipped_weights_load_and_are_hash_checked(kind: str, tmp_path: Path, mo
 @pytest.mark.slow
 @pytest.mark.parametrize("kind", ["diffusion", "lpt"])
 def test_shipped_policy_catches_a_seeded_throw(kind: str) -> None:
-    from yori.engine.cell_appliances import CellAppliances
-    from yori.engine.executor import Executor
-    from yori.engine.session import Cell, make_skill
-
+    from yori.engine.cell import Cell, make_skill
+    from yori.engine.runtime.executor import Executor
     from yori.hardware.sim import MujocoBackend, SimOptions
     from yori.skills.builtin.receive import Receive
+    from yori.world.appliances import CellAppliances
 
     torch.set_num_threads(1)
     cell = Cell.from_recipe(RECIPE)
