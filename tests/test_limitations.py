@@ -40,8 +40,8 @@ def test_1_a_block_cannot_name_its_waist_angle(
     assert "parallel 'waist' must be 'keep'" not in out, out
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="docs/limitations.md item 2")
-def test_2_a_waist_turn_carries_a_held_pot_around_the_modules(
+@pytest.mark.slow
+def test_2_a_blocked_waist_turn_with_a_held_pot_is_planned_around_the_modules(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     steps = (
@@ -53,8 +53,9 @@ def test_2_a_waist_turn_carries_a_held_pot_around_the_modules(
         "      left:\n"
         "        - transport: {arm: left, object: pot, to: spice_dispenser.pot_approach}\n"
     )
-    out = _validate(tmp_path, steps, "kinematic", capsys)
-    assert "turn waist collides" not in out, out
+    pytest.importorskip("ompl")
+    out = _validate(tmp_path, steps, "dynamic", capsys)
+    assert "1 ok, 0 invalid" in out, out  # a tucked turn alone still hits the dispenser
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason="docs/limitations.md item 5")

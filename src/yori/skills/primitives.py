@@ -25,6 +25,7 @@ __all__ = [
     "carry_time",
     "collision",
     "detach",
+    "free_path",
     "hold",
     "move_tcp",
     "move_to",
@@ -205,10 +206,66 @@ def _detour(
         hit = collision(ctx, path, ignore, arm)
         if hit is None:
             return path
+    planned = free_path(ctx, arm, q0, q1, label, ignore)
+    if planned is not None:
+        return planned
     what = f" ({hit.robot_geom} into {hit.other_geom}, {hit.depth * 1000:.0f} mm)" if hit else ""
     raise NoSolutionFound(
         f"{arm} arm: {label}: the direct path collides and no detour over the top clears{what}"
     )
+
+
+PATH_BUDGET = 1.0
+"""Seconds the sampling-based path planner may take for one motion."""
+PATH_PACE = 0.5
+"""A planned path's speed as a share of a direct motion's: it stops at every waypoint and
+winds around obstacles, so the stiff loop's tracking error (the physics level's 0.05 rad
+bound) grows on it; at half the pace a held pot's turn around the dispenser tracks within it."""
+
+
+def free_path(
+    ctx: PlanContext,
+    group: str,
+    q0: FloatArray,
+    q1: FloatArray,
+    label: str,
+    ignore: tuple[str, ...] = (),
+) -> Trajectory | None:
+    """A collision-free joint path moving ``group`` (an arm and the waist, or ``both`` arms and
+    the waist) from ``q0`` to ``q1`` (OMPL RRTConnect, seeded, densely re-checked:
+    :mod:`yori.planning.paths`), for when neither the direct motion nor a detour over the top
+    clears; None when it finds none in :data:`PATH_BUDGET`, inside a parallel block (the waist
+    is the block's) or without the ``paths`` extra."""
+    if ctx.collisions is None or not ctx.with_waist:
+        return None
+    from yori.exceptions import MissingExtraError
+    from yori.planning.paths import PathPlanner, path_trajectory
+
+    moving = set(ctx.carried(q0))
+    holders: dict[str, str] = {}
+    for holder, h in ctx.state.held.items():
+        holders[h.name] = holder
+        holders.update(dict.fromkeys(ctx.state.contents(h.name), holder))
+    try:
+        planner = PathPlanner(ctx.collisions, ctx.planner.limits)
+        result = planner.plan(
+            q0,
+            q1,
+            group,
+            carried=ctx.carried(q0),
+            holders=holders,
+            ignore=ignore,
+            poses={n: ctx.pose(n) for n in ctx.state.poses if n not in moving},
+            budget=PATH_BUDGET,
+            seed=1,
+        )
+    except MissingExtraError:
+        return None
+    if not result.ok:
+        return None
+    speed = ctx.planner.speed * PATH_PACE  # gentler than a direct motion (module docstring)
+    timing = ctx.planner.limits.scaled(velocity=speed, acceleration=speed, jerk=speed)
+    return path_trajectory(result, timing, label=f"{label} (planned path)")
 
 
 def hold(ctx: PlanContext, arms: tuple[str, ...], duration: float, label: str) -> Segment:

@@ -20,6 +20,7 @@ from yori.skills.primitives import (
     NAMED_POSES,
     carry_time,
     collision,
+    free_path,
     move_tcp,
     payloads,
     require_clear,
@@ -88,8 +89,20 @@ class WaistTurn(Skill):
             turn = self._turn(ctx, angle)
             if collision(ctx, turn.trajectory) is None:  # type: ignore[arg-type]
                 return SkillPlan((*segments, turn), ctx.state.q.copy())
+        ctx.state = ctx.state.with_q(q_start.copy())
+        path = free_path(ctx, "both", q_start, self._goal(q_start, angle), "turn waist")
+        if path is not None:  # no tuck clears: a planned path of both arms and the waist
+            seg = Segment("turn waist (planned path)", path.duration, path, payloads=payloads(ctx))
+            ctx.state = ctx.state.with_q(self._goal(q_start, angle))
+            return SkillPlan((seg,), ctx.state.q.copy())
         require_clear(ctx, turn, "waist")  # raises, naming the contact
         return SkillPlan(tuple(segments), ctx.state.q.copy())
+
+    @staticmethod
+    def _goal(q_start: np.ndarray, angle: float) -> np.ndarray:
+        q = q_start.copy()
+        q[0] = angle
+        return q
 
     @staticmethod
     def _tuck(ctx: PlanContext, tuck: float, empty_too: bool = True) -> list[Segment]:
