@@ -137,19 +137,16 @@ class Cell:
                 blocked.update(dict.fromkeys(needs, cause))
                 continue
             ctx.with_waist = not in_parallel
-            before = ctx.state.copy()
             try:
                 skill = given or make_skill(call)
-                plan = skill.plan(ctx, ctx.state.q.copy())
-                ctx.state = ctx.state.with_q(plan.q_end.copy())
+                plan, ctx.state = skill.plan_from(ctx, ctx.state)
                 key = ("turn", id(given.block)) if given is not None else id(call)  # type: ignore[attr-defined]
-                out.append(PredictedStep(call, plan, None, key, ctx.state.copy()))
+                out.append(PredictedStep(call, plan, None, key, ctx.state))
                 continue
             except YoriError as exc:
                 error: YoriError = exc
             except Exception as exc:  # a bug: surface it as one (exit 1), not as infeasible
                 error = InternalError(f"planning step {call.label!r} ({call.skill})", exc)
-            ctx.state = before
             out.append(PredictedStep(call, None, error))
             blocked.update(dict.fromkeys(needs, call))
         return out

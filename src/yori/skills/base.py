@@ -30,6 +30,7 @@ from yori.planning.trajectory import Trajectory
 if TYPE_CHECKING:
     from yori.skills.context import PlanContext, Runtime
     from yori.skills.params.base import SkillParams
+    from yori.world.state import WorldState
 
 __all__ = [
     "Action",
@@ -170,6 +171,19 @@ class Skill(abc.ABC):
     @abc.abstractmethod
     def plan(self, ctx: PlanContext, q_start: FloatArray) -> SkillPlan:
         """Segments from ``q_start``; raise InfeasibleError subclasses when impossible."""
+
+    def plan_from(self, ctx: PlanContext, world: WorldState) -> tuple[SkillPlan, WorldState]:
+        """The call planned from ``world`` (its joints are where the call starts): the plan and
+        the world after it. What the engine calls; ``ctx`` (the cell's geometry and the joint
+        planner) is handed ``world`` while :meth:`plan` works and holds ``world`` again after,
+        so a failed call leaves nothing behind."""
+        ctx.state = world
+        try:
+            plan = self.plan(ctx, np.array(world.q))
+            after = ctx.state.with_q(plan.q_end)
+        finally:
+            ctx.state = world
+        return plan, after
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.params.summary()})"

@@ -139,9 +139,9 @@ class SkillRunner(Runner):
         try:
             if stored is not None and _starts_at(stored[0], rt.q_ref, self.owned):
                 self.plan = stored[0]  # the very plan the checks validated
-                ctx.state = stored[1].copy()
+                ctx.state = stored[1]
             else:
-                self.plan = self.skill.plan(ctx, rt.q_ref.copy())
+                self.plan, ctx.state = self.skill.plan_from(ctx, ctx.state.with_q(rt.q_ref))
         except YoriError as exc:
             self.plan = None
             self.error = str(exc)
