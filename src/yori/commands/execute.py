@@ -179,7 +179,10 @@ def _execute(
     estimate: float | None,
     predicted: Any,
 ) -> int:
-    """Run with the log open; the report beside the log is written on every end."""
+    """Run with the log open; the report beside the log is written on every end.
+
+    Long because every way a run can end (completed, interrupted, terminated, a start-up
+    fault) writes its report in the same place, around one log."""
     from yori.commands._execute_backends import bus_report, drill_report, make_backend
     from yori.telemetry.ownership import write_text_atomic
     from yori.telemetry.video import VideoRecorder

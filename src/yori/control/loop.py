@@ -98,7 +98,9 @@ class ControlLoop:
         duration: float | None = None,
         on_tick: TickHook | None = None,
     ) -> LoopResult:
-        """Run until ``duration`` (default: the reference's) or the first fault."""
+        """Run until ``duration`` (default: the reference's) or the first fault.
+
+        Long because pacing, guard, logging and the fault path share the loop's per-tick state."""
         backend, dt = self.backend, self.backend.dt
         sample = _sampler(reference, backend.joint_names)
         if duration is None:

@@ -60,7 +60,9 @@ class GripperScene:
 
 
 def gripper_mjcf(scene: GripperScene) -> str:
-    """The MJCF text of the gripper, wrist and box (module docstring)."""
+    """The MJCF text of the gripper, wrist and box (module docstring).
+
+    Long because it writes one MJCF document top to bottom."""
     b, off, gap = BOX_HALF, WRIST_OFFSET, FINGER_GAP_OPEN
     pad = 0.008
     if scene.mode == "force":

@@ -186,7 +186,9 @@ class _Poses:
 
 
 def read_log(path: str | Path) -> LogData:
-    """Read a whole run log into typed values (see :class:`LogData`)."""
+    """Read a whole run log into typed values (see :class:`LogData`).
+
+    Long because it is one pass over the file, one short branch per channel."""
     scan = LogScanner(path)
     counts: dict[str, int] = {}
     spans: dict[str, tuple[float, float]] = {}

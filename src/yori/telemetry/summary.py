@@ -18,6 +18,8 @@ def summarize(log: LogData, description: RobotDescription | None = None) -> dict
 
     ``description``: check joint limits against it (skipped, with the reason, when the log's
     joints are not the description's).
+
+    Long because it prints the summary's sections in order, each a few lines.
     """
     run = dict(log.run or {})
     duration = log.duration

@@ -209,7 +209,10 @@ class BearBusDriver(RegisterClient):
         return frames
 
     def collect(self) -> BusReadout:
-        """Gather this tick's replies until all arrived or ``reply_timeout`` passed."""
+        """Gather this tick's replies until all arrived or ``reply_timeout`` passed.
+
+        Long because each reply kind (realtime, heartbeat, corrupt, late) is handled where it
+        arrives, against one deadline."""
         got: dict[int, cf.RealtimeReply] = {}
         deadline = self.clock() + self.reply_timeout
         errors = 0

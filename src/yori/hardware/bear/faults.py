@@ -156,7 +156,10 @@ class NodeMonitor:
     def check(
         self, r: RealtimeReply, fl: FaultLimits, q_target: float | None
     ) -> list[BackendFault]:
-        """Checks of one realtime reply while the bus runs (mode 3, enabled)."""
+        """Checks of one realtime reply while the bus runs (mode 3, enabled).
+
+        Long because it is the firmware's fault list, one short check per entry, in the order the
+        hardware reports them."""
         self.consecutive_misses = 0
         j, lim = self.joint, self.limits
         out: list[BackendFault] = []

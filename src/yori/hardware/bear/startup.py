@@ -47,7 +47,10 @@ def _fail(driver: BearBusDriver, code: FaultCode, reason: str, joint: str | None
 
 
 def run_startup(driver: BearBusDriver) -> None:
-    """Bring every node of ``driver`` to mode 3, enabled, holding its present position."""
+    """Bring every node of ``driver`` to mode 3, enabled, holding its present position.
+
+    Long because the start-up is one ordered register sequence per node, as the BEAR manual
+    gives it."""
     for node in driver.nodes:
         answers = driver.ping(node.bear_id)
         if not answers:

@@ -87,7 +87,9 @@ def plan_policy(
     seed: int = 0,
     policy: LoadedPolicy | None = None,
 ) -> PolicyPlan:
-    """Align the arm with the flight, then roll the policy out (module docstring)."""
+    """Align the arm with the flight, then roll the policy out (module docstring).
+
+    Long because alignment, rollout and the latch search share the flight and the arm's state."""
     from yori._optional import require
 
     require("torch").set_num_threads(1)  # small networks: intra-op threads only add overhead

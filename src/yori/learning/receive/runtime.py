@@ -174,7 +174,9 @@ def rollout(
     """Closed-loop rollout (module docstring); the box is in the hand from the latch on. Each
     action is a position target for the next step; with ``limits`` the joints move towards it
     with a jerk constant over the step and clipped to the jerk, acceleration and velocity
-    bounds (the knots are then a piecewise-cubic motion inside them), else straight there."""
+    bounds (the knots are then a piecewise-cubic motion inside them), else straight there.
+
+    Long because the closed loop's observation, action and limit handling share one state."""
     import time
 
     runner.reset()

@@ -247,6 +247,10 @@ class Receive(Skill):
         return plan_throw(catch, ctx.world_T_body[:2, 3])
 
     def plan(self, ctx: PlanContext, q_start: FloatArray) -> SkillPlan:
+        """Predict the flight, then (``policy: mpc``) choose the intercept and plan ready,
+        approach, catch and hold; a learned policy plans in :meth:`_plan_learned`.
+
+        Long because the four phases share the flight, the intercept and the catch conditions."""
         p = self.params
         ctx.state = ctx.state.with_q(q_start.copy())
         spec = ctx.layout.objects().get(p.object)
