@@ -67,7 +67,7 @@ def test_frames_name_the_arms_that_reach_by_ik(capsys: pytest.CaptureFixture[str
     assert rows["pot.grasp"]["arms"] == ["right"]
     assert rows["cooktop.pan_mount"]["arms"] == ["left", "right"]
     assert {n for n in rows if n.startswith("shelf.")} == {f"shelf.slot_{i}" for i in range(1, 5)}
-    assert rows["spice_dispenser.outlet"]["description"].startswith("hold the container centre")
+    assert rows["spice_dispenser.outlet"]["description"].startswith("hold a container's base here")
     layout = load_default_layout()
     base = np.eye(4)
     base[:3, 3] = layout.robot.position

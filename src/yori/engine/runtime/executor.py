@@ -320,9 +320,13 @@ class Executor:
         while tree.idle_for(rt) > APPLIANCE_PERIOD * 2:
             k += stride
             if steady.count >= STEADY_STRIDES:  # nothing changes any more: straight to the end
-                k += stride * max(
+                jump = stride * max(
                     int((tree.idle_for(rt) - APPLIANCE_PERIOD * 2) / (stride * dt)), 0
                 )
+                if self.log is not None:  # the resting objects keep their 1 Hz poses
+                    for t in np.arange(k * dt, (k + jump) * dt, OBJECT_LOG_KEEP):
+                        self._log_objects(self.backend, float(t))
+                k += jump
                 steady.count = 0
             rt.t = k * dt
             if self.appliances is not None:
