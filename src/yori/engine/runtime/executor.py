@@ -118,6 +118,17 @@ class Executor:
             if self.log.object_pose(name, t, T):
                 self._objects_logged[name] = (t, T)
 
+    def _log_resting(self, until: float) -> None:
+        """Through a jump over a steady wait: every object, at rest, logged once a second
+        (:data:`OBJECT_LOG_KEEP`) where it was last logged, up to ``until``."""
+        if self.log is None:
+            return
+        for name, (t, T) in list(self._objects_logged.items()):
+            while t + OBJECT_LOG_KEEP <= until:
+                t += OBJECT_LOG_KEEP
+                self.log.object_pose(name, t, T)
+            self._objects_logged[name] = (t, T)
+
     def _emit(self, kind: str, t: float = 0.0, **fields: Any) -> None:
         record = {"kind": kind, "t": t, **fields}
         self.events.append(record)
@@ -323,9 +334,7 @@ class Executor:
                 jump = stride * max(
                     int((tree.idle_for(rt) - APPLIANCE_PERIOD * 2) / (stride * dt)), 0
                 )
-                if self.log is not None:  # the resting objects keep their 1 Hz poses
-                    for t in np.arange(k * dt, (k + jump) * dt, OBJECT_LOG_KEEP):
-                        self._log_objects(self.backend, float(t))
+                self._log_resting((k + jump) * dt)
                 k += jump
                 steady.count = 0
             rt.t = k * dt
