@@ -129,13 +129,22 @@ class Diagnostic:
 
 
 MAX_SHOWN = 50
-"""Most diagnostics of one file printed as text; the rest are counted ("... and 9950 more")."""
+"""Most diagnostics of one code printed as text for one file; the rest of that code are
+counted ("... and 9950 more"). Per code, so a flood of one problem never hides another (nor
+the physics level's dish summary behind its per-step notes)."""
 
 
 def format_capped(diagnostics: Sequence[Diagnostic], limit: int = MAX_SHOWN) -> list[str]:
-    """The text lines of ``diagnostics``: the first ``limit``, then how many more (by code)."""
-    lines = [d.format() for d in diagnostics[:limit]]
-    rest = diagnostics[limit:]
+    """The text lines of ``diagnostics``: up to ``limit`` of each code, in order, then how many
+    more (by code)."""
+    shown: Counter[str] = Counter()
+    lines, rest = [], []
+    for d in diagnostics:
+        if shown[d.code] < limit:
+            shown[d.code] += 1
+            lines.append(d.format())
+        else:
+            rest.append(d)
     if rest:
         codes = Counter(d.code for d in rest)
         by_code = ", ".join(f"{n} {code}" for code, n in codes.most_common())
