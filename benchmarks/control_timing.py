@@ -70,6 +70,12 @@ def main() -> None:
         {"left": ArmImpedance.compliant(), "right": ArmImpedance.stiff()},
         sync_stiffness=200.0,
     )
+    unbounded = ImpedanceController(  # the textbook law: no per-mode damping bound
+        model,
+        {"left": ArmImpedance.compliant(), "right": ArmImpedance.stiff()},
+        sync_stiffness=200.0,
+        dt=None,
+    )
     idc = InverseDynamicsController(model)
     guard = SafetyGuard.for_robot(tracking_error=10.0)
     rows: list[tuple[str, float, float]] = []
@@ -78,6 +84,7 @@ def main() -> None:
         "inverse_dynamics": idc,
         "task_inverse_dynamics": TaskSpaceInverseDynamicsController(model),
         "impedance (2 arms + sync)": imp,
+        "impedance, damping unbounded (dt=None)": unbounded,
     }
     for name, ctrl in ctrls.items():
         rows.append((name, *_time(lambda i, c=ctrl: c.compute(states[i], refs[i]), args.ticks)))

@@ -10,7 +10,7 @@ collision pass per state. The segment check's filter is put back after each stat
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -80,15 +80,8 @@ class WholeStateChecks:
     _conaffinity: NDArray[np.int32]
     _qadr_array: NDArray[np.int_]
     _applied: Any
-
-    def _masks(
-        self,
-        held: Iterable[str],
-        ignore: Iterable[str],
-        parts: Iterable[str] | None,
-        holders: Mapping[str, str] | None = None,
-    ) -> Any:
-        raise NotImplementedError  # the segment check's masks (CollisionChecker._masks)
+    _masks: Callable[..., Any]
+    """The segment check's per-geom masks (:meth:`CollisionChecker._masks`)."""
 
     def self_pairs(self) -> NDArray[np.bool_]:
         """(ngeom, ngeom) robot geom pairs that count as self contact: different bodies at
