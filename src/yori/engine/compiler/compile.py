@@ -27,10 +27,13 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from yori.engine.compiler.errors_map import validation_diagnostics
-from yori.engine.compiler.plan import Plan, Policy, Sequence
+from yori.engine.compiler.plan import Plan
 from yori.engine.compiler.steps import StepCompiler
-from yori.engine.compiler.substitute import Scope, substitute
-from yori.engine.compiler.use_args import bind_arguments
+from yori.engine.compiler.substitute import Scope
+from yori.engine.compiler.use_expand import (
+    PlanTooLarge,
+    UseExpansion,
+)
 from yori.exceptions import UnknownNameError, YoriError
 from yori.schemas.diagnostics import Diagnostic, DiagnosticsError, Position, Severity
 from yori.schemas.files import MotionFile, RecipeFile, RobotFile
@@ -49,11 +52,6 @@ __all__ = [
 ]
 
 FILE_KINDS: tuple[str, ...] = ("recipe", "motion", "kitchen", "robot")
-MAX_PLAN_STEPS = 10_000
-"""Most steps a plan may hold after every ``use:`` is expanded (a handful of small files that
-each use the next several times would otherwise expand to millions)."""
-MAX_USE_DEPTH = 16
-"""Most ``use:`` levels nested inside each other."""
 DEFAULT_KITCHEN = "kitchens/yori_cell.yaml"
 _WORLD_CACHE: dict[tuple[str, int], WorldIndex] = {}
 
@@ -93,17 +91,10 @@ def load_world(path: Path, display: str | None = None) -> WorldIndex:
     return _WORLD_CACHE[key]
 
 
-class PlanTooLarge(Exception):
-    """Raised through the step compiler once the plan is over :data:`MAX_PLAN_STEPS`."""
-
-    def __init__(self, diagnostic: Diagnostic) -> None:
-        super().__init__(diagnostic.message)
-        self.diagnostic = diagnostic
-
-
 @dataclass
-class Compiler:
-    """Compiles one top-level file (and everything it references)."""
+class Compiler(UseExpansion):
+    """Compiles one top-level file (and everything it references); ``use:`` expansion is
+    :class:`~yori.engine.compiler.use_expand.UseExpansion`'s."""
 
     top: Path
     search: SearchPath
@@ -300,105 +291,6 @@ class Compiler:
             )
             return
         self._header(node, model)
-
-    # -- use: ----------------------------------------------------------------------------------
-
-    def count_step(self, pos: Position, via: tuple[Position, ...]) -> None:
-        """Count one expanded step; past :data:`MAX_PLAN_STEPS` compiling stops (R015)."""
-        self.step_count += 1
-        if self.step_count > MAX_PLAN_STEPS:
-            raise PlanTooLarge(
-                Diagnostic(
-                    "R015",
-                    f"the plan expands to more than {MAX_PLAN_STEPS} steps through use: "
-                    "(a motion used many times by a motion used many times?); "
-                    "flatten the repetition or split the recipe",
-                    pos,
-                    via=via,
-                )
-            )
-
-    def _motion_file(
-        self, path: Path, pos: Position, via: tuple[Position, ...]
-    ) -> tuple[Node, MotionFile | None] | None:
-        if path not in self._motions:
-            try:
-                node = self._load(path)
-            except SourceError as exc:
-                self.diagnostics.extend(exc.diagnostics)
-                return None
-            kind = node.get("kind")
-            if kind is None or kind.value != "motion":
-                got = kind.value if kind is not None else "no kind"
-                self.diagnostics.append(
-                    Diagnostic(
-                        "S006",
-                        f"use: {self.search.display(path)} is a {got!r} file, not a motion",
-                        pos,
-                        via=via,
-                    )
-                )
-                return None
-            self._motions[path] = (node, self._header(node, MotionFile))
-        return self._motions[path]
-
-    def expand_use(
-        self, step: Node, ref: Node, with_: Node | None, scope: Scope, label: str, policy: Policy
-    ) -> Sequence | None:
-        """Expand ``use: motions/x.yaml`` with ``with:`` arguments into a :class:`Sequence`."""
-        ref = substitute(ref, scope, self.diagnostics)
-        if not isinstance(ref.value, str):
-            self.diagnostics.append(
-                Diagnostic("S003", "use: takes a motion file path", ref.pos, via=scope.via)
-            )
-            return None
-        path = self._resolve(ref, scope.via)
-        if path is None:
-            return None
-        if len(self._stack) >= MAX_USE_DEPTH:
-            chain = " -> ".join(self.search.display(p) for p in [*self._stack, path])
-            self.diagnostics.append(
-                Diagnostic(
-                    "R015",
-                    f"use: nested deeper than {MAX_USE_DEPTH} levels: {chain}",
-                    ref.pos,
-                    via=scope.via,
-                )
-            )
-            return None
-        if path in self._stack:
-            chain = " -> ".join(self.search.display(p) for p in [*self._stack, path])
-            self.diagnostics.append(
-                Diagnostic("R007", f"include cycle: {chain}", ref.pos, via=scope.via)
-            )
-            return None
-        loaded = self._motion_file(path, ref.pos, scope.via)
-        if loaded is None or loaded[1] is None:
-            return None
-        node, motion = loaded[0], loaded[1]
-        values = bind_arguments(motion, with_, scope, ref.pos, self.diagnostics)
-        if values is None:
-            return None
-        origins: dict[str, Position] = {}
-        if with_ is not None and isinstance(with_.value, dict):
-            origins = {k: v.pos for k, v in with_.value.items()}
-        inner = Scope(
-            values, lenient=False, via=(*scope.via, step.pos), origins=origins, trail=self.trail
-        )
-        self._stack.append(path)
-        try:
-            body = self.steps.sequence(node.value["steps"], inner, motion.name)
-        finally:
-            self._stack.pop()
-        return Sequence(
-            label=label if label != "use" else motion.name,
-            pos=step.pos,
-            via=scope.via,
-            policy=policy,
-            steps=body.steps,
-            origin=motion.name,
-            args=values,
-        )
 
 
 def compile_file(
