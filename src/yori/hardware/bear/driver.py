@@ -10,27 +10,25 @@ safely: a damping command to every node, a broadcast E-stop (torque_enable = 3),
 
 from __future__ import annotations
 
-import enum
 import logging
 import time
 from collections import deque
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from yori.hardware.backend import BackendFault, FloatArray
 from yori.hardware.bear import can_frames as cf
+from yori.hardware.bear.bus_types import BusReadout, BusStatus, NodeSpec
 from yori.hardware.bear.faults import (
     FaultCode,
     FaultLimits,
-    NodeLimits,
     NodeMonitor,
     fault,
 )
 from yori.hardware.bear.registers import TorqueEnable
 from yori.hardware.bear.registers_io import RegisterClient
-from yori.hardware.bear.transport import FrameTransport, TransportError
+from yori.hardware.bear.transport import FrameTransport, RxFrame, TransportError
 
 __all__ = ["BearBusDriver", "BusReadout", "BusStatus", "NodeSpec"]
 
@@ -41,47 +39,6 @@ TORQUE_OFF_REPEATS = 5
 HEARTBEAT_TICKS = 100
 """The realtime cycle adds a broadcast HEARTBEAT every this many ticks (10 Hz at 1 kHz): the
 nodes' slow status (error byte, enable state, temperature, voltage) comes back with it."""
-
-
-@dataclass(frozen=True)
-class NodeSpec:
-    """One actuator on a bus: its joint, K_T and limits, and config register overrides."""
-
-    bear_id: int
-    joint: str
-    torque_constant: float
-    """N m per A of q-axis current."""
-    lower: float
-    upper: float
-    velocity_limit: float
-    current_limit: float
-    """A: written to limit_i_max and clamped by the host."""
-    config: Mapping[str, float] = field(default_factory=dict)
-
-    @property
-    def limits(self) -> NodeLimits:
-        return NodeLimits(self.lower, self.upper, self.velocity_limit, self.current_limit)
-
-
-class BusStatus(enum.Enum):
-    """Where a bus is in its life."""
-
-    IDLE = "idle"
-    RUNNING = "running"
-    DAMPING = "damping"
-    DISABLED = "disabled"
-
-
-@dataclass(frozen=True)
-class BusReadout:
-    """Joint-unit state of the bus's nodes after one tick (node order)."""
-
-    q: FloatArray
-    dq: FloatArray
-    tau: FloatArray
-    temperature: FloatArray
-    voltage: FloatArray
-    fresh: np.ndarray
 
 
 class BearBusDriver(RegisterClient):
@@ -209,60 +166,23 @@ class BearBusDriver(RegisterClient):
         return frames
 
     def collect(self) -> BusReadout:
-        """Gather this tick's replies until all arrived or ``reply_timeout`` passed.
-
-        Long because each reply kind (realtime, heartbeat, corrupt, late) is handled where it
-        arrives, against one deadline."""
+        """Gather this tick's replies until all arrived or ``reply_timeout`` passed (each reply
+        kind -- realtime, heartbeat, corrupt, late -- is handled as it arrives)."""
         got: dict[int, cf.RealtimeReply] = {}
         deadline = self.clock() + self.reply_timeout
         errors = 0
         while len(got) < len(self.nodes):
-            remaining = max(0.0, deadline - self.clock())
-            try:
-                rx = self.transport.recv(remaining)
-            except TransportError as exc:
-                self._fault(fault(FaultCode.BUS_OFF, f"bus {self.name}: {exc}"))
-                break
+            rx = self._receive(deadline)
             if rx is None:
                 break
             if rx.is_error_frame:
                 errors += 1
                 continue
-            try:
-                msg = cf.parse_frame(rx.arbitration_id, rx.data)
-            except cf.FrameError as exc:
-                self._fault(fault(FaultCode.CORRUPT_FRAME, f"bus {self.name}: {exc}"))
-                continue
+            msg = self._parse(rx)
             if isinstance(msg, cf.HeartbeatReply):
                 self.heartbeat_replies[msg.bear_id] = msg
-                continue
-            if not isinstance(msg, cf.RealtimeReply) or msg.bear_id not in self._index:
-                continue
-            joint = self.nodes[self._index[msg.bear_id]].joint
-            if msg.seq != self._seq:
-                if self.status is not BusStatus.RUNNING:
-                    continue  # answers to the stop's own frames
-                self._fault(
-                    fault(
-                        FaultCode.STALE_REPLY,
-                        f"{joint}: reply seq {msg.seq}, expected {self._seq}",
-                        joint,
-                        seq=msg.seq,
-                    )
-                )
-                continue
-            if msg.bear_id in got:
-                if self.status is not BusStatus.RUNNING:
-                    continue
-                self._fault(
-                    fault(
-                        FaultCode.DUPLICATE_REPLY,
-                        f"{joint}: two replies to seq {msg.seq} (id conflict?)",
-                        joint,
-                    )
-                )
-                continue
-            got[msg.bear_id] = msg
+            elif isinstance(msg, cf.RealtimeReply) and self._accepts(msg, got):
+                got[msg.bear_id] = msg
         self._error_frames.append(errors)
         if sum(self._error_frames) > self.limits.max_error_frames:
             n_err = sum(self._error_frames)
@@ -277,6 +197,52 @@ class BearBusDriver(RegisterClient):
             self._volt.copy(),
             fresh,
         )
+
+    def _receive(self, deadline: float) -> RxFrame | None:
+        """The next frame before ``deadline``; None when none came (or the bus failed: a
+        BUS_OFF fault)."""
+        try:
+            return self.transport.recv(max(0.0, deadline - self.clock()))
+        except TransportError as exc:
+            self._fault(fault(FaultCode.BUS_OFF, f"bus {self.name}: {exc}"))
+            return None
+
+    def _parse(self, rx: RxFrame) -> object:
+        """The message a frame holds; None for a corrupt one (a CORRUPT_FRAME fault)."""
+        try:
+            return cf.parse_frame(rx.arbitration_id, rx.data)
+        except cf.FrameError as exc:
+            self._fault(fault(FaultCode.CORRUPT_FRAME, f"bus {self.name}: {exc}"))
+            return None
+
+    def _accepts(self, msg: cf.RealtimeReply, got: Mapping[int, cf.RealtimeReply]) -> bool:
+        """Whether a realtime reply answers this tick: one of this bus's nodes, this tick's
+        sequence number, its first reply (a late or second one is a fault while running)."""
+        if msg.bear_id not in self._index:
+            return False
+        joint = self.nodes[self._index[msg.bear_id]].joint
+        if msg.seq != self._seq:
+            if self.status is BusStatus.RUNNING:
+                self._fault(
+                    fault(
+                        FaultCode.STALE_REPLY,
+                        f"{joint}: reply seq {msg.seq}, expected {self._seq}",
+                        joint,
+                        seq=msg.seq,
+                    )
+                )
+            return False  # not running: answers to the stop's own frames
+        if msg.bear_id in got:
+            if self.status is BusStatus.RUNNING:
+                self._fault(
+                    fault(
+                        FaultCode.DUPLICATE_REPLY,
+                        f"{joint}: two replies to seq {msg.seq} (id conflict?)",
+                        joint,
+                    )
+                )
+            return False
+        return True
 
     def _absorb(self, got: Mapping[int, cf.RealtimeReply]) -> None:
         running = self.status is BusStatus.RUNNING

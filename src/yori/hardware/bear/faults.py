@@ -156,90 +156,105 @@ class NodeMonitor:
     def check(
         self, r: RealtimeReply, fl: FaultLimits, q_target: float | None
     ) -> list[BackendFault]:
-        """Checks of one realtime reply while the bus runs (mode 3, enabled).
-
-        Long because it is the firmware's fault list, one short check per entry, in the order the
-        hardware reports them."""
+        """Checks of one realtime reply while the bus runs (mode 3, enabled), in the order of
+        the firmware's fault list: the node's status, its readings' ranges, the tracking."""
         self.consecutive_misses = 0
-        j, lim = self.joint, self.limits
-        out: list[BackendFault] = []
-        if not r.error & 0x80:
-            out.append(
-                fault(FaultCode.CORRUPT_FRAME, f"{j}: error byte {r.error:#04x} lacks bit 7", j)
-            )
-        bits = error_bits(r.error) if r.error & 0x7F else []
-        if bits:
-            names = ", ".join(ERROR_NAMES[b] for b in bits)
-            out.append(
-                fault(
-                    FaultCode.ERROR_BIT,
-                    f"{j}: error byte {r.error:#04x} ({names})",
-                    j,
-                    error=r.error,
-                )
-            )
-        if r.torque_enable != TorqueEnable.ON:
-            name = TorqueEnable(r.torque_enable).name.lower()
-            out.append(
-                fault(
-                    FaultCode.ENABLE_MISMATCH,
-                    f"{j}: torque_enable is {name}",
-                    j,
-                    torque_enable=r.torque_enable,
-                )
-            )
-        if r.mode != 3:
-            out.append(fault(FaultCode.MODE_MISMATCH, f"{j}: mode {r.mode}, expected 3", j))
-        if r.temperature >= fl.temperature:
-            out.append(
-                fault(
-                    FaultCode.OVER_TEMPERATURE,
-                    f"{j}: winding {r.temperature:.0f} degC >= {fl.temperature:.0f}",
-                    j,
-                    temperature=r.temperature,
-                )
-            )
-        if not fl.voltage_min <= r.voltage <= fl.voltage_max:
-            window = f"[{fl.voltage_min}, {fl.voltage_max}]"
-            out.append(
-                fault(
-                    FaultCode.VOLTAGE,
-                    f"{j}: supply {r.voltage:.1f} V outside {window}",
-                    j,
-                    voltage=r.voltage,
-                )
-            )
-        m = fl.position_margin
-        if not lim.lower - m <= r.position <= lim.upper + m:
-            out.append(
-                fault(
-                    FaultCode.POSITION_LIMIT,
-                    f"{j}: position {r.position:.3f} rad past [{lim.lower:.3f}, {lim.upper:.3f}]",
-                    j,
-                    q=r.position,
-                )
-            )
-        if abs(r.velocity) > lim.velocity * fl.velocity_margin:
-            out.append(
-                fault(
-                    FaultCode.VELOCITY_LIMIT,
-                    f"{j}: velocity {r.velocity:.2f} rad/s over {lim.velocity:.2f}",
-                    j,
-                    dq=r.velocity,
-                )
-            )
-        if q_target is not None and abs(q_target - r.position) > fl.tracking_error:
-            self.tracking_ticks += 1
-            if self.tracking_ticks >= fl.tracking_ticks:
-                out.append(
-                    fault(
-                        FaultCode.TRACKING_ERROR,
-                        f"{j}: tracking error "
-                        f"{q_target - r.position:.3f} rad for {self.tracking_ticks} ticks",
-                        j,
-                        error=q_target - r.position,
-                    )
-                )
-        else:
-            self.tracking_ticks = 0
+        out = _status_faults(self.joint, r)
+        out += _range_faults(self.joint, self.limits, r, fl)
+        out += self._tracking(r, fl, q_target)
         return out
+
+    def _tracking(
+        self, r: RealtimeReply, fl: FaultLimits, q_target: float | None
+    ) -> list[BackendFault]:
+        """TRACKING_ERROR once the position has been off its target for ``fl.tracking_ticks``."""
+        j = self.joint
+        if q_target is None or abs(q_target - r.position) <= fl.tracking_error:
+            self.tracking_ticks = 0
+            return []
+        self.tracking_ticks += 1
+        if self.tracking_ticks < fl.tracking_ticks:
+            return []
+        return [
+            fault(
+                FaultCode.TRACKING_ERROR,
+                f"{j}: tracking error "
+                f"{q_target - r.position:.3f} rad for {self.tracking_ticks} ticks",
+                j,
+                error=q_target - r.position,
+            )
+        ]
+
+
+def _status_faults(j: str, r: RealtimeReply) -> list[BackendFault]:
+    """Faults of a reply's status: its error byte (bit 7 set, no error bits), torque enabled,
+    mode 3."""
+    out: list[BackendFault] = []
+    if not r.error & 0x80:
+        out.append(fault(FaultCode.CORRUPT_FRAME, f"{j}: error byte {r.error:#04x} lacks bit 7", j))
+    bits = error_bits(r.error) if r.error & 0x7F else []
+    if bits:
+        names = ", ".join(ERROR_NAMES[b] for b in bits)
+        out.append(
+            fault(
+                FaultCode.ERROR_BIT, f"{j}: error byte {r.error:#04x} ({names})", j, error=r.error
+            )
+        )
+    if r.torque_enable != TorqueEnable.ON:
+        name = TorqueEnable(r.torque_enable).name.lower()
+        out.append(
+            fault(
+                FaultCode.ENABLE_MISMATCH,
+                f"{j}: torque_enable is {name}",
+                j,
+                torque_enable=r.torque_enable,
+            )
+        )
+    if r.mode != 3:
+        out.append(fault(FaultCode.MODE_MISMATCH, f"{j}: mode {r.mode}, expected 3", j))
+    return out
+
+
+def _range_faults(j: str, lim: NodeLimits, r: RealtimeReply, fl: FaultLimits) -> list[BackendFault]:
+    """Faults of a reply's readings out of range: temperature, supply voltage, position,
+    velocity."""
+    out: list[BackendFault] = []
+    if r.temperature >= fl.temperature:
+        out.append(
+            fault(
+                FaultCode.OVER_TEMPERATURE,
+                f"{j}: winding {r.temperature:.0f} degC >= {fl.temperature:.0f}",
+                j,
+                temperature=r.temperature,
+            )
+        )
+    if not fl.voltage_min <= r.voltage <= fl.voltage_max:
+        window = f"[{fl.voltage_min}, {fl.voltage_max}]"
+        out.append(
+            fault(
+                FaultCode.VOLTAGE,
+                f"{j}: supply {r.voltage:.1f} V outside {window}",
+                j,
+                voltage=r.voltage,
+            )
+        )
+    m = fl.position_margin
+    if not lim.lower - m <= r.position <= lim.upper + m:
+        out.append(
+            fault(
+                FaultCode.POSITION_LIMIT,
+                f"{j}: position {r.position:.3f} rad past [{lim.lower:.3f}, {lim.upper:.3f}]",
+                j,
+                q=r.position,
+            )
+        )
+    if abs(r.velocity) > lim.velocity * fl.velocity_margin:
+        out.append(
+            fault(
+                FaultCode.VELOCITY_LIMIT,
+                f"{j}: velocity {r.velocity:.2f} rad/s over {lim.velocity:.2f}",
+                j,
+                dq=r.velocity,
+            )
+        )
+    return out
