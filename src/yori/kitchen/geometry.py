@@ -119,34 +119,15 @@ def _open_front(prefix: str, d: float, w: float, z0: float, z1: float, mat: str)
 
 def module_prims(m: ModuleSpec) -> list[Prim]:
     """Primitives of module ``m`` in its module frame (a stepped module's rear step is as
-    high as the frames things rest on there; waypoints in the air do not shape it).
-
-    Long because it is one table of module types, a few primitives each."""
+    high as the frames things rest on there; waypoints in the air do not shape it): one
+    short entry per module type."""
     d, w, h = m.size
     cabinet = _box("cabinet", (0.0, -w / 2, 0.0), (d, w / 2, h), "cabinet")
     kind = m.type
     if kind in ("storage_shelf", "tool_rack", "dish_trolley"):
-        split = m.step_depth or d / 2.0
-        back = [f.position[2] for f in m.frames if f.kind in STEP_KINDS and f.position[0] > split]
-        upper = m.step_height or (max(back) if back else h + 0.2)
-        front = _box("cabinet", (0.0, -w / 2, 0.0), (split, w / 2, h), "cabinet")
-        rear = _box("upper", (split, -w / 2, 0.0), (d, w / 2, upper), "cabinet")
-        return [front, rear]
+        return _stepped(m)
     if kind in ("deep_fryer", "pasta_cooker"):
-        bath = "oil" if kind == "deep_fryer" else "water"
-        cx = d / 2.0
-        out = [cabinet, *_open_box("vat_", cx, 0.0, h, (0.11, 0.12), 0.16, WALL, "steel")]
-        out.append(
-            _box(
-                f"{bath}",
-                (cx - 0.11, -0.12, h + WALL),
-                (cx + 0.11, 0.12, h + 0.04),
-                bath,
-                collide=False,
-            )
-        )
-        out.append(_box("controls", (d - 0.07, -w / 2, h), (d, w / 2, h + 0.25), "panel"))
-        return out
+        return [cabinet, *_vat(m, "oil" if kind == "deep_fryer" else "water")]
     if kind == "induction_cooktop":
         return [
             cabinet,
@@ -182,6 +163,36 @@ def module_prims(m: ModuleSpec) -> list[Prim]:
             *_open_box("chamber_", 0.15, 0.0, h, (0.07, 0.07), 0.14, WALL, "glass"),
         ]
     return [cabinet]
+
+
+def _stepped(m: ModuleSpec) -> list[Prim]:
+    """A stepped module (shelf, rack, trolley): a front cabinet and a rear step as high as the
+    frames things rest on there."""
+    d, w, h = m.size
+    split = m.step_depth or d / 2.0
+    back = [f.position[2] for f in m.frames if f.kind in STEP_KINDS and f.position[0] > split]
+    upper = m.step_height or (max(back) if back else h + 0.2)
+    front = _box("cabinet", (0.0, -w / 2, 0.0), (split, w / 2, h), "cabinet")
+    rear = _box("upper", (split, -w / 2, 0.0), (d, w / 2, upper), "cabinet")
+    return [front, rear]
+
+
+def _vat(m: ModuleSpec, bath: str) -> list[Prim]:
+    """A vat on the cabinet (fryer, pasta cooker), its ``bath`` (a visual only) and controls."""
+    d, w, h = m.size
+    cx = d / 2.0
+    out = _open_box("vat_", cx, 0.0, h, (0.11, 0.12), 0.16, WALL, "steel")
+    out.append(
+        _box(
+            f"{bath}",
+            (cx - 0.11, -0.12, h + WALL),
+            (cx + 0.11, 0.12, h + 0.04),
+            bath,
+            collide=False,
+        )
+    )
+    out.append(_box("controls", (d - 0.07, -w / 2, h), (d, w / 2, h + 0.25), "panel"))
+    return out
 
 
 def _interface(grasp: tuple[float, float, float], approach: np.ndarray, mat: str) -> Prim:

@@ -110,9 +110,21 @@ def _link_mass(desc: RobotDescription, link: str) -> MassProperties:
 
 
 def build_tree(desc: RobotDescription) -> list[LinkNode]:
-    """All links in parent-before-child order: base, waist_link, then each arm.
+    """All links in parent-before-child order: base, waist_link, then each arm (link by link,
+    as the DH table gives them)."""
+    row2 = dh.DH_ROWS[1]
+    left_yaw_origin = dh.link_transform(0, 0, 0, dh.THETA_OFFSET) @ dh.link_transform(
+        row2[0], row2[1], row2[2], row2[3]
+    )
+    nodes = [_base(desc), _waist(desc, left_yaw_origin)]
+    geoms = _arm_geoms(desc)
+    for side in ("left", "right"):
+        nodes += _arm(desc, side, left_yaw_origin, geoms)
+    return nodes
 
-    Long because it spells out the kinematic tree link by link, as the DH table does."""
+
+def _base(desc: RobotDescription) -> LinkNode:
+    """The fixed base: pedestal and torso."""
     base_geoms = (
         Geom(
             "pedestal",
@@ -123,13 +135,13 @@ def build_tree(desc: RobotDescription) -> list[LinkNode]:
         ),
         Geom("torso", "box", (0.09, 0.11, 0.09), pos=(0.0, 0.0, -0.16), rgba="0.8 0.8 0.82 1"),
     )
-    nodes = [LinkNode(name="base", parent=None, origin=np.eye(4), geoms=base_geoms)]
+    return LinkNode(name="base", parent=None, origin=np.eye(4), geoms=base_geoms)
+
+
+def _waist(desc: RobotDescription, left_yaw_origin: np.ndarray) -> LinkNode:
+    """The waist link, carrying both shoulder-yaw actuators (their mass and geometry)."""
     waist = desc.joint("waist")
     yaw_act = desc.actuators[desc.joint("left_shoulder_yaw").actuator.model]
-    row2 = dh.DH_ROWS[1]
-    left_yaw_origin = dh.link_transform(0, 0, 0, dh.THETA_OFFSET) @ dh.link_transform(
-        row2[0], row2[1], row2[2], row2[3]
-    )
     waist_parts = [_link_mass(desc, "waist")]
     yaw_geoms = []
     for side, T in (("left", left_yaw_origin), ("right", mirror_transform(left_yaw_origin))):
@@ -139,67 +151,72 @@ def build_tree(desc: RobotDescription) -> list[LinkNode]:
         waist_parts.append(MassProperties(yaw_act.mass, T[:3, 3] + np.array([0, 0, 0.04]), box))
         x, y = T[0, 3], T[1, 3]
         yaw_geoms.append(Geom(f"{side}_yaw_act", "cylinder", (0.056,), (x, y, 0.015, x, y, 0.065)))
-    nodes.append(
-        LinkNode(
-            name="waist_link",
-            parent="base",
-            origin=np.eye(4),
-            joint="waist",
-            lower=waist.lower,
-            upper=waist.upper,
-            effort=waist.effort_limit,
-            velocity=waist.velocity_limit,
-            inertial=combine(waist_parts),
-            geoms=(
-                Geom("shoulder_bar", "capsule", (0.03,), (0.07, -0.3, 0.0, 0.07, 0.3, 0.0)),
-                Geom("head", "box", (0.05, 0.07, 0.05), pos=(0.0, 0.0, 0.12)),
-                *yaw_geoms,
-            ),
-        )
+    return LinkNode(
+        name="waist_link",
+        parent="base",
+        origin=np.eye(4),
+        joint="waist",
+        lower=waist.lower,
+        upper=waist.upper,
+        effort=waist.effort_limit,
+        velocity=waist.velocity_limit,
+        inertial=combine(waist_parts),
+        geoms=(
+            Geom("shoulder_bar", "capsule", (0.03,), (0.07, -0.3, 0.0, 0.07, 0.3, 0.0)),
+            Geom("head", "box", (0.05, 0.07, 0.05), pos=(0.0, 0.0, 0.12)),
+            *yaw_geoms,
+        ),
     )
-    geoms = _arm_geoms(desc)
-    for side in ("left", "right"):
-        parent = "waist_link"
-        for i, jname in enumerate(ARM_JOINTS, start=1):
-            a, alpha, d, const = dh.DH_ROWS[i]
-            if i == 1:
-                origin = left_yaw_origin
-            else:
-                origin = dh.link_transform(a, alpha, d, const + dh.MODEL_TO_DH[i])
-            mass = _link_mass(desc, jname)
-            link_geoms = tuple(
-                Geom(f"{side}_{g.name}", g.type, g.size, g.fromto, g.pos, g.rgba)
-                for g in geoms[jname]
+
+
+def _arm(
+    desc: RobotDescription,
+    side: str,
+    left_yaw_origin: np.ndarray,
+    geoms: dict[str, tuple[Geom, ...]],
+) -> list[LinkNode]:
+    """One arm's links, shoulder to wrist roll (the right arm mirrors the left)."""
+    nodes = []
+    parent = "waist_link"
+    for i, jname in enumerate(ARM_JOINTS, start=1):
+        a, alpha, d, const = dh.DH_ROWS[i]
+        if i == 1:
+            origin = left_yaw_origin
+        else:
+            origin = dh.link_transform(a, alpha, d, const + dh.MODEL_TO_DH[i])
+        mass = _link_mass(desc, jname)
+        link_geoms = tuple(
+            Geom(f"{side}_{g.name}", g.type, g.size, g.fromto, g.pos, g.rgba) for g in geoms[jname]
+        )
+        axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
+        if side == "right":
+            origin = mirror_transform(origin)
+            mass = mass.mirrored()
+            link_geoms = tuple(_mirror_geom(g, "right_") for g in geoms[jname])
+            axis = (0.0, 0.0, -1.0)
+        spec = desc.joint(f"{side}_{jname}")
+        sites: tuple[tuple[str, tuple[float, float, float]], ...] = ()
+        if jname == "wrist_roll":
+            sites = (
+                (f"{side}_ee", (0.0, 0.0, 0.0)),
+                (f"{side}_tcp", (0.0, 0.0, desc.tcp_offset)),
             )
-            axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
-            if side == "right":
-                origin = mirror_transform(origin)
-                mass = mass.mirrored()
-                link_geoms = tuple(_mirror_geom(g, "right_") for g in geoms[jname])
-                axis = (0.0, 0.0, -1.0)
-            spec = desc.joint(f"{side}_{jname}")
-            sites: tuple[tuple[str, tuple[float, float, float]], ...] = ()
-            if jname == "wrist_roll":
-                sites = (
-                    (f"{side}_ee", (0.0, 0.0, 0.0)),
-                    (f"{side}_tcp", (0.0, 0.0, desc.tcp_offset)),
-                )
-            name = f"{side}_link{i + 1}"
-            nodes.append(
-                LinkNode(
-                    name=name,
-                    parent=parent,
-                    origin=origin,
-                    joint=spec.name,
-                    axis=axis,
-                    lower=spec.lower,
-                    upper=spec.upper,
-                    effort=spec.effort_limit,
-                    velocity=spec.velocity_limit,
-                    inertial=mass,
-                    geoms=link_geoms,
-                    sites=sites,
-                )
+        name = f"{side}_link{i + 1}"
+        nodes.append(
+            LinkNode(
+                name=name,
+                parent=parent,
+                origin=origin,
+                joint=spec.name,
+                axis=axis,
+                lower=spec.lower,
+                upper=spec.upper,
+                effort=spec.effort_limit,
+                velocity=spec.velocity_limit,
+                inertial=mass,
+                geoms=link_geoms,
+                sites=sites,
             )
-            parent = name
+        )
+        parent = name
     return nodes

@@ -59,48 +59,23 @@ def _last_link(spec: Any, arm: str) -> Any:
 
 
 def compile_scene(options: SimOptions, description: RobotDescription) -> CompiledScene:
-    """Build the ``MjModel`` for ``options`` (see the module docstring).
-
-    Long because the scene is assembled in one pass of MjSpec edits, in file order."""
+    """Build the ``MjModel`` for ``options`` (see the module docstring): the scene's
+    ``MjSpec`` gains the payloads and the hold welds, is compiled, and the compiled model gets
+    the joints' friction and rotor inertia and the control period's substeps."""
     mujoco = require("mujoco")
     path = options.scene or default_scene()
     try:
         spec = mujoco.MjSpec.from_file(str(path))
     except (ValueError, OSError) as exc:  # mujoco raises ValueError on parse errors
         raise InvalidInputError(f"{path}: cannot load MuJoCo scene: {exc}") from exc
-
-    for arm, mass in options.payloads.items():
-        if arm not in ARMS:
-            raise UnknownNameError("arm", arm, ARMS)
-        if mass <= 0.0:
-            continue
-        site, link = _last_link(spec, arm)
-        body = link.add_body(name=f"{arm}_payload", pos=list(site.pos))
-        body.mass = float(mass)
-        body.ipos = [0.0, 0.0, 0.0]
-        body.iquat = [1.0, 0.0, 0.0, 0.0]
-        body.inertia = [_POINT_INERTIA] * 3
-        body.explicitinertial = True
-
+    _add_payloads(spec, options)
     free = [
         b.name
         for b in spec.bodies
         if any(j.type == mujoco.mjtJoint.mjJNT_FREE for j in b.joints) and b.name
     ]
     flange_names = {arm: _last_link(spec, arm)[1].name for arm in ARMS}
-    for arm in ARMS:
-        for obj in free:
-            spec.add_equality(
-                name=f"yori_hold_{arm}_{obj}",
-                type=mujoco.mjtEq.mjEQ_WELD,
-                objtype=mujoco.mjtObj.mjOBJ_BODY,
-                name1=flange_names[arm],
-                name2=obj,
-                active=0,
-                solref=list(options.weld_solref),
-            )
-            spec.add_exclude(bodyname1=flange_names[arm], bodyname2=obj)
-
+    _add_holds(mujoco, spec, options, flange_names, free)
     try:
         model = spec.compile()
     except ValueError as exc:
@@ -115,21 +90,8 @@ def compile_scene(options: SimOptions, description: RobotDescription) -> Compile
     joints = [ident(mujoco.mjtObj.mjOBJ_JOINT, n) for n in description.joint_names]
     acts = [ident(mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in description.joint_names]
     dof_adr = tuple(int(model.jnt_dofadr[j]) for j in joints)
-    for spec_j, dof in zip(description.joints, dof_adr, strict=True):
-        model.dof_frictionloss[dof] = spec_j.actuator.friction if options.friction else 0.0
-        model.dof_armature[dof] = spec_j.actuator.armature if options.rotor_inertia else 0.0
-        if options.friction:
-            model.dof_solref[dof] = _FRICTION_SOLREF
-            model.dof_solimp[dof] = _FRICTION_SOLIMP
-
-    if options.sleep:
-        model.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_SLEEP
-    timestep = float(model.opt.timestep)
-    substeps = round(options.dt / timestep)
-    if substeps < 1 or abs(substeps * timestep - options.dt) > 1e-9:
-        raise InvalidInputError(
-            f"control period {options.dt} s is not a multiple of the scene timestep {timestep} s"
-        )
+    _set_joint_dynamics(model, options, description, dof_adr)
+    substeps = _substeps(mujoco, model, options)
     hold_eq = {
         (arm, obj): ident(mujoco.mjtObj.mjOBJ_EQUALITY, f"yori_hold_{arm}_{obj}")
         for arm in ARMS
@@ -148,3 +110,64 @@ def compile_scene(options: SimOptions, description: RobotDescription) -> Compile
         flange_body={arm: ident(mujoco.mjtObj.mjOBJ_BODY, flange_names[arm]) for arm in ARMS},
         substeps=substeps,
     )
+
+
+def _add_payloads(spec: Any, options: SimOptions) -> None:
+    """A point mass ``{arm}_payload`` at each arm's tool point for each configured payload."""
+    for arm, mass in options.payloads.items():
+        if arm not in ARMS:
+            raise UnknownNameError("arm", arm, ARMS)
+        if mass <= 0.0:
+            continue
+        site, link = _last_link(spec, arm)
+        body = link.add_body(name=f"{arm}_payload", pos=list(site.pos))
+        body.mass = float(mass)
+        body.ipos = [0.0, 0.0, 0.0]
+        body.iquat = [1.0, 0.0, 0.0, 0.0]
+        body.inertia = [_POINT_INERTIA] * 3
+        body.explicitinertial = True
+
+
+def _add_holds(
+    mujoco: Any, spec: Any, options: SimOptions, flange_names: dict[str, str], free: list[str]
+) -> None:
+    """One inactive weld per arm and free body (``attach`` switches it on), and no contact
+    between the body and the arm's last link."""
+    for arm in ARMS:
+        for obj in free:
+            spec.add_equality(
+                name=f"yori_hold_{arm}_{obj}",
+                type=mujoco.mjtEq.mjEQ_WELD,
+                objtype=mujoco.mjtObj.mjOBJ_BODY,
+                name1=flange_names[arm],
+                name2=obj,
+                active=0,
+                solref=list(options.weld_solref),
+            )
+            spec.add_exclude(bodyname1=flange_names[arm], bodyname2=obj)
+
+
+def _set_joint_dynamics(
+    model: Any, options: SimOptions, description: RobotDescription, dof_adr: tuple[int, ...]
+) -> None:
+    """Each joint's dry friction and rotor inertia from the description (zero when off)."""
+    for spec_j, dof in zip(description.joints, dof_adr, strict=True):
+        model.dof_frictionloss[dof] = spec_j.actuator.friction if options.friction else 0.0
+        model.dof_armature[dof] = spec_j.actuator.armature if options.rotor_inertia else 0.0
+        if options.friction:
+            model.dof_solref[dof] = _FRICTION_SOLREF
+            model.dof_solimp[dof] = _FRICTION_SOLIMP
+
+
+def _substeps(mujoco: Any, model: Any, options: SimOptions) -> int:
+    """Physics steps per control period (sleeping enabled when asked); the period must be a
+    whole number of the scene's timesteps."""
+    if options.sleep:
+        model.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_SLEEP
+    timestep = float(model.opt.timestep)
+    substeps = round(options.dt / timestep)
+    if substeps < 1 or abs(substeps * timestep - options.dt) > 1e-9:
+        raise InvalidInputError(
+            f"control period {options.dt} s is not a multiple of the scene timestep {timestep} s"
+        )
+    return int(substeps)

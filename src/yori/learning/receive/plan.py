@@ -10,6 +10,7 @@ execution is not fed back (that needs the executor to call the runner online; se
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
@@ -87,46 +88,21 @@ def plan_policy(
     seed: int = 0,
     policy: LoadedPolicy | None = None,
 ) -> PolicyPlan:
-    """Align the arm with the flight, then roll the policy out (module docstring).
-
-    Long because alignment, rollout and the latch search share the flight and the arm's state."""
+    """Align the arm with the flight, then roll the policy out (module docstring)."""
     from yori._optional import require
 
     require("torch").set_num_threads(1)  # small networks: intra-op threads only add overhead
     pol = policy or shipped_policy(kind)
-    robot = ctx.robot
     lim = ctx.planner.limits
-    lo, hi = np.asarray(lim.lower, dtype=float), np.asarray(lim.upper, dtype=float)
     up = np.array([0.0, 0.0, box_half])
-
-    def body(p: FloatArray) -> FloatArray:
-        T = np.eye(4)
-        T[:3, 3] = p
-        return np.asarray(ctx.to_body(T)[:3, 3], dtype=float)
-
-    R = np.asarray(ctx.to_body(np.eye(4))[:3, :3], dtype=float)
-    catch = body(flight.catch_point + up)
-    direction = R @ flight.speed_at(flight.flight_time)
-    q_al, off = align(robot, arm, q_start, catch, direction, ctx.with_waist, lo, hi)
-    if off > OFF_PLANE:
-        raise InfeasibleError(
-            f"the {arm} arm's plane cannot be turned onto the box's flight ({off:.3f} m off "
-            f"it at the catch point, at most {OFF_PLANE} m; inside 'parallel' the waist is fixed)"
-        )
-    plane = ArmPlane.of(robot, arm, q_al)
+    plane = _aligned_plane(ctx, arm, flight, q_start, up)
     q_ready = plane.full(np.clip(pol.q0, plane.lower, plane.upper))
-
-    def box(t: float) -> tuple[FloatArray, FloatArray]:
-        p = plane.to_plane(body(flight.position(t) + up))
-        v = R @ flight.speed_at(t)
-        return p, np.array([float(v @ plane.u_axis), float(v[2])])
-
     horizon = flight.flight_time + 0.3 + AFTER_LATCH
     bounds = motion_limits(lim, plane.index)
     ro = rollout(
         make_runner(pol, seed),
         plane,
-        box,
+        _box_in_plane(ctx, flight, plane, up),
         q_ready[list(plane.index)],
         horizon,
         capture,
@@ -141,3 +117,44 @@ def plan_policy(
         )
     end = min(ro.times.size, int(np.ceil((ro.latch + AFTER_LATCH) / ro.times[1])) + 1)
     return PolicyPlan(q_ready, ro.times[:end], plane.full(ro.q[:end]), ro.latch, ro, plane.index)
+
+
+def _body(ctx: Any, p: FloatArray) -> FloatArray:
+    """A world point in the robot's body frame."""
+    T = np.eye(4)
+    T[:3, 3] = p
+    return np.asarray(ctx.to_body(T)[:3, 3], dtype=float)
+
+
+def _aligned_plane(
+    ctx: Any, arm: str, flight: Any, q_start: FloatArray, up: FloatArray
+) -> ArmPlane:
+    """The arm's plane turned (waist, outside ``parallel``) onto the box's flight at the catch
+    point; :class:`InfeasibleError` when it stays more than :data:`OFF_PLANE` off it."""
+    lim = ctx.planner.limits
+    lo, hi = np.asarray(lim.lower, dtype=float), np.asarray(lim.upper, dtype=float)
+    R = np.asarray(ctx.to_body(np.eye(4))[:3, :3], dtype=float)
+    catch = _body(ctx, flight.catch_point + up)
+    direction = R @ flight.speed_at(flight.flight_time)
+    q_al, off = align(ctx.robot, arm, q_start, catch, direction, ctx.with_waist, lo, hi)
+    if off > OFF_PLANE:
+        raise InfeasibleError(
+            f"the {arm} arm's plane cannot be turned onto the box's flight ({off:.3f} m off "
+            f"it at the catch point, at most {OFF_PLANE} m; inside 'parallel' the waist is fixed)"
+        )
+    return ArmPlane.of(ctx.robot, arm, q_al)
+
+
+def _box_in_plane(
+    ctx: Any, flight: Any, plane: ArmPlane, up: FloatArray
+) -> Callable[[float], tuple[FloatArray, FloatArray]]:
+    """The box centre's position and velocity at time ``t`` in the arm's plane (what the policy
+    observes)."""
+    R = np.asarray(ctx.to_body(np.eye(4))[:3, :3], dtype=float)
+
+    def box(t: float) -> tuple[FloatArray, FloatArray]:
+        p = plane.to_plane(_body(ctx, flight.position(t) + up))
+        v = R @ flight.speed_at(t)
+        return p, np.array([float(v @ plane.u_axis), float(v[2])])
+
+    return box

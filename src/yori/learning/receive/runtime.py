@@ -174,9 +174,7 @@ def rollout(
     """Closed-loop rollout (module docstring); the box is in the hand from the latch on. Each
     action is a position target for the next step; with ``limits`` the joints move towards it
     with a jerk constant over the step and clipped to the jerk, acceleration and velocity
-    bounds (the knots are then a piecewise-cubic motion inside them), else straight there.
-
-    Long because the closed loop's observation, action and limit handling share one state."""
+    bounds (the knots are then a piecewise-cubic motion inside them), else straight there."""
     import time
 
     runner.reset()
@@ -189,36 +187,18 @@ def rollout(
     walls = []
     for k in range(n):
         t = k * dt
-        tcp = plane.fk(q[-1])[2]
-        if latch is None:
-            b, bv = box(t)
-        else:
-            b = tcp
-            bv = (tcp - plane.fk(q[-2])[2]) / dt if len(q) > 1 else np.zeros(2)
+        b, bv = _seen_box(plane, box, q, t, latch, dt)
         w0 = time.perf_counter()
         dq_seen = (q[-1] - q[-2]) / dt if len(q) > 1 else np.zeros(ACT_DIM)
         step = runner.act(observation(b, bv, q[-1], dq_seen))
         walls.append(time.perf_counter() - w0)
         target = np.clip(q[-1] + step, lower, upper)
-        if limits is None:
-            j = np.zeros(ACT_DIM)
-            q_next, v_next, a_next = target, (target - q[-1]) / dt, np.zeros(ACT_DIM)
-        else:
-            j = _step(q[-1], v[-1], acc[-1], target, limits, dt)
-            a_next = acc[-1] + j * dt
-            v_next = v[-1] + acc[-1] * dt + j * dt * dt / 2
-            q_next = q[-1] + v[-1] * dt + acc[-1] * dt * dt / 2 + j * dt**3 / 6
+        j, q_next, v_next, a_next = _advance(q[-1], v[-1], acc[-1], target, limits, dt)
         if latch is None:
-            for s in np.linspace(0.0, 1.0, 11)[1:]:
-                h = s * dt
-                qs = q[-1] + v[-1] * h + acc[-1] * h * h / 2 + j * h**3 / 6
-                if limits is None:
-                    qs = q[-1] + s * (q_next - q[-1])
-                d = float(np.linalg.norm(plane.fk(qs)[2] - box(t + h)[0]))
-                closest = min(closest, d)
-                if d < capture:
-                    latch = t + h
-                    break
+            latch, near = _latch_in_step(
+                plane, box, (q[-1], v[-1], acc[-1], j), q_next, limits is None, t, dt, capture
+            )
+            closest = min(closest, near)
         q.append(q_next)
         v.append(v_next)
         acc.append(a_next)
@@ -235,6 +215,64 @@ def rollout(
         closest,
         np.array(walls),
     )
+
+
+def _seen_box(
+    plane: ArmPlane, box: BoxState, q: list[FloatArray], t: float, latch: float | None, dt: float
+) -> tuple[FloatArray, FloatArray]:
+    """The box's position and velocity the policy observes at ``t``: the predicted flight, or
+    from the latch on the hand's (the box is in it)."""
+    if latch is None:
+        return box(t)
+    tcp = plane.fk(q[-1])[2]
+    bv = (tcp - plane.fk(q[-2])[2]) / dt if len(q) > 1 else np.zeros(2)
+    return tcp, bv
+
+
+def _advance(
+    q: FloatArray,
+    v: FloatArray,
+    a: FloatArray,
+    target: FloatArray,
+    limits: MotionLimits | None,
+    dt: float,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """One step towards ``target``: (jerk, position, velocity, acceleration) after it, within
+    ``limits`` (None: straight there)."""
+    if limits is None:
+        return np.zeros(ACT_DIM), target, (target - q) / dt, np.zeros(ACT_DIM)
+    j = _step(q, v, a, target, limits, dt)
+    a_next = a + j * dt
+    v_next = v + a * dt + j * dt * dt / 2
+    q_next = q + v * dt + a * dt * dt / 2 + j * dt**3 / 6
+    return j, q_next, v_next, a_next
+
+
+def _latch_in_step(
+    plane: ArmPlane,
+    box: BoxState,
+    state: tuple[FloatArray, FloatArray, FloatArray, FloatArray],
+    q_next: FloatArray,
+    straight: bool,
+    t: float,
+    dt: float,
+    capture: float,
+) -> tuple[float | None, float]:
+    """When within the step from ``t`` (ten samples of it; ``state``: position, velocity,
+    acceleration and jerk at its start, ``straight``: a straight move to ``q_next``) the hand
+    first comes within ``capture`` of the box, or None; and the closest it came."""
+    q, v, a, j = state
+    closest = np.inf
+    for s in np.linspace(0.0, 1.0, 11)[1:]:
+        h = s * dt
+        qs = q + v * h + a * h * h / 2 + j * h**3 / 6
+        if straight:
+            qs = q + s * (q_next - q)
+        d = float(np.linalg.norm(plane.fk(qs)[2] - box(t + h)[0]))
+        closest = min(closest, d)
+        if d < capture:
+            return t + h, closest
+    return None, closest
 
 
 def align(
