@@ -49,7 +49,7 @@ def test_settle_sees_a_held_basket_where_the_given_world_has_the_arm(ctx: PlanCo
     lifted = ctx.state.q.copy()
     lifted[2] -= 0.3  # the shoulder lifts the basket
     world = ctx.state.with_q(lifted)
-    T = food._at(ctx, world).pose("fry_basket").copy()
+    T = food.geometry_at(ctx, world).pose("fry_basket").copy()
     T[2, 3] += 0.2
     # the belief's own arm still has the basket down where it was grasped: only the world
     # passed in decides, and there the food falls in
@@ -69,7 +69,9 @@ def test_empty_into_predicts_a_world_and_what_was_poured(ctx: PlanContext) -> No
     T[:3, :3] = [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]
     plate = world.poses["plate_2"][:3, 3]
     T[:3, 3] = plate + [0.0, 0.0, 0.15]
-    land = food.landing(ctx.layout, world, "fry_basket", T, food._at(ctx, world).top("plate_2"))
+    land = food.landing(
+        ctx.layout, world, "fry_basket", T, food.geometry_at(ctx, world).top("plate_2")
+    )
     T[:2, 3] += plate[:2] - land[:2]  # aimed: the chicken lands on the plate's centre
     out = food.empty_into(ctx, world, "fry_basket", "plate_2", T)
     assert out.poured == ("chicken",)
@@ -84,7 +86,7 @@ def test_relocate_returns_the_moved_world(ctx: PlanContext) -> None:
     world = ctx.state
     seen = ctx.centre("chicken") + np.array([0.0, 0.04, 0.0])
     after = food.relocate(ctx, world, "chicken", seen)
-    np.testing.assert_allclose(food._at(ctx, after).centre("chicken"), seen, atol=1e-12)
+    np.testing.assert_allclose(food.geometry_at(ctx, after).centre("chicken"), seen, atol=1e-12)
     np.testing.assert_allclose(ctx.centre("chicken"), seen - [0.0, 0.04, 0.0], atol=1e-12)
 
 

@@ -33,6 +33,7 @@ __all__ = [
     "Emptied",
     "FoodModel",
     "empty_into",
+    "geometry_at",
     "landing",
     "loose",
     "relocate",
@@ -76,7 +77,7 @@ class _At(CellGeometry):
         return self.model
 
 
-def _at(cell: CellGeometry, world: WorldState) -> CellGeometry:
+def geometry_at(cell: CellGeometry, world: WorldState) -> CellGeometry:
     """``cell``'s geometry (layout and kinematics) evaluated at ``world``."""
     return _At(cell.layout, cell.robot, world)
 
@@ -230,7 +231,7 @@ def settle(cell: CellGeometry, world: WorldState, name: str, world_T: FloatArray
     spec = layout.objects().get(name)
     if spec is None or spec.type != "food":
         return world
-    at = _at(cell, world)
+    at = geometry_at(cell, world)
     for other in world.poses:
         found = _container(layout, other)
         if other == name or found is None:
@@ -250,14 +251,14 @@ def relocate(cell: CellGeometry, world: WorldState, name: str, centre: FloatArra
     """The world after an observation of where an object's centre is (food that slid or
     tumbled where the belief cannot follow: poured, tossed): it is there, keeping its believed
     orientation and the container it rests in."""
-    at = _at(cell, world)
+    at = geometry_at(cell, world)
     delta = np.asarray(centre, dtype=float) - at.centre(name)
     if name in world.inside:
         container, rel = world.inside[name]
         rel = rel.copy()
         rel[:3, 3] += at.pose(container)[:3, :3].T @ delta
         world = world.with_inside(name, (container, rel))
-        return world.with_pose(name, _at(cell, world).pose(name))
+        return world.with_pose(name, geometry_at(cell, world).pose(name))
     T = at.pose(name).copy()
     T[:3, 3] += delta
     return world.with_pose(name, T)
@@ -278,7 +279,7 @@ def empty_into(
     )
     if not poured:
         return Emptied(world, ())  # not tipped far enough: the food stays in
-    at = _at(cell, world)
+    at = geometry_at(cell, world)
     T = at.location(target).copy()
     T[:2, 3] = landing(layout, world, container, tilted, at.top(target))[:2]
     T[2, 3] += 0.02
