@@ -13,7 +13,7 @@ or not), a failed step retried (its task's new duration, or a new task appended)
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass, replace
 
 from yori.exceptions import InvalidInputError
@@ -42,11 +42,13 @@ def reschedule(
     now: float,
     *,
     durations: Mapping[str, float] | None = None,
+    keep: Collection[str] = (),
     options: SolveOptions = RESCHEDULE_OPTIONS,
 ) -> Rescheduled:
     """Re-solve ``graph`` at time ``now``: tasks of ``current`` that started before ``now`` keep
-    their start (and arm), with their new duration if ``durations`` names them; everything else
-    starts at ``now`` or later."""
+    their start (and arm), with their new duration if ``durations`` names them; so do the tasks
+    named in ``keep`` (an order whose execution has begun); everything else starts at ``now`` or
+    later."""
     durations = dict(durations or {})
     unknown = sorted(set(durations) - {t.id for t in graph.tasks})
     if unknown:
@@ -57,7 +59,7 @@ def reschedule(
     by_id = g.by_id()
     frozen: dict[str, Slot] = {}
     for tid, slot in current.slots.items():
-        if tid in by_id and slot.start < now - 1e-9:
+        if tid in by_id and (slot.start < now - 1e-9 or tid in keep):
             length = by_id[tid].duration if tid in durations else slot.end - slot.start
             frozen[tid] = replace(slot, end=slot.start + length)
     schedule = solve(g, options, frozen=frozen, release=now, hint=current)
