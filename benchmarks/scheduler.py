@@ -12,6 +12,12 @@ Usage::
    (seeded), both objectives.
 3. Rescheduling latency: a service of N orders solved, then one more order arriving at
    t = 60 % of the makespan, re-solved with the started tasks frozen (1 s limit).
+4. ``--service``: a simulated dinner service instead (``--arrivals``, default 4 orders over
+   10 min): each order placed with the kitchen service (:class:`yori.scheduling.service.Service`)
+   at its arrival on the service clock and rescheduled there, then every order executed in
+   MuJoCo in the schedule's order (:mod:`yori.scheduling.execution`: the plan-time checks of
+   ``yori-cli execute``, a fresh kitchen per order), MCAP logs and ``schedules.jsonl`` written to
+   ``--log-dir``.
 
 Every schedule printed is checked by ``yori.scheduling.check.violations`` (independently of the
 solver): a row with a violation would raise.
@@ -143,6 +149,59 @@ def rescheduling(dishes: dict[str, Dish], opts: SolveOptions) -> None:
         )
 
 
+DINNER = "steak_frites@0,spicy_fried_chicken@120,steak_frites@300,tomato_penne_pasta@600"
+
+
+def dinner_service(recipes: Path, arrivals: str, log_dir: Path) -> None:
+    """Orders arriving over time, rescheduled at each arrival, then executed in MuJoCo."""
+    from yori.commands.serve import _static_checks
+    from yori.scheduling.execution import execute_order
+    from yori.scheduling.service import Service
+
+    plan = [(name, float(at)) for name, _, at in (a.partition("@") for a in arrivals.split(","))]
+    clock = [0.0]
+    service = Service([recipes], clock=lambda: clock[0], log=log_dir / "schedules.jsonl")
+    print("\n## Dinner service: orders arriving over time, rescheduled, executed in MuJoCo\n")
+    print("| arrival (s) | order | dish | tasks frozen | makespan after (s) | re-solve (s) |")
+    print("|---|---|---|---|---|---|")
+    for name, at in sorted(plan, key=lambda p: p[1]):
+        clock[0] = at
+        placed = service.place(name)
+        h = service.schedule()["history"][-1]
+        print(
+            f"| {at:.0f} | {placed[0]['id']} | {name} | {len(h['frozen'])} | "
+            f"{h['makespan']:.0f} | {h['solve_time']:.2f} |"
+        )
+    st = service._state
+    assert st.graph is not None and st.schedule is not None
+    bad = violations(st.graph, st.schedule)
+    if bad:
+        raise SystemExit(f"invalid schedule: {bad[:3]}")
+    print("\n| order | dish | scheduled (s) | file order (s) | executed (s, simulated) | status "
+          "| wall (s) | log (MB) |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|---|")
+    executed = 0.0
+    while (job := service.take()) is not None:
+        oid, recipe = job
+        run = execute_order(recipe, oid, log_dir, checks=_static_checks)
+        service.finished(oid, run)
+        o = service.order(oid)
+        executed += run.simulated
+        size = Path(run.log).stat().st_size / 1e6 if run.log else 0.0
+        dish = service._dish(recipe)
+        print(
+            f"| {oid} | {run.dish} | {o['start']:.0f}-{o['end']:.0f} | "
+            f"{dish.file_order_time:.0f} | {run.simulated:.0f} | {run.status} | "
+            f"{run.wall:.0f} | {size:.1f} |"
+        )
+    last = max(a for _, a in plan)
+    print(
+        f"\nScheduled service: all {len(plan)} orders done at {st.schedule.makespan:.0f} s "
+        f"(last order in at {last:.0f} s); executed one after the other: {executed:.0f} s "
+        f"simulated; logs in {log_dir}"
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(
@@ -150,7 +209,13 @@ def main() -> None:
     )
     ap.add_argument("--orders", type=int, default=6)
     ap.add_argument("--recipes", type=Path, default=Path(__file__).resolve().parents[1] / "recipes")
+    ap.add_argument("--service", action="store_true", help="run the dinner service only")
+    ap.add_argument("--arrivals", default=DINNER, help="DISH@SECONDS,... (with --service)")
+    ap.add_argument("--log-dir", type=Path, default=Path("runs/service"), help="--service logs")
     args = ap.parse_args()
+    if args.service:
+        dinner_service(args.recipes, args.arrivals, args.log_dir)
+        return
     opts = SolveOptions(time_limit=3 * args.limit, deterministic_limit=args.limit)
     dishes = mixed_orders(args.recipes, args.orders, opts)
     solve_times(opts)

@@ -5,6 +5,8 @@
   the predicted plans and the appliance models,
 * :mod:`~yori.scheduling.solver` -- the CP-SAT model (extra ``schedule``: ``ortools``),
 * :mod:`~yori.scheduling.reschedule` -- freeze what has started, re-solve the rest,
+* :mod:`~yori.scheduling.service` -- orders placed over time, one schedule kept up to date,
+* :mod:`~yori.scheduling.execution` -- each order of a schedule run in the MuJoCo kitchen,
 * :mod:`~yori.scheduling.report` -- the schedule as a table.
 
 See docs/scheduling.md.
