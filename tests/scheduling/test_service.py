@@ -121,3 +121,25 @@ def test_dishes_resolve_from_the_menu_or_a_path_inside_the_recipe_dirs(
     with pytest.raises(Exception, match="count 0"):
         service.place("warmup", 0)
     assert service.orders() == []
+
+
+def test_an_order_that_fails_its_checks_is_refused_before_moving(
+    warmup: Dish, tmp_path: Path
+) -> None:
+    from yori.exceptions import InvalidInputError
+    from yori.scheduling.execution import execute_order
+
+    def refuse(plan: object) -> None:
+        raise InvalidInputError(f"{getattr(plan, 'name', '?')}: refused by the static level")
+
+    service = _service(warmup, Clock())
+    service.place("warmup", count=2)
+    job = service.take()
+    assert job is not None
+    run = execute_order(job[1], job[0], tmp_path, checks=refuse)
+    assert run.status == "refused" and "warmup: refused by the static level" in run.reason
+    assert run.simulated == 0.0 and list(tmp_path.iterdir()) == []  # nothing ran, no log
+    service.finished(job[0], run)
+    assert service.order(job[0])["status"] == "refused"
+    tasks = service.schedule()["tasks"]
+    assert tasks and {t["order"] for t in tasks} == {"o1", "o2"} - {job[0]} | {None}

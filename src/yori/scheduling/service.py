@@ -21,7 +21,7 @@ from __future__ import annotations
 import json
 import threading
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +30,7 @@ from yori.scheduling.execution import OrderRun, execution_order
 from yori.scheduling.from_recipe import Dish, service_graph
 from yori.scheduling.graph import TaskGraph
 from yori.scheduling.reschedule import reschedule
-from yori.scheduling.solver import Schedule, SolveOptions, solve
+from yori.scheduling.solver import LimitReached, Schedule, SolveOptions, solve
 
 __all__ = ["MAX_COUNT", "NotCancellable", "Service", "UnknownDish", "UnknownOrder"]
 
@@ -250,7 +250,12 @@ class Service:
         else:
             begun = {o.id for o in live if o.status != "scheduled"}
             keep = [t.id for t in graph.tasks if t.order in begun]
-            update = reschedule(graph, st.schedule, now, keep=keep)
+            try:
+                update = reschedule(graph, st.schedule, now, keep=keep)
+            except LimitReached:  # the bounded re-solve found nothing: the service's budget
+                full = replace(self.options, travel=False)
+                update = reschedule(graph, st.schedule, now, keep=keep, options=full)
+                reason += f" (bounded re-solve found none; {full.time_limit:g} s budget)"
             schedule, frozen = update.schedule, update.frozen
         st.graph, st.schedule = graph, schedule
         self._record(reason, now, frozen, schedule)

@@ -29,9 +29,13 @@ from typing import Any, Literal
 from yori.exceptions import InfeasibleError, InvalidInputError, MissingExtraError
 from yori.scheduling.graph import ARMS, Task, TaskGraph
 
-__all__ = ["Schedule", "Slot", "SolveOptions", "solve"]
+__all__ = ["LimitReached", "Schedule", "Slot", "SolveOptions", "solve"]
 
 _FACING_TOL = 0.02  # rad: tasks closer than this face "the same way"
+
+
+class LimitReached(InfeasibleError):
+    """No schedule found within the time limit (none proven impossible either)."""
 
 
 @dataclass(frozen=True)
@@ -145,7 +149,7 @@ def solve(
     status = solver.Solve(model)
     if status not in (cp.OPTIMAL, cp.FEASIBLE):
         what = "is infeasible" if status == cp.INFEASIBLE else "found no schedule within the limit"
-        raise InfeasibleError(
+        raise (InfeasibleError if status == cp.INFEASIBLE else LimitReached)(
             f"scheduling {len(graph.tasks)} tasks: CP-SAT {what} "
             f"(status {solver.StatusName(status)}, {opts.time_limit:g} s limit)"
         )
