@@ -138,6 +138,7 @@ def _run(args: argparse.Namespace) -> int:
         clock=lambda: (time.monotonic() - t0) * args.speed,
         options=SolveOptions(time_limit=args.time_limit, deterministic_limit=args.time_limit),
         log=args.log_dir / "schedules.jsonl",
+        notify=_print_schedule,
     )
     sock = _bind(args.host, args.port)
     wake, stop = threading.Event(), threading.Event()
@@ -159,6 +160,15 @@ def _run(args: argparse.Namespace) -> int:
         sock.close()
     print("service stopped", file=sys.stderr)
     return 0
+
+
+def _print_schedule(entry: dict[str, Any]) -> None:
+    frozen = len(entry["frozen"])
+    print(
+        f"[{entry['now']:.1f} s] {entry['reason']}: makespan {entry['makespan']:.1f} s "
+        f"({entry['status']}, {frozen} started task(s) kept, solved in {entry['solve_time']:.2f} s)",
+        flush=True,
+    )
 
 
 def _bind(host: str, port: int) -> socket.socket:

@@ -81,7 +81,10 @@ class Service:
         options: SolveOptions | None = None,
         log: Path | None = None,
         load: Callable[[Path], Dish] = Dish.from_recipe,
+        notify: Callable[[dict[str, Any]], None] | None = None,
     ) -> None:
+        """``notify`` is called with each re-solve's summary (the line ``log`` gets, without
+        the tasks) while the service lock is held: keep it short (a print)."""
         if not recipe_dirs:
             raise InvalidInputError("the service needs at least one recipe directory")
         self.recipe_dirs = tuple(Path(d).resolve() for d in recipe_dirs)
@@ -89,6 +92,7 @@ class Service:
         self.options = options or SolveOptions(time_limit=5.0, deterministic_limit=5.0)
         self.log = log
         self._load = load
+        self._notify = notify
         self._dishes: dict[Path, Dish] = {}
         self._state = _State()
         self._lock = threading.RLock()
@@ -272,6 +276,8 @@ class Service:
             "solve_time": round(schedule.solve_time, 4) if schedule else 0.0,
         }
         self._state.history.append(entry)
+        if self._notify is not None:
+            self._notify(entry)
         if self.log is not None:
             line = entry | ({"schedule": _schedule_json(self._state.graph, schedule)["tasks"]}
                             if schedule is not None and self._state.graph is not None else {})  # fmt: skip
