@@ -155,7 +155,7 @@ DINNER = "steak_frites@0,spicy_fried_chicken@120,steak_frites@300,tomato_penne_p
 def dinner_service(recipes: Path, arrivals: str, log_dir: Path) -> None:
     """Orders arriving over time, rescheduled at each arrival, then executed in MuJoCo."""
     from yori.commands.serve import _static_checks
-    from yori.scheduling.execution import execute_order
+    from yori.scheduling.execution import execute_order, measured_durations
     from yori.scheduling.service import Service
 
     plan = [(name, float(at)) for name, _, at in (a.partition("@") for a in arrivals.split(","))]
@@ -188,6 +188,8 @@ def dinner_service(recipes: Path, arrivals: str, log_dir: Path) -> None:
           "| wall (s) | log (MB) |")  # fmt: skip
     print("|---|---|---|---|---|---|---|---|")
     executed = 0.0
+    measured: dict[str, float] = {}
+    dish_of: dict[str, Dish] = {}
     while (job := service.take()) is not None:
         oid, recipe = job
         run = execute_order(recipe, oid, log_dir, checks=_static_checks)
@@ -195,7 +197,8 @@ def dinner_service(recipes: Path, arrivals: str, log_dir: Path) -> None:
         o = service.order(oid)
         executed += run.simulated
         size = Path(run.log).stat().st_size / 1e6 if run.log else 0.0
-        dish = service._dish(recipe)
+        dish_of[oid] = dish = service._dish(recipe)
+        measured |= measured_durations(dish, oid, run)
         print(
             f"| {oid} | {run.dish} | {o['start']:.0f}-{o['end']:.0f} | "
             f"{dish.file_order_time:.0f} | {run.simulated:.0f} | {run.status} | "
@@ -207,6 +210,31 @@ def dinner_service(recipes: Path, arrivals: str, log_dir: Path) -> None:
         f"(last order in at {last:.0f} s); executed one after the other: {executed:.0f} s "
         f"simulated; logs in {log_dir}"
     )
+    _on_measured(st.graph, measured, dish_of)
+
+
+def _on_measured(graph: TaskGraph, measured: dict[str, float], dish_of: dict[str, Dish]) -> None:
+    """The schedules again, on the task durations measured in the MuJoCo runs."""
+    opts = SolveOptions(time_limit=30.0, deterministic_limit=10.0, travel=False)
+    own = [t for t in graph.tasks if t.id in measured]
+    worst = max((abs(measured[t.id] - t.duration), t.id) for t in own)
+    print(
+        f"\nMeasured in MuJoCo: {len(own)} motion and command tasks; largest difference from "
+        f"the predicted duration {worst[0]:.2f} s ({worst[1]}); sum predicted "
+        f"{sum(t.duration for t in own):.1f} s, executed {sum(measured[t.id] for t in own):.1f} s"
+    )
+    whole = _checked(graph.with_durations(measured), opts)
+    print(f"The service re-solved from t = 0 on the measured durations: {whole.makespan:.0f} s")
+    steaks = [o for o, d in dish_of.items() if d.name == "steak_frites"][:2]
+    if len(steaks) == 2:
+        d = dish_of[steaks[0]]
+        one = _checked(d.order(steaks[0]).with_durations(measured), opts)
+        two_graph = service_graph([(d, steaks[0]), (d, steaks[1])])
+        two = _checked(two_graph.with_durations(measured), opts)
+        print(
+            f"Two Steak Frites ({steaks[0]}, {steaks[1]}) on their measured durations: one "
+            f"{one.makespan:.1f} s, two {two.makespan:.1f} s, ratio {two.makespan / one.makespan:.3f}"
+        )
 
 
 def main() -> None:

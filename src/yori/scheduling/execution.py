@@ -26,10 +26,19 @@ from pathlib import Path
 from typing import Any
 
 from yori.exceptions import InternalError, YoriError
+from yori.scheduling.from_recipe import Dish
 from yori.scheduling.graph import TaskGraph
 from yori.scheduling.solver import Schedule
 
-__all__ = ["OrderRun", "execute_order", "execute_schedule", "execution_order"]
+__all__ = [
+    "OrderRun",
+    "execute_order",
+    "execute_schedule",
+    "execution_order",
+    "measured_durations",
+]
+
+Span = tuple[float, float]
 
 Checks = Callable[[Any], None]
 """Plan-time checks of a compiled plan (raise a :class:`~yori.exceptions.YoriError` to refuse)."""
@@ -50,6 +59,11 @@ class OrderRun:
     """Sum of the predicted plans' durations (an upper bound: parallel branches overlap)."""
     log: str = ""
     reason: str = ""
+    steps: tuple[Span | None, ...] = ()
+    """(started, finished) in simulated seconds of each predicted step, in ``predict()`` order
+    (``None``: a step with no node of its own in the plan tree, a parallel block's waist turn)."""
+    blocks: tuple[Span | None, ...] = ()
+    """(started, finished) of each top-level step of the recipe."""
 
     def as_json(self) -> dict[str, Any]:
         return {
@@ -131,6 +145,7 @@ def _run(
             "max_tracking_error": result.max_tracking_error,
         }
         log.report(report)
+    spans = {id(node): (o.started, o.finished) for _sid, node, o in result.outcomes if o.ok}
     return OrderRun(
         order,
         cell.plan.name,
@@ -140,7 +155,34 @@ def _run(
         planned=planned,
         log=str(log_path),
         reason=result.reason,
+        steps=tuple(spans.get(id(s.call)) for s in predicted),
+        blocks=tuple(spans.get(id(node)) for node in cell.plan.root.steps),
     )
+
+
+def measured_durations(dish: Dish, order: str, run: OrderRun) -> dict[str, float]:
+    """The simulated duration of each of ``order``'s own motion and appliance tasks in ``run``
+    (task id -> s), for :meth:`TaskGraph.with_durations`: a block run whole (both arms) lasts
+    as its block did, any other motion task from its first step's start to its last step's end
+    (a block's first task from the block's start: its waist turn). Waits keep the appliance
+    models' time (in file order a wait can begin after its condition already held), and so do
+    the tasks a service shares."""
+    out: dict[str, float] = {}
+    if run.status != "completed" or not run.steps:
+        return out
+    for i, u in enumerate(dish.units):
+        if i in dish.service or u.kind not in ("motion", "appliance"):
+            continue
+        block = run.blocks[u.top] if u.top < len(run.blocks) else None
+        mates = [v for v in dish.units if v.top == u.top]
+        known = [s for k in u.steps if k < len(run.steps) and (s := run.steps[k]) is not None]
+        if block is not None and (len(mates) == 1 or mates[0] is u):
+            known.append((block[0], block[1] if len(mates) == 1 else block[0]))
+        if known:
+            out[f"{order}/{dish.name}/{i:02d}"] = max(f for _, f in known) - min(
+                s for s, _ in known
+            )
+    return out
 
 
 def execute_schedule(
