@@ -146,22 +146,23 @@ def test_an_order_that_fails_its_checks_is_refused_before_moving(
 
 
 @pytest.mark.slow
-def test_an_executed_order_measures_the_durations_it_was_scheduled_on(
+def test_a_schedule_executes_order_by_order_and_measures_its_tasks(
     warmup: Dish, tmp_path: Path
 ) -> None:
-    from yori.scheduling.execution import execute_order, measured_durations
+    from yori.scheduling.execution import execute_schedule, measured_durations
 
     service = _service(warmup, Clock())
-    service.place("warmup")
-    job = service.take()
-    assert job is not None
-    run = execute_order(job[1], job[0], tmp_path)
-    assert run.status == "completed" and Path(run.log).stat().st_size > 10_000
-    measured = measured_durations(warmup, job[0], run)
-    graph = service._state.graph
-    assert graph is not None
-    own = {t.id: t for t in graph.tasks if t.order == job[0] and t.kind == "motion"}
-    assert set(measured) == set(own) and len(own) >= 3
-    for tid, seconds in measured.items():  # the simulation runs the predicted plans
-        assert seconds == pytest.approx(own[tid].duration, rel=0.1, abs=0.3), tid
-    assert run.simulated == pytest.approx(warmup.file_order_time, rel=0.15)
+    service.place("warmup", count=2)
+    graph, schedule = service._state.graph, service._state.schedule
+    assert graph is not None and schedule is not None
+    recipes = {o["id"]: Path(o["recipe"]) for o in service.orders()}
+    runs = execute_schedule(graph, schedule, recipes, tmp_path)
+    assert [r.order for r in runs] == execution_order(graph, schedule) == ["o1", "o2"]
+    for run in runs:
+        assert run.status == "completed" and Path(run.log).stat().st_size > 10_000
+        assert run.simulated == pytest.approx(warmup.file_order_time, rel=0.15)
+        measured = measured_durations(warmup, run.order, run)
+        own = {t.id: t for t in graph.tasks if t.order == run.order and t.kind == "motion"}
+        assert set(measured) == set(own) and len(own) >= 3
+        for tid, seconds in measured.items():  # the simulation runs the predicted plans
+            assert seconds == pytest.approx(own[tid].duration, rel=0.1, abs=0.3), tid
