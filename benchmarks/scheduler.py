@@ -175,6 +175,7 @@ def dinner_service(recipes: Path, arrivals: str, log_dir: Path) -> None:
         latency = time.perf_counter() - t0
         h = service.schedule()["history"][-1]
         bounded = "no: full budget" if "bounded re-solve found none" in h["reason"] else "yes"
+        bounded = "(first solve)" if len(service.schedule()["history"]) == 1 else bounded
         print(
             f"| {at:.0f} | {placed[0]['id']} | {name} | {len(h['frozen'])} | "
             f"{h['makespan']:.0f} | {h['status']} | {latency:.2f} | {bounded} |"
