@@ -116,6 +116,39 @@ def test_every_resource_edge_hold_and_the_waist_are_kept(g: TaskGraph) -> None:
     assert sched.makespan <= sum(t.duration for t in g.tasks) + sum(e.min_lag for e in g.edges)
 
 
+def _new_order(g: TaskGraph) -> TaskGraph:
+    """A copy of ``g``'s tasks as one more order (ids ``n...``), sharing every resource."""
+    ren = {t.id: f"n{t.id}" for t in g.tasks}
+    tasks = tuple(replace(t, id=ren[t.id], order="new") for t in g.tasks)
+    edges = tuple(replace(e, before=ren[e.before], after=ren[e.after]) for e in g.edges)
+    holds = tuple(replace(h, tasks=tuple(ren[m] for m in h.tasks)) for h in g.holds)
+    return TaskGraph.merge([g, TaskGraph(tasks, edges, holds)])
+
+
+QUICK = SolveOptions(time_limit=3.0, deterministic_limit=0.3, travel=False)
+
+
+@pytest.mark.slow
+@seed(20261223)
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(graphs(), st.floats(0.0, 1.0))
+def test_a_new_order_at_any_time_keeps_what_started_and_every_rule(
+    g: TaskGraph, when: float
+) -> None:
+    first = solve(g, QUICK)
+    now = round(when * first.makespan, 1)
+    g2 = _new_order(g)
+    out = reschedule(g2, first, now, options=QUICK)
+    slots = dict(out.schedule.slots)
+    _independent_check(g2, slots)
+    assert violations(g2, out.schedule) == []
+    started = {tid for tid, sl in first.slots.items() if sl.start < now - 1e-9}
+    assert set(out.frozen) == started
+    for tid in started:  # start, end and arm kept
+        assert slots[tid] == first.slots[tid]
+    assert all(slots[t].start >= now - 1e-6 for t in slots if t not in started)
+
+
 def test_the_checker_reports_a_broken_schedule() -> None:
     g = TaskGraph(
         (Task("a", 5.0, arms=frozenset({"left"})), Task("b", 5.0, arms=frozenset({"left"}))),
