@@ -26,6 +26,7 @@ solver): a row with a violation would raise.
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import random
 import time
 from dataclasses import replace
@@ -152,10 +153,30 @@ def rescheduling(dishes: dict[str, Dish], opts: SolveOptions) -> None:
 DINNER = "steak_frites@0,spicy_fried_chicken@120,steak_frites@300,tomato_penne_pasta@600"
 
 
-def dinner_service(recipes: Path, arrivals: str, log_dir: Path) -> None:
-    """Orders arriving over time, rescheduled at each arrival, then executed in MuJoCo."""
+def _runs(jobs: list[tuple[str, Path]], log_dir: Path, n_jobs: int):  # type: ignore[no-untyped-def]
+    """Each order's run, as it ends: one after the other, or ``n_jobs`` at once in processes
+    (the runs are independent: each order in its own kitchen)."""
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
     from yori.commands.serve import _static_checks
-    from yori.scheduling.execution import execute_order, measured_durations
+    from yori.scheduling.execution import execute_order
+
+    if n_jobs <= 1:
+        for oid, recipe in jobs:
+            yield oid, recipe, execute_order(recipe, oid, log_dir, checks=_static_checks)
+        return
+    with ProcessPoolExecutor(n_jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+        futures = {
+            pool.submit(execute_order, recipe, oid, log_dir, checks=_static_checks): (oid, recipe)
+            for oid, recipe in jobs
+        }
+        for f in as_completed(futures):
+            yield (*futures[f], f.result())
+
+
+def dinner_service(recipes: Path, arrivals: str, log_dir: Path, n_jobs: int = 1) -> None:
+    """Orders arriving over time, rescheduled at each arrival, then executed in MuJoCo."""
+    from yori.scheduling.execution import measured_durations
     from yori.scheduling.service import Service
 
     plan = [(name, float(at)) for name, _, at in (a.partition("@") for a in arrivals.split(","))]
@@ -191,9 +212,10 @@ def dinner_service(recipes: Path, arrivals: str, log_dir: Path) -> None:
     executed = 0.0
     measured: dict[str, float] = {}
     dish_of: dict[str, Dish] = {}
+    jobs = []
     while (job := service.take()) is not None:
-        oid, recipe = job
-        run = execute_order(recipe, oid, log_dir, checks=_static_checks)
+        jobs.append(job)
+    for oid, recipe, run in _runs(jobs, log_dir, n_jobs):
         service.finished(oid, run)
         o = service.order(oid)
         executed += run.simulated
@@ -248,9 +270,10 @@ def main() -> None:
     ap.add_argument("--service", action="store_true", help="run the dinner service only")
     ap.add_argument("--arrivals", default=DINNER, help="DISH@SECONDS,... (with --service)")
     ap.add_argument("--log-dir", type=Path, default=Path("runs/service"), help="--service logs")
+    ap.add_argument("--jobs", type=int, default=1, help="--service: orders executed at once")
     args = ap.parse_args()
     if args.service:
-        dinner_service(args.recipes, args.arrivals, args.log_dir)
+        dinner_service(args.recipes, args.arrivals, args.log_dir, args.jobs)
         return
     opts = SolveOptions(time_limit=3 * args.limit, deterministic_limit=args.limit)
     dishes = mixed_orders(args.recipes, args.orders, opts)
