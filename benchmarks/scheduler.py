@@ -12,6 +12,12 @@ Usage::
    (seeded), both objectives.
 3. Rescheduling latency: a service of N orders solved, then one more order arriving at
    t = 60 % of the makespan, re-solved with the started tasks frozen (1 s limit).
+4. ``--service``: a simulated dinner service instead (``--arrivals``, default 4 orders over
+   10 min): each order placed with the kitchen service (:class:`yori.scheduling.service.Service`)
+   at its arrival on the service clock and rescheduled there, then every order executed in
+   MuJoCo in the schedule's order (:mod:`yori.scheduling.execution`: the plan-time checks of
+   ``yori-cli execute``, a fresh kitchen per order), MCAP logs and ``schedules.jsonl`` written to
+   ``--log-dir``.
 
 Every schedule printed is checked by ``yori.scheduling.check.violations`` (independently of the
 solver): a row with a violation would raise.
@@ -20,6 +26,7 @@ solver): a row with a violation would raise.
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import random
 import time
 from dataclasses import replace
@@ -143,6 +150,116 @@ def rescheduling(dishes: dict[str, Dish], opts: SolveOptions) -> None:
         )
 
 
+DINNER = "steak_frites@0,spicy_fried_chicken@120,steak_frites@300,tomato_penne_pasta@600"
+
+
+def _runs(jobs: list[tuple[str, Path]], log_dir: Path, n_jobs: int):  # type: ignore[no-untyped-def]
+    """Each order's run, as it ends: one after the other, or ``n_jobs`` at once in processes
+    (the runs are independent: each order in its own kitchen)."""
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    from yori.commands.serve import _static_checks
+    from yori.scheduling.execution import execute_order
+
+    if n_jobs <= 1:
+        for oid, recipe in jobs:
+            yield oid, recipe, execute_order(recipe, oid, log_dir, checks=_static_checks)
+        return
+    with ProcessPoolExecutor(n_jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+        futures = {
+            pool.submit(execute_order, recipe, oid, log_dir, checks=_static_checks): (oid, recipe)
+            for oid, recipe in jobs
+        }
+        for f in as_completed(futures):
+            yield (*futures[f], f.result())
+
+
+def dinner_service(recipes: Path, arrivals: str, log_dir: Path, n_jobs: int = 1) -> None:
+    """Orders arriving over time, rescheduled at each arrival, then executed in MuJoCo."""
+    from yori.scheduling.execution import measured_durations
+    from yori.scheduling.service import Service
+
+    plan = [(name, float(at)) for name, _, at in (a.partition("@") for a in arrivals.split(","))]
+    clock = [0.0]
+    service = Service([recipes], clock=lambda: clock[0], log=log_dir / "schedules.jsonl")
+    print("\n## Dinner service: orders arriving over time, rescheduled, executed in MuJoCo\n")
+    print(
+        "| arrival (s) | order | dish | tasks frozen | makespan after (s) | status "
+        "| latency (s) | within the 0.9 s bound |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
+    for name, at in sorted(plan, key=lambda p: p[1]):
+        clock[0] = at
+        service._dish(service.resolve(name))  # compile and plan first: not rescheduling time
+        t0 = time.perf_counter()
+        placed = service.place(name)
+        latency = time.perf_counter() - t0
+        h = service.schedule()["history"][-1]
+        bounded = "no: full budget" if "bounded re-solve found none" in h["reason"] else "yes"
+        bounded = "(first solve)" if len(service.schedule()["history"]) == 1 else bounded
+        print(
+            f"| {at:.0f} | {placed[0]['id']} | {name} | {len(h['frozen'])} | "
+            f"{h['makespan']:.0f} | {h['status']} | {latency:.2f} | {bounded} |"
+        )
+    st = service._state
+    assert st.graph is not None and st.schedule is not None
+    bad = violations(st.graph, st.schedule)
+    if bad:
+        raise SystemExit(f"invalid schedule: {bad[:3]}")
+    print("\n| order | dish | scheduled (s) | file order (s) | executed (s, simulated) | status "
+          "| wall (s) | log (MB) |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|---|")
+    executed = 0.0
+    measured: dict[str, float] = {}
+    dish_of: dict[str, Dish] = {}
+    jobs = []
+    while (job := service.take()) is not None:
+        jobs.append(job)
+    for oid, recipe, run in _runs(jobs, log_dir, n_jobs):
+        service.finished(oid, run)
+        o = service.order(oid)
+        executed += run.simulated
+        size = Path(run.log).stat().st_size / 1e6 if run.log else 0.0
+        dish_of[oid] = dish = service._dish(recipe)
+        measured |= measured_durations(dish, oid, run)
+        print(
+            f"| {oid} | {run.dish} | {o['start']:.0f}-{o['end']:.0f} | "
+            f"{dish.file_order_time:.0f} | {run.simulated:.0f} | {run.status} | "
+            f"{run.wall:.0f} | {size:.1f} |"
+        )
+    last = max(a for _, a in plan)
+    print(
+        f"\nScheduled service: all {len(plan)} orders done at {st.schedule.makespan:.0f} s "
+        f"(last order in at {last:.0f} s); executed one after the other: {executed:.0f} s "
+        f"simulated; logs in {log_dir}"
+    )
+    _on_measured(st.graph, measured, dish_of)
+
+
+def _on_measured(graph: TaskGraph, measured: dict[str, float], dish_of: dict[str, Dish]) -> None:
+    """The schedules again, on the task durations measured in the MuJoCo runs."""
+    opts = SolveOptions(time_limit=30.0, deterministic_limit=10.0, travel=False)
+    own = [t for t in graph.tasks if t.id in measured]
+    worst = max((abs(measured[t.id] - t.duration), t.id) for t in own)
+    print(
+        f"\nMeasured in MuJoCo: {len(own)} motion and command tasks; largest difference from "
+        f"the predicted duration {worst[0]:.2f} s ({worst[1]}); sum predicted "
+        f"{sum(t.duration for t in own):.1f} s, executed {sum(measured[t.id] for t in own):.1f} s"
+    )
+    whole = _checked(graph.with_durations(measured), opts)
+    print(f"The service re-solved from t = 0 on the measured durations: {whole.makespan:.0f} s")
+    steaks = [o for o, d in dish_of.items() if d.name == "steak_frites"][:2]
+    if len(steaks) == 2:
+        d = dish_of[steaks[0]]
+        one = _checked(d.order(steaks[0]).with_durations(measured), opts)
+        two_graph = service_graph([(d, steaks[0]), (d, steaks[1])])
+        two = _checked(two_graph.with_durations(measured), opts)
+        print(
+            f"Two Steak Frites ({steaks[0]}, {steaks[1]}) on their measured durations: one "
+            f"{one.makespan:.1f} s, two {two.makespan:.1f} s, ratio {two.makespan / one.makespan:.3f}"
+        )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(
@@ -150,7 +267,14 @@ def main() -> None:
     )
     ap.add_argument("--orders", type=int, default=6)
     ap.add_argument("--recipes", type=Path, default=Path(__file__).resolve().parents[1] / "recipes")
+    ap.add_argument("--service", action="store_true", help="run the dinner service only")
+    ap.add_argument("--arrivals", default=DINNER, help="DISH@SECONDS,... (with --service)")
+    ap.add_argument("--log-dir", type=Path, default=Path("runs/service"), help="--service logs")
+    ap.add_argument("--jobs", type=int, default=1, help="--service: orders executed at once")
     args = ap.parse_args()
+    if args.service:
+        dinner_service(args.recipes, args.arrivals, args.log_dir, args.jobs)
+        return
     opts = SolveOptions(time_limit=3 * args.limit, deterministic_limit=args.limit)
     dishes = mixed_orders(args.recipes, args.orders, opts)
     solve_times(opts)
