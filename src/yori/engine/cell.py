@@ -101,7 +101,11 @@ class Cell:
 
     def context(self, state: WorldState | None = None) -> PlanContext:
         return PlanContext(
-            self.planner, self.layout, state or self.initial_state(), collisions=self.collisions()
+            self.planner,
+            self.layout,
+            state or self.initial_state(),
+            collisions=self.collisions(),
+            timing=self.plan.timing or "min_jerk",
         )
 
     def collisions(self) -> Any:

@@ -7,14 +7,14 @@ is what a 5-DoF arm with a tool changer can always honour). It runs the seed's W
 position + axis task over the joints the step owns (the arm's five, plus the waist when the step
 is not inside a ``parallel`` block), from several seeds, and verifies the answer by FK.
 
-``segment`` makes the minimum-jerk (quintic, zero boundary velocity/acceleration) joint motion
-between two configurations, with the shortest duration that keeps every joint inside its
-velocity, acceleration and jerk limits (peak |dq| = 1.875 dq/T, |ddq| = 5.7735 dq/T^2,
-|jerk| = 60 dq/T^3).
+``segment`` makes the joint motion between two configurations under the planner's timing law
+(:mod:`yori.planning.timing_law`: minimum jerk by default, TOPP-RA or the seed's jerk/time
+optimisation), with the shortest duration within the limits unless one is given.
 """
 
 from __future__ import annotations
 
+import copy
 import zlib
 from collections.abc import Callable
 from dataclasses import dataclass, replace
@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 from yori.exceptions import NoSolutionFound
 from yori.planning.ik.wdls import WDLSParams, WDLSResult, wdls_solve
 from yori.planning.limits import JointLimits
-from yori.planning.min_jerk import min_jerk
+from yori.planning.timing_law import DEFAULT_LAW, Timer, check_law
 from yori.planning.trajectory import Trajectory
 from yori.robot.model import RobotModel
 
@@ -34,10 +34,6 @@ __all__ = ["JointPlanner", "Reach", "ToolTarget", "Unreachable"]
 
 FloatArray = NDArray[np.float64]
 
-#: Peak |velocity| and |acceleration| of the unit minimum-jerk profile over unit time.
-_PEAK_V = 1.875
-_PEAK_A = 5.773502691896258
-_PEAK_J = 60.0
 LIMIT_MARGIN = 0.0
 """How far (rad) IK solutions keep inside the joint limits (0: the dishes are fitted to the full
 range; the safety guard allows 0.02 rad of tracking overshoot)."""
@@ -149,6 +145,11 @@ class JointPlanner:
         self.speed = speed
         """Fraction of the velocity/acceleration limits used by default (cooking is not a race)."""
         self._memo: dict[tuple[object, ...], Reach | NoSolutionFound] = {}
+        self.timer = Timer(robot, limits, speed)
+        self.law = DEFAULT_LAW
+        """The timing law of :meth:`segment` (set per step by the planning context)."""
+        self.dynamics: Callable[[], RobotModel] | None = None
+        """The robot model with what the arms carry now (None: the bare robot)."""
 
     def owned(self, arm: str, with_waist: bool) -> list[int]:
         """Joint indices a step of ``arm`` may move."""
@@ -420,16 +421,26 @@ class JointPlanner:
         return x
 
     def duration_for(self, q0: ArrayLike, q1: ArrayLike, minimum: float = 0.3) -> float:
-        """Shortest min-jerk duration within ``speed`` x the velocity/acceleration limits."""
-        d = np.abs(np.asarray(q1, dtype=float) - np.asarray(q0, dtype=float))
-        v = self.speed * self.limits.velocity
-        a = self.speed * self.limits.acceleration
-        t_v = float(np.max(_PEAK_V * d / v))
-        t_a = float(np.max(np.sqrt(_PEAK_A * d / a)))
-        t_j = float(np.max(np.cbrt(_PEAK_J * d / (self.speed * self.limits.jerk))))
-        return max(minimum, t_v, t_a, t_j)
+        """Shortest duration of the motion ``q0 -> q1`` under the planner's timing ``law``
+        (:mod:`yori.planning.timing_law`; torques with the ``dynamics`` model's payload)."""
+        if self.law == "min_jerk":
+            return self.timer.min_jerk_duration(q0, q1, minimum)
+        return max(minimum, self.timer.duration(self.law, q0, q1, self._model()))
 
     def segment(self, q0: ArrayLike, q1: ArrayLike, duration: float | None = None) -> Trajectory:
-        """Min-jerk motion of all 11 joints from ``q0`` to ``q1``."""
-        T = self.duration_for(q0, q1) if duration is None else float(duration)
-        return min_jerk(q0, q1, self.robot.joint_names, T, dt=0.01, label="min_jerk")
+        """The motion of all 11 joints from ``q0`` to ``q1`` under the timing ``law``
+        (``duration``: uniformly time-scaled to it)."""
+        if duration is None:
+            duration = self.duration_for(q0, q1)
+        return self.timer.motion(self.law, q0, q1, duration, self._model())
+
+    def _model(self) -> RobotModel:
+        return self.robot if self.dynamics is None else self.dynamics()
+
+    def bind(self, law: str, dynamics: Callable[[], RobotModel] | None) -> JointPlanner:
+        """This planner (sharing its IK memo and timer) timing by ``law`` with the robot model
+        ``dynamics()`` returns (what the arms carry now): one per planning context."""
+        view = copy.copy(self)
+        view.law = check_law(law)
+        view.dynamics = dynamics
+        return view

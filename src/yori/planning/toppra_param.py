@@ -21,7 +21,7 @@ shrinks: that is the point of the seed's comparison (Fig. 2.42).
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -33,9 +33,37 @@ from yori.planning.limits import JointLimits, LimitKind
 from yori.planning.trajectory import Trajectory
 from yori.robot.model import RobotModel
 
-__all__ = ["ParameterizationError", "toppra_parameterize"]
+__all__ = [
+    "GeometricPath",
+    "ParameterizationError",
+    "inverse_dynamics",
+    "solve_path",
+    "toppra_parameterize",
+]
 
 FloatArray = NDArray[np.float64]
+
+
+class GeometricPath(Protocol):
+    """What TOPP-RA needs of a path: ``q(s)`` and its derivatives on [0, 1], its waypoints, its
+    joints and the held configuration of the others (a :class:`JointPath`, a straight line)."""
+
+    @property
+    def joint_names(self) -> tuple[str, ...]: ...
+
+    @property
+    def held_q(self) -> FloatArray | None: ...
+
+    @property
+    def n(self) -> int: ...
+
+    @property
+    def ss(self) -> FloatArray: ...
+
+    @property
+    def q(self) -> FloatArray: ...
+
+    def __call__(self, s: Any, order: int = 0) -> FloatArray: ...
 
 
 class ParameterizationError(InfeasibleError):
@@ -48,7 +76,7 @@ class ParameterizationError(InfeasibleError):
         self.constraint = constraint
 
 
-def _geometric_path(path: JointPath) -> Any:
+def _geometric_path(path: GeometricPath) -> Any:
     interp = require("toppra.interpolator")
 
     class _Path(interp.AbstractGeometricPath):  # type: ignore[misc, name-defined]
@@ -70,7 +98,8 @@ def _geometric_path(path: JointPath) -> Any:
     return _Path()
 
 
-def _inverse_dynamics(path: JointPath, model: RobotModel) -> Any:
+def inverse_dynamics(path: GeometricPath, model: RobotModel) -> Any:
+    """toppra's inverse-dynamics callable for ``path``'s joints (the others at ``held_q``)."""
     idx = [model.joint_names.index(j) for j in path.joint_names]
     base = np.zeros(model.nq) if path.held_q is None else np.asarray(path.held_q, dtype=float)
 
@@ -82,8 +111,8 @@ def _inverse_dynamics(path: JointPath, model: RobotModel) -> Any:
     return inv_dyn
 
 
-def _solve(
-    path: JointPath,
+def solve_path(
+    path: GeometricPath,
     lim: JointLimits,
     model: RobotModel | None,
     gridpoints: int,
@@ -102,7 +131,7 @@ def _solve(
     if model is not None and "torque" in kinds:
         cons.append(
             constraint.JointTorqueConstraint(
-                _inverse_dynamics(path, model), np.c_[-lim.torque, lim.torque], np.zeros(path.n)
+                inverse_dynamics(path, model), np.c_[-lim.torque, lim.torque], np.zeros(path.n)
             )
         )
     del ta
@@ -116,7 +145,7 @@ def _solve(
 
 def _diagnose(path: JointPath, lim: JointLimits, model: RobotModel | None, gridpoints: int) -> str:
     if model is not None:
-        inv = _inverse_dynamics(path, model)
+        inv = inverse_dynamics(path, model)
         z = np.zeros(path.n)
         for s in np.linspace(0.0, 1.0, 101):
             g = inv(path(s), z, z)
@@ -131,7 +160,7 @@ def _diagnose(path: JointPath, lim: JointLimits, model: RobotModel | None, gridp
         k
         for k in ("velocity", "acceleration", "torque")
         if (k != "torque" or model is not None)
-        and _solve(path, lim, model, gridpoints, (k,))[0] is None
+        and solve_path(path, lim, model, gridpoints, (k,))[0] is None
     ]
     return ", ".join(alone) if alone else "combined"
 
@@ -170,7 +199,7 @@ def toppra_parameterize(
             acceleration=scale[LimitKind.ACCELERATION],
             torque=scale.get(LimitKind.TORQUE, 1.0),
         )
-        traj, code = _solve(path, work, model, gridpoints)
+        traj, code = solve_path(path, work, model, gridpoints)
         if traj is None:
             why = _diagnose(path, work, model, gridpoints)
             raise ParameterizationError(

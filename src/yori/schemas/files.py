@@ -11,6 +11,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from yori.schemas.timing import TIMING_DESCRIPTION, TimingLaw
 from yori.schemas.units import Duration
 
 __all__ = [
@@ -46,6 +47,9 @@ class RecipeFile(_Strict):
         default="kitchens/yori_cell.yaml", description="Kitchen layout file (search path)."
     )
     robot: str | None = Field(default=None, description="Robot configuration file (optional).")
+    timing: TimingLaw | None = Field(
+        default=None, description=TIMING_DESCRIPTION + " A step's own timing wins."
+    )
     params: dict[Identifier, ParamValue] = Field(
         default_factory=dict, description="Values for ${name} substitution (quantities as text)."
     )

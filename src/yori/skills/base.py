@@ -179,7 +179,8 @@ class Skill(abc.ABC):
         so a failed call leaves nothing behind."""
         ctx.state = world
         try:
-            plan = self.plan(ctx, np.array(world.q))
+            with ctx.timed(getattr(self.params, "timing", None)):  # the step's own law wins
+                plan = self.plan(ctx, np.array(world.q))
             after = ctx.state.with_q(plan.q_end)
         finally:
             ctx.state = world

@@ -7,7 +7,8 @@ food model (:mod:`yori.world.food`), the carried loads (:mod:`yori.world.loads`)
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -16,6 +17,7 @@ from numpy.typing import NDArray
 
 from yori.exceptions import NoSolutionFound
 from yori.planning.joint_planner import JointPlanner, ToolTarget
+from yori.planning.timing_law import DEFAULT_LAW, check_law
 from yori.world.food import FoodModel
 from yori.world.geometry import tool_rotation
 from yori.world.loads import CarriedLoads
@@ -53,6 +55,35 @@ class PlanContext(FoodModel, CarriedLoads):
     speed: float = 0.5
     collisions: Any = None
     """A :class:`~yori.world.collision.CollisionChecker` (None: no collision checks)."""
+    timing: str = DEFAULT_LAW
+    """The recipe's timing law (``timing:`` at its top level): what a step without its own
+    ``timing:`` is timed by (:mod:`yori.planning.timing_law`)."""
+    _models: dict[tuple[Any, ...], Any] = field(default_factory=dict, repr=False)
+
+    def __post_init__(self) -> None:
+        # this context's own view of the planner (shared IK memo): its law, its loads
+        self.planner = self.planner.bind(self.timing, self.loaded_model)
+
+    def loaded_model(self) -> Any:
+        """The robot model carrying what the arms hold now (full mass properties), for the
+        torque limits of the timing laws."""
+        from yori.world.loads import Loads, loaded_model, payload
+
+        loads = {arm: payload(self.load_properties(arm)) for arm in self.state.held}
+        key = tuple(sorted(loads.items()))
+        if key not in self._models:
+            self._models[key] = loaded_model(self.planner.robot, Loads(loads))
+        return self._models[key]
+
+    @contextmanager
+    def timed(self, law: str | None) -> Iterator[None]:
+        """Plan with ``law`` (a step's ``timing:``; None: the recipe's) inside the block."""
+        before = self.planner.law
+        self.planner.law = check_law(law or self.timing)
+        try:
+            yield
+        finally:
+            self.planner.law = before
 
     @property
     def robot(self) -> Any:

@@ -261,6 +261,7 @@ class Compiler:
             robot=header.robot,
             params=dict(params),
             files=tuple(self.files),
+            timing=header.timing,
         )
 
     def _motion(self, node: Node, shown: str) -> Plan | None:

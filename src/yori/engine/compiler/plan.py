@@ -146,6 +146,8 @@ class Plan:
     robot: str | None = None
     params: Mapping[str, Any] = field(default_factory=_empty)
     files: tuple[str, ...] = ()
+    timing: str | None = None
+    """The recipe's ``timing:`` (the default law of its steps; None: minimum jerk)."""
 
     def skill_calls(self) -> Iterator[SkillCall]:
         return self.root.skill_calls()

@@ -20,9 +20,10 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Annotated, Any, ClassVar, Literal
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, Field
 
 from yori.exceptions import closest
+from yori.schemas.timing import TIMING_DESCRIPTION, TimingLaw
 from yori.schemas.world import WorldIndex
 from yori.skills.params.hands import Hands
 
@@ -40,6 +41,7 @@ __all__ = [
     "SkillParams",
     "StateError",
     "TargetRef",
+    "TimedParams",
     "ToolRef",
 ]
 
@@ -251,3 +253,12 @@ class SkillParams(BaseModel):
         """One line for plan displays, e.g. ``transport left fry_basket -> deep_fryer.mount``."""
         fields = ", ".join(f"{k}={v}" for k, v in self.model_dump(exclude_none=True).items())
         return f"{self.skill_name}({fields})"
+
+
+class TimedParams(SkillParams):
+    """The params of a skill that moves an arm: they may choose the timing law of its motions
+    (``timing:``; unset: the recipe's, else minimum jerk)."""
+
+    timing: TimingLaw | None = Field(
+        default=None, description=TIMING_DESCRIPTION + " Unset: the recipe's timing."
+    )

@@ -12,8 +12,8 @@ from yori.skills.params.base import (
     Arm,
     FrameRef,
     ObjectRef,
-    SkillParams,
     StateError,
+    TimedParams,
     ToolRef,
 )
 from yori.skills.params.hands import Hands, Holding
@@ -22,7 +22,7 @@ from yori.skills.params.rules import require_no_item
 __all__ = ["GraspParams"]
 
 
-class GraspParams(SkillParams):
+class GraspParams(TimedParams):
     """Approach compliantly, close on ``object`` and hold it."""
 
     skill_name = "grasp"

@@ -7,14 +7,14 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from yori.schemas.units import Duration
-from yori.skills.params.base import Arm, SkillParams, TargetRef
+from yori.skills.params.base import Arm, TargetRef, TimedParams
 
 __all__ = ["POSES", "MoveParams"]
 
 POSES = ("home", "ready", "stow")
 
 
-class MoveParams(SkillParams):
+class MoveParams(TimedParams):
     """Move to ``to`` (a kitchen frame) or ``pose`` (home / ready / stow); exactly one."""
 
     skill_name = "move"

@@ -6,14 +6,14 @@ from pydantic import Field
 
 from yori.schemas.units import Angle, Duration
 from yori.schemas.world import WorldIndex
-from yori.skills.params.base import Arm, HoldableRef, SkillParams, TargetRef
+from yori.skills.params.base import Arm, HoldableRef, TargetRef, TimedParams
 from yori.skills.params.hands import Hands
 from yori.skills.params.rules import require_holding
 
 __all__ = ["PourParams"]
 
 
-class PourParams(SkillParams):
+class PourParams(TimedParams):
     """Pour the contents of the held ``object`` into ``into``."""
 
     skill_name = "pour"

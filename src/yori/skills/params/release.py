@@ -5,14 +5,14 @@ from __future__ import annotations
 from pydantic import Field
 
 from yori.schemas.world import WorldIndex
-from yori.skills.params.base import Arm, ObjectRef, Placement, SkillParams, TargetRef
+from yori.skills.params.base import Arm, ObjectRef, Placement, TargetRef, TimedParams
 from yori.skills.params.hands import Hands, Holding
 from yori.skills.params.rules import require_holding
 
 __all__ = ["ReleaseParams"]
 
 
-class ReleaseParams(SkillParams):
+class ReleaseParams(TimedParams):
     """Let go of the held object where it is, or place it at ``at`` first."""
 
     skill_name = "release"

@@ -6,14 +6,14 @@ from pydantic import Field, model_validator
 
 from yori.schemas.units import Force, Length
 from yori.schemas.world import WorldIndex
-from yori.skills.params.base import Arm, HoldableRef, SkillParams, TargetRef
+from yori.skills.params.base import Arm, HoldableRef, TargetRef, TimedParams
 from yori.skills.params.hands import Hands
 from yori.skills.params.rules import require_holding
 
 __all__ = ["SweepParams"]
 
 
-class SweepParams(SkillParams):
+class SweepParams(TimedParams):
     """Sweep the pan's contents with the squeegee (optionally over ``into``, e.g. a plate)."""
 
     skill_name = "sweep"

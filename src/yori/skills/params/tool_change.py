@@ -10,14 +10,14 @@ from __future__ import annotations
 from pydantic import Field
 
 from yori.schemas.world import WorldIndex
-from yori.skills.params.base import Arm, FrameRef, SkillParams, StateError, ToolRef
+from yori.skills.params.base import Arm, FrameRef, StateError, TimedParams, ToolRef
 from yori.skills.params.hands import Hands, Holding
 from yori.skills.params.rules import require_no_item
 
 __all__ = ["ToolChangeParams"]
 
 
-class ToolChangeParams(SkillParams):
+class ToolChangeParams(TimedParams):
     """Exchange the end effector at the tool rack; ``tool: none`` leaves the bare latch."""
 
     skill_name = "tool_change"

@@ -16,6 +16,7 @@ from yori.skills.params.base import (
     Problem,
     SkillParams,
     TargetRef,
+    TimedParams,
 )
 from yori.skills.params.hands import Hands
 from yori.skills.params.rules import require_holding
@@ -23,7 +24,7 @@ from yori.skills.params.rules import require_holding
 __all__ = ["TransportParams"]
 
 
-class TransportParams(SkillParams):
+class TransportParams(TimedParams):
     """Carry the object the arm holds to ``to`` (through ``via``), stiff and payload-aware."""
 
     skill_name = "transport"

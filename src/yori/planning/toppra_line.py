@@ -1,0 +1,275 @@
+"""TOPP-RA on a straight joint segment, jerk-limited, sampled on the planning grid.
+
+:func:`toppra_segment` times the line ``q(s) = q0 + s (q1 - q0)``, ``s`` in [0, 1], by TOPP-RA
+(:mod:`yori.planning.toppra_param`: joint velocity, acceleration and RNEA torque limits with
+the model's payload), then makes the result jerk-limited without leaving the line: TOPP-RA's
+``s(t)`` has a piecewise-constant second derivative (infinite jerk at each switch), so it is
+replaced by its moving average over a window ``w``,
+
+    s_w(t) = (1 / w) * integral of s over [t - w, t]     (s = 0 before the start, 1 after the end)
+
+whose derivatives are differences of those of ``s``: ``ds_w = (s(t) - s(t - w)) / w`` and so on
+(rest to rest, at zero acceleration at both ends, the third derivative bounded by the largest
+jump of ``dds`` over ``w``), and once more over :data:`SMOOTH` (the third derivative continuous,
+so the executor's quintic interpolation of the 0.01 s knots follows it). ``w`` is twice the
+acceleration limit over the jerk limit (the ramp from full acceleration to full deceleration),
+at most half TOPP-RA's time (then the acceleration pulses become triangles: the shape of the
+time-optimal jerk-limited motion). The averaging spreads each limit over a
+slightly different stretch of the line, so the final duration is the shortest uniform time
+scaling of ``s_w`` within every limit (velocity, acceleration, jerk, torque) checked at
+:data:`CHECK_DT` (:func:`yori.planning.timing.fit_duration`): the result meets the limits it
+was given at the control rate, by construction rather than by TOPP-RA's grid.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from yori.planning.limits import JointLimits, LimitKind
+from yori.planning.timing import fit_duration
+from yori.planning.trajectory import Trajectory
+from yori.robot.model import RobotModel
+
+__all__ = ["CHECK_DT", "LinePath", "ToppraLine", "toppra_segment", "torque_bounds"]
+
+FloatArray = NDArray[np.float64]
+
+CHECK_DT = 0.002
+"""Grid (s) on which the final time scaling is checked against the limits."""
+CHECK_MARGIN = 0.995
+"""Share of each limit the fit aims at (what lies between the check samples stays inside)."""
+JERK_MARGIN = 0.98
+"""Share of the jerk limit the fit aims at: the jerk of the averaged law jumps where TOPP-RA's
+acceleration does, and the executor's quintic interpolation of the 0.01 s knots overshoots a
+jump by up to ~1 %."""
+GRIDPOINTS = 101
+"""TOPP-RA grid points on the line (the final fit absorbs its discretisation)."""
+SMOOTH = 0.03
+"""The second averaging window (s): three knots of the planning grid, over which the jerk of
+the once-averaged law ramps instead of jumping."""
+_FINE = 1e-4
+"""Step (s) of the integral of ``s`` behind the moving average."""
+
+
+@dataclass(frozen=True)
+class LinePath:
+    """The straight joint path ``q0 + s (q1 - q0)`` in toppra's path interface."""
+
+    q0: FloatArray
+    q1: FloatArray
+    joint_names: tuple[str, ...]
+    held_q: FloatArray | None = None
+
+    @property
+    def n(self) -> int:
+        return len(self.joint_names)
+
+    @property
+    def ss(self) -> FloatArray:
+        return np.array([0.0, 1.0])
+
+    @property
+    def q(self) -> FloatArray:
+        return np.vstack([self.q0, self.q1])
+
+    def __call__(self, s: Any, order: int = 0) -> FloatArray:
+        ss = np.asarray(s, dtype=float)
+        d = self.q1 - self.q0
+        if order == 0:
+            return np.asarray(self.q0 + np.multiply.outer(np.clip(ss, 0.0, 1.0), d))
+        if order == 1:
+            return np.asarray(np.multiply.outer(np.ones_like(ss), d))
+        return np.zeros((*ss.shape, self.n))
+
+
+@dataclass(frozen=True)
+class _Averaged:
+    """TOPP-RA's ``s(t)`` (from its joint trajectory along the longest-moving joint) averaged
+    over ``w1`` seconds, then over ``w2``: evaluated at any time, with three derivatives (the
+    third continuous: piecewise linear)."""
+
+    traj: Any
+    T: float
+    w1: float
+    w2: float
+    k: int
+    q0k: float
+    dk: float
+    fine_t: FloatArray
+    fine_S: FloatArray
+    fine_SS: FloatArray
+
+    @classmethod
+    def of(cls, traj: Any, path: LinePath, w1: float, w2: float) -> _Averaged:
+        d = path.q1 - path.q0
+        k = int(np.argmax(np.abs(d)))
+        T = float(traj.duration)
+        t = np.linspace(0.0, T, max(2, int(np.ceil(T / _FINE))) + 1)
+        s = np.clip((np.asarray(traj(t))[:, k] - path.q0[k]) / d[k], 0.0, 1.0)
+        S = np.concatenate([[0.0], np.cumsum(0.5 * (s[1:] + s[:-1]) * np.diff(t))])
+        SS = np.concatenate([[0.0], np.cumsum(0.5 * (S[1:] + S[:-1]) * np.diff(t))])
+        return cls(traj, T, w1, w2, k, float(path.q0[k]), float(d[k]), t, S, SS)
+
+    @property
+    def span(self) -> float:
+        """Duration (s) of the averaged law."""
+        return self.T + self.w1 + self.w2
+
+    def _raw(self, t: FloatArray, order: int) -> FloatArray:
+        """``s`` (``order`` 0..2) or its first and second integrals (``order`` -1, -2),
+        extended past both ends (0 before the start, 1 after the end)."""
+        inside = np.clip(t, 0.0, self.T)
+        after = np.maximum(t - self.T, 0.0)
+        if order == -2:
+            SS = np.interp(inside, self.fine_t, self.fine_SS)
+            SS = SS + self.fine_S[-1] * after + 0.5 * after**2
+            return np.where(t <= 0.0, 0.0, SS)
+        if order == -1:
+            S = np.interp(inside, self.fine_t, self.fine_S)
+            return np.where(t <= 0.0, 0.0, S + after)
+        if order == 0:
+            val = (np.asarray(self.traj(inside))[:, self.k] - self.q0k) / self.dk
+            val = np.clip(val, 0.0, 1.0)
+            return np.where(t <= 0.0, 0.0, np.where(t >= self.T, 1.0, val))
+        val = np.asarray(self.traj(inside, order))[:, self.k] / self.dk
+        return np.where((t <= 0.0) | (t >= self.T), 0.0, val)
+
+    def _once(self, t: FloatArray, order: int) -> FloatArray:
+        """``s`` averaged over ``w1`` (``order`` -1 .. 2)."""
+        w = self.w1
+        return (self._raw(t, order - 1) - self._raw(t - w, order - 1)) / w
+
+    def __call__(self, t: FloatArray) -> tuple[FloatArray, ...]:
+        """The twice-averaged ``s`` and its first three derivatives at times ``t``."""
+        w = self.w2
+        s, ds, dds, ddds = ((self._once(t, k - 1) - self._once(t - w, k - 1)) / w for k in range(4))
+        return np.clip(s, 0.0, 1.0), ds, dds, ddds
+
+
+def _line_trajectory(
+    law: _Averaged, path: LinePath, duration: float, dt: float, label: str
+) -> Trajectory:
+    """The line timed by ``law`` uniformly scaled to ``duration``, knots every ``dt``."""
+    base = law.span
+    k = max(2, int(np.ceil(duration / dt - 1e-9)))
+    t = np.linspace(0.0, duration, k + 1)
+    r = base / duration
+    s, ds, dds, ddds = law(t * r)
+    s[-1] = 1.0  # exactly at the goal
+    d = path.q1 - path.q0
+    q = path.q0 + np.outer(s, d)
+    q[-1] = path.q1
+    return Trajectory(
+        t,
+        q,
+        np.outer(ds * r, d).astype(float),
+        np.outer(dds * r**2, d).astype(float),
+        np.outer(ddds * r**3, d).astype(float),
+        path.joint_names,
+        path.held_q,
+        label,
+    )
+
+
+def torque_bounds(path: LinePath, lim: JointLimits, peak: FloatArray, model: RobotModel) -> Any:
+    """``lim`` with each joint's torque bound raised to ``peak`` where gravity alone along the
+    line needs more than 98 % of it (a heavy load held out: no timing fits the continuous
+    rating there; the dynamic level's sustained-load check still judges the dish)."""
+    from yori.planning.toppra_param import inverse_dynamics
+
+    inv = inverse_dynamics(path, model)
+    z = np.zeros(path.n)
+    g = np.max(np.abs([inv(path(s), z, z) for s in np.linspace(0.0, 1.0, 11)]), axis=0)
+    torque = np.where(g > 0.98 * lim.torque, np.maximum(peak, lim.torque), lim.torque)
+    return replace(lim, torque=torque)
+
+
+def verified(
+    build: Callable[[float], Trajectory],
+    duration: float,
+    limits: JointLimits,
+    model: RobotModel | None,
+    *,
+    step: float = 1.01,
+    tries: int = 30,
+) -> float:
+    """``duration``, or the first of it times ``step``, ``step^2`` ... whose planned knots
+    (``build(T)``), interpolated as the executor does and sampled every :data:`CHECK_DT`, keep
+    within ``limits`` (the interpolant of the 0.01 s knots may overshoot the law it samples)."""
+    kinds: tuple[LimitKind, ...] = (LimitKind.VELOCITY, LimitKind.ACCELERATION, LimitKind.JERK)
+    if model is not None:
+        kinds = (*kinds, LimitKind.TORQUE)
+    T = duration
+    for _ in range(tries):
+        if build(T).resample(CHECK_DT).check_limits(limits, model, kinds=kinds).ok:
+            return T
+        T *= step
+    return T
+
+
+@dataclass(frozen=True)
+class ToppraLine:
+    """A line's jerk-limited TOPP-RA time law and its shortest duration within the limits."""
+
+    law: _Averaged
+    path: LinePath
+    duration: float
+    label: str
+
+    def trajectory(self, duration: float | None = None, dt: float = 0.01) -> Trajectory:
+        """Knots every ``dt`` of the motion at its shortest duration, or uniformly time-scaled
+        to ``duration`` (an author's explicit duration keeps its meaning: longer is gentler;
+        shorter is what the author asked for, and the dynamic level judges it)."""
+        T = self.duration if duration is None else float(duration)
+        return _line_trajectory(self.law, self.path, T, dt, self.label)
+
+
+def toppra_segment(
+    q0: ArrayLike,
+    q1: ArrayLike,
+    joint_names: Sequence[str],
+    bounds: JointLimits,
+    model: RobotModel | None = None,
+    *,
+    peak_torque: ArrayLike | None = None,
+    held_q: ArrayLike | None = None,
+    label: str = "TOPP-RA",
+) -> ToppraLine:
+    """The jerk-limited TOPP-RA timing of the line ``q0 -> q1`` (module docstring).
+
+    ``bounds``: velocity, acceleration, jerk and torque limits of ``joint_names`` (torque with
+    ``model``, whose payload counts; ``peak_torque``: the bound of a joint where gravity alone
+    needs more than its given torque bound). Raises
+    :class:`~yori.planning.toppra_param.ParameterizationError` when TOPP-RA finds no timing."""
+    from yori.exceptions import InvalidInputError
+    from yori.planning.toppra_param import ParameterizationError, solve_path
+
+    a, b = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
+    if float(np.max(np.abs(b - a))) <= 1e-12:
+        raise InvalidInputError("toppra_segment: the line has no length (a hold has no timing)")
+    hq = None if held_q is None else np.asarray(held_q, dtype=float)
+    path = LinePath(a, b, tuple(joint_names), hq)
+    lim = bounds.subset(path.joint_names)
+    if model is not None and peak_torque is not None:
+        lim = torque_bounds(path, lim, np.asarray(peak_torque, dtype=float), model)
+    aim = lim.scaled(
+        velocity=CHECK_MARGIN, acceleration=CHECK_MARGIN, jerk=JERK_MARGIN, torque=CHECK_MARGIN
+    )
+    traj, code = solve_path(path, aim, model, GRIDPOINTS)
+    if traj is None:
+        raise ParameterizationError(f"TOPP-RA failed on the line ({code})", code, "combined")
+    T = float(traj.duration)
+    w = min(2.0 * float(np.max(lim.acceleration / lim.jerk)), 0.5 * T)
+    law = _Averaged.of(traj, path, w, min(SMOOTH, 0.5 * w))
+    fitted = fit_duration(
+        lambda D: _line_trajectory(law, path, D, CHECK_DT, label), aim, model, rel_tol=2e-3
+    )
+    duration = verified(
+        lambda D: _line_trajectory(law, path, D, 0.01, label), fitted.duration, lim, model
+    )
+    return ToppraLine(law, path, duration, label)
