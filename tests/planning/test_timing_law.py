@@ -110,3 +110,40 @@ def test_unknown_timing_is_refused_with_the_valid_ones(tmp_path: Path) -> None:
     assert {line for line, _col in found} >= {recipe_line, step_line}, found
     for message in found.values():
         assert all(law in message for law in TIMING_LAWS), message
+
+
+def test_planned_path_timed_by_toppra_stays_on_its_segments() -> None:
+    """A planned path (three waypoints of the left arm and the waist, long moves) under
+    ``toppra``: every sample lies on one of the path's straight segments (its collision check
+    holds), it is faster than the minimum-jerk stops at the same waypoints (velocity-bound
+    moves: TOPP-RA cruises at the limit, the quintic peaks at 1.875 x its mean) and within the
+    bounds."""
+    from yori.planning.limits import JointLimits
+    from yori.planning.paths.result import PathResult
+    from yori.planning.paths.timing import path_trajectory
+    from yori.robot.model import RobotModel
+
+    robot = RobotModel.load()
+    limits = JointLimits.from_description().scaled(velocity=0.5, acceleration=0.5)
+    cols = (0, 1, 2, 3, 4, 5)
+    wp = np.zeros((3, robot.nq))
+    wp[1, list(cols)] = [2.5, 0.6, -1.0, -0.8, 1.5, 0.4]
+    wp[2, list(cols)] = [0.0, 0.1, -1.6, -0.2, 0.5, -0.8]
+    names = tuple(robot.joint_names[i] for i in cols)
+    result = PathResult(wp, names, cols, 0.0)
+    fast = path_trajectory(result, limits, robot, law="toppra")
+    slow = path_trajectory(result, limits)
+    assert fast.duration < 0.95 * slow.duration, (fast.duration, slow.duration)
+    assert np.allclose(fast.q[-1], wp[-1]) and np.allclose(fast.q[0], wp[0])
+    # on the segments: each sample is a convex combination of consecutive waypoints
+    dist = []
+    for q in fast.q:
+        best = np.inf
+        for a, b in ((wp[0], wp[1]), (wp[1], wp[2])):
+            d = b - a
+            u = float(np.clip((q - a) @ d / (d @ d), 0.0, 1.0))
+            best = min(best, float(np.linalg.norm(q - (a + u * d))))
+        dist.append(best)
+    assert max(dist) < 1e-9
+    bounds = Timer(robot, limits, 1.0).bounds()
+    assert fast.resample(0.001).check_limits(bounds, robot, kinds=KINDS).ok

@@ -18,17 +18,22 @@ import copy
 import zlib
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
 from yori.exceptions import NoSolutionFound
 from yori.planning.ik.wdls import WDLSParams, WDLSResult, wdls_solve
 from yori.planning.limits import JointLimits
+from yori.planning.reach_kinematics import cross3, refine_axis, rotvec
+from yori.planning.reach_kinematics import kinematics as frame_kinematics
 from yori.planning.timing_law import DEFAULT_LAW, Timer, check_law
 from yori.planning.trajectory import Trajectory
 from yori.robot.model import RobotModel
+
+if TYPE_CHECKING:
+    from yori.planning.paths.result import PathResult
 
 __all__ = ["JointPlanner", "Reach", "ToolTarget", "Unreachable"]
 
@@ -70,46 +75,6 @@ class Reach:
     axis_error: float
     limit_margin: float
     """Smallest distance (rad) of an owned joint to its limit."""
-
-
-_LINALG = getattr(np.linalg, "_umath_linalg", None)
-
-
-def _inv(A: FloatArray) -> FloatArray:
-    """``np.linalg.inv`` of a positive-definite float64 matrix: the gufunc it calls (the same
-    numbers) without the wrapper's checks."""
-    if _LINALG is None:
-        return np.asarray(np.linalg.inv(A), dtype=float)
-    return _LINALG.inv(A, signature="d->d")  # type: ignore[no-any-return]
-
-
-def _solve(A: FloatArray, b: FloatArray) -> FloatArray:
-    """``np.linalg.solve(A, b)`` for a positive-definite float64 ``A`` and a vector ``b`` (as
-    :func:`_inv`)."""
-    if _LINALG is None:
-        return np.asarray(np.linalg.solve(A, b), dtype=float)
-    return _LINALG.solve1(A, b, signature="dd->d")  # type: ignore[no-any-return]
-
-
-def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
-    """``np.cross`` of two 3-vectors (the same products and differences, a tenth of the cost)."""
-    a0, a1, a2 = a
-    b0, b1, b2 = b
-    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
-
-
-def _rotvec(R: FloatArray) -> FloatArray:
-    """Rotation vector (axis * angle) of a rotation matrix (closed form; scipy near pi)."""
-    cos = float(np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0))
-    skew = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-    if cos > 0.999999:  # small angle: log(R) ~ vee(R - R^T) / 2
-        return 0.5 * skew
-    if cos < -0.99:
-        from scipy.spatial.transform import Rotation
-
-        return np.asarray(Rotation.from_matrix(R).as_rotvec())
-    angle = float(np.arccos(cos))
-    return angle / (2.0 * np.sin(angle)) * skew
 
 
 def _bytes(a: FloatArray | None) -> bytes | None:
@@ -219,7 +184,7 @@ class JointPlanner:
         axis = None if target.axis is None else np.asarray(target.axis, dtype=float)
         rotation = target.rotation
 
-        kinematics = self._kinematics(q0, idx, frame)
+        kinematics = frame_kinematics(self.robot, q0, idx, frame)
         eye3 = np.eye(3)
 
         def residual(x: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -227,12 +192,12 @@ class JointPlanner:
             err_p = goal - p
             if rotation is not None:
                 R_err = rotation @ R.T
-                angle_axis = _rotvec(R_err)
+                angle_axis = rotvec(R_err)
                 return np.concatenate([err_p, angle_axis]), J
             if axis is None:
                 return err_p, J[:3]
             z = R[:, 2]
-            err_r = _cross(z, axis)
+            err_r = cross3(z, axis)
             P = eye3 - z[:, None] * z  # np.outer(z, z)
             w = target.axis_weight
             return np.concatenate([err_p, w * err_r]), np.concatenate([J[:3], w * (P @ J[3:])])
@@ -253,7 +218,7 @@ class JointPlanner:
         def start(seed: FloatArray, p: WDLSParams) -> tuple[FloatArray, WDLSResult]:
             if soft:  # position first, then the axis in the position task's null space
                 result = wdls_solve(position, seed, lo, hi, p)
-                return self._refine_axis(q0, idx, frame, goal, axis, result.q, lo, hi), result  # type: ignore[arg-type]
+                return refine_axis(self.robot, q0, idx, frame, goal, axis, result.q, lo, hi), result  # type: ignore[arg-type]
             result = wdls_solve(residual, seed, lo, hi, p)
             return result.q, result
 
@@ -263,7 +228,7 @@ class JointPlanner:
             T = self.robot.fk(q, frame)
             perr = float(np.linalg.norm(T[:3, 3] - goal))
             if rotation is not None:
-                aerr = float(np.linalg.norm(_rotvec(rotation @ T[:3, :3].T)))
+                aerr = float(np.linalg.norm(rotvec(rotation @ T[:3, :3].T)))
             elif axis is not None:
                 aerr = float(np.arccos(np.clip(T[:3, 2] @ axis, -1.0, 1.0)))
             else:
@@ -337,88 +302,21 @@ class JointPlanner:
         q[chain] = branch.q
         T = self.robot.fk(q, f"{arm}_tcp")  # verify independently of the closed form
         perr = float(np.linalg.norm(T[:3, 3] - goal))
-        aerr = float(np.linalg.norm(_rotvec(rotation @ T[:3, :3].T)))
+        aerr = float(np.linalg.norm(rotvec(rotation @ T[:3, :3].T)))
         if perr > tolerance or aerr > 10 * tolerance:
             return None
         margin = float(np.min(np.minimum(branch.q - lo, hi - branch.q)))
         return Reach(q, perr, aerr, margin)
 
-    def _kinematics(
-        self, q0: FloatArray, idx: list[int], frame: str
-    ) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
-        """``x -> (R, p, J)``: rotation, position and the 6 x len(idx) Jacobian of ``frame`` with
-        the ``idx`` joints of ``q0`` set to ``x``. The same numbers as ``RobotModel.fk`` and
-        ``RobotModel.jacobian`` (pinocchio's frame Jacobian runs the forward kinematics the
-        placement then reuses: one pass instead of two, no 4x4 copies)."""
-        model, data = self.robot.model, self.robot.data
-        fid = self.robot.frame_id(frame)
-        world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-        jacobian, placement = pin.computeFrameJacobian, pin.updateFramePlacement
-
-        cols = np.asarray(idx, dtype=np.intp)
-
-        def kinematics(x: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-            q = q0.copy()
-            q[cols] = x
-            J = jacobian(model, data, q, fid, world)[:, cols]
-            T = np.asarray(placement(model, data, fid).homogeneous)  # a fresh array already
-            return T[:3, :3], T[:3, 3], J
-
-        return kinematics
-
     def _residual_fn(self, target: ToolTarget, q0: FloatArray, idx: list[int], frame: str):  # type: ignore[no-untyped-def]
         goal = np.asarray(target.position, dtype=float)
-        kinematics = self._kinematics(q0, idx, frame)
+        kinematics = frame_kinematics(self.robot, q0, idx, frame)
 
         def residual(x: FloatArray) -> tuple[FloatArray, FloatArray]:
             _R, p, J = kinematics(x)
             return goal - p, J[:3]
 
         return residual
-
-    def _refine_axis(
-        self,
-        q0: FloatArray,
-        idx: list[int],
-        frame: str,
-        goal: FloatArray,
-        axis: FloatArray,
-        x: FloatArray,
-        lo: FloatArray,
-        hi: FloatArray,
-        iterations: int = 100,
-        damping: float = 1e-4,
-    ) -> FloatArray:
-        """Task-priority refinement (Siciliano-Slotine): hold the position, turn the tool axis
-        towards ``axis`` as far as the position task's null space allows."""
-        x = x.copy()
-        kinematics = self._kinematics(q0, idx, frame)
-        eye3, eye_n = np.eye(3), np.eye(len(idx))
-        damp, reg = damping * eye3, 1e-3 * eye3
-        for _ in range(iterations):
-            R, p, J = kinematics(x)
-            z = R[:, 2]
-            e_p = goal - p
-            e_r = _cross(z, axis)
-            Jp = J[:3]
-            Jr = (eye3 - z[:, None] * z) @ J[3:]  # z[:, None] * z is np.outer(z, z)
-            Jp_pinv = Jp.T @ _inv(Jp @ Jp.T + damp)
-            dq1 = Jp_pinv @ e_p
-            N = eye_n - Jp_pinv @ Jp
-            JrN = Jr @ N
-            dq2 = N @ JrN.T @ _solve(JrN @ JrN.T + reg, e_r - Jr @ dq1)
-            step = dq1 + 0.5 * dq2
-            biggest = float(np.abs(step).max())
-            scale = min(1.0, 0.2 / max(biggest, 1e-12))
-            step *= scale
-            moved = np.minimum(np.maximum(x + step, lo), hi)  # np.clip, without its wrapper
-            # at rest: the step (or, pressed against a joint limit, what the clip leaves of it)
-            # is below 1e-7 rad
-            done = float(np.abs(moved - x).max()) < 1e-7
-            x = moved
-            if done:
-                break
-        return x
 
     def duration_for(self, q0: ArrayLike, q1: ArrayLike, minimum: float = 0.3) -> float:
         """Shortest duration of the motion ``q0 -> q1`` under the planner's timing ``law``
@@ -433,6 +331,15 @@ class JointPlanner:
         if duration is None:
             duration = self.duration_for(q0, q1)
         return self.timer.motion(self.law, q0, q1, duration, self._model())
+
+    def time_path(self, result: PathResult, limits: JointLimits, label: str) -> Trajectory:
+        """A planned path (:mod:`yori.planning.paths`) timed by the planner's ``law`` within
+        ``limits`` (minimum jerk: as :func:`~yori.planning.paths.timing.path_trajectory` always
+        has, without torque; the others with the torques of what the arms carry)."""
+        from yori.planning.paths.timing import path_trajectory
+
+        model = None if self.law == "min_jerk" else self._model()
+        return path_trajectory(result, limits, model, label=label, law=self.law)
 
     def _model(self) -> RobotModel:
         return self.robot if self.dynamics is None else self.dynamics()

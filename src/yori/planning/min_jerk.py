@@ -49,7 +49,7 @@ _G = np.array([[36.0, 72.0, 120.0], [72.0, 192.0, 360.0], [120.0, 360.0, 720.0]]
 def min_jerk_profile(tau: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """The normalised rest-to-rest profile s(tau) and its first three tau-derivatives."""
     t = np.clip(np.asarray(tau, dtype=float), 0.0, 1.0)
-    s = 10 * t**3 - 15 * t**4 + 6 * t**5
+    s = t**3 * (10.0 - 15.0 * t + 6.0 * t * t)  # 10 t^3 - 15 t^4 + 6 t^5
     ds = 30 * t**2 - 60 * t**3 + 30 * t**4
     dds = 60 * t - 180 * t**2 + 120 * t**3
     ddds = 60 - 360 * t + 360 * t**2

@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from yori.exceptions import NoSolutionFound
+from yori.planning.min_jerk import min_jerk_profile
 from yori.planning.trajectory import Trajectory, concatenate
 from yori.skills.base import Action, ActionKind, ControlMode, Segment
 from yori.skills.context import APPROACH_CLEARANCE, LIFT, Held, PlanContext
@@ -65,17 +66,18 @@ def payloads(ctx: PlanContext) -> Mapping[str, float]:
 
 
 def carry_time(ctx: PlanContext, q0: FloatArray, q1: FloatArray, slow: float = 1.0) -> float:
-    """Duration of the min-jerk joint motion ``q0`` -> ``q1``: ``slow`` times the shortest one
-    within the joint limits, or longer where food lies loose on a held pan, plate or tray
+    """Duration of the joint motion ``q0`` -> ``q1`` under the step's timing law: ``slow`` times
+    the shortest one within the joint limits (:meth:`JointPlanner.duration_for`), or longer where food lies loose on a held pan, plate or tray
     (:meth:`~yori.skills.context.PlanContext.loose`) and the motion would accelerate it past
     what friction holds. The path is fixed, so the food's acceleration scales with 1/T^2: it
-    is found once (finite differences over the path) and the duration stretched to suit."""
+    is found once (finite differences over the path, along the minimum-jerk profile of
+    :mod:`yori.planning.min_jerk` whatever the law) and the duration stretched to suit."""
     T = ctx.planner.duration_for(q0, q1) * slow
     loose = ctx.loose()
     if not loose:
         return T
     s = np.linspace(0.0, 1.0, LOOSE_SAMPLES)
-    blend = s**3 * (10.0 - 15.0 * s + 6.0 * s * s)  # min jerk
+    blend = min_jerk_profile(s)[0]
     dq = np.asarray(q1, dtype=float) - np.asarray(q0, dtype=float)
     path = [ctx.carried(q0 + b * dq) for b in blend]
     h = float(s[1] - s[0])
@@ -239,7 +241,7 @@ def free_path(
     if ctx.collisions is None or not ctx.with_waist:
         return None
     from yori.exceptions import MissingExtraError
-    from yori.planning.paths import PathPlanner, path_trajectory
+    from yori.planning.paths import PathPlanner
 
     moving = set(ctx.carried(q0))
     holders: dict[str, str] = {}
@@ -265,7 +267,7 @@ def free_path(
         return None
     speed = ctx.planner.speed * PATH_PACE  # gentler than a direct motion (module docstring)
     timing = ctx.planner.limits.scaled(velocity=speed, acceleration=speed, jerk=speed)
-    return path_trajectory(result, timing, label=f"{label} (planned path)")
+    return ctx.planner.time_path(result, timing, label=f"{label} (planned path)")
 
 
 def hold(ctx: PlanContext, arms: tuple[str, ...], duration: float, label: str) -> Segment:
