@@ -89,31 +89,36 @@ class LinePath:
 
 @dataclass(frozen=True)
 class _Averaged:
-    """TOPP-RA's ``s(t)`` (from its joint trajectory along the longest-moving joint) averaged
+    """TOPP-RA's ``s(t)`` (sampled finely once from its velocity profile) averaged
     over ``w1`` seconds, then over ``w2``: evaluated at any time, with three derivatives (the
     third continuous: piecewise linear)."""
 
-    traj: Any
     T: float
     w1: float
     w2: float
-    k: int
-    q0k: float
-    dk: float
     fine_t: FloatArray
-    fine_S: FloatArray
-    fine_SS: FloatArray
+    fine: FloatArray
+    """(5, M): the second and first integrals of ``s``, ``s`` and its two derivatives at
+    ``fine_t`` (every :data:`_FINE` s; TOPP-RA's own evaluation is ~100x slower per call)."""
 
     @classmethod
-    def of(cls, traj: Any, path: LinePath, w1: float, w2: float) -> _Averaged:
-        d = path.q1 - path.q0
-        k = int(np.argmax(np.abs(d)))
-        T = float(traj.duration)
+    def of(cls, ss: FloatArray, sd: FloatArray, w1: float, w2: float) -> _Averaged:
+        """From TOPP-RA's grid points ``ss`` and path speeds ``sd``: constant acceleration
+        between grid points (toppra's ``ParametrizeConstAccel``), sampled every :data:`_FINE`."""
+        ds_ = np.diff(ss)
+        u = (sd[1:] ** 2 - sd[:-1] ** 2) / (2.0 * ds_)
+        dt_ = 2.0 * ds_ / np.maximum(sd[1:] + sd[:-1], 1e-12)
+        ts = np.concatenate([[0.0], np.cumsum(dt_)])
+        T = float(ts[-1])
         t = np.linspace(0.0, T, max(2, int(np.ceil(T / _FINE))) + 1)
-        s = np.clip((np.asarray(traj(t))[:, k] - path.q0[k]) / d[k], 0.0, 1.0)
+        i = np.clip(np.searchsorted(ts, t, side="right") - 1, 0, len(u) - 1)
+        tau = t - ts[i]
+        s = np.clip(ss[i] + sd[i] * tau + 0.5 * u[i] * tau**2, 0.0, 1.0)
+        ds = sd[i] + u[i] * tau
+        dds = u[i]
         S = np.concatenate([[0.0], np.cumsum(0.5 * (s[1:] + s[:-1]) * np.diff(t))])
         SS = np.concatenate([[0.0], np.cumsum(0.5 * (S[1:] + S[:-1]) * np.diff(t))])
-        return cls(traj, T, w1, w2, k, float(path.q0[k]), float(d[k]), t, S, SS)
+        return cls(T, w1, w2, t, np.stack([SS, S, s, ds, dds]))
 
     @property
     def span(self) -> float:
@@ -123,21 +128,17 @@ class _Averaged:
     def _raw(self, t: FloatArray, order: int) -> FloatArray:
         """``s`` (``order`` 0..2) or its first and second integrals (``order`` -1, -2),
         extended past both ends (0 before the start, 1 after the end)."""
-        inside = np.clip(t, 0.0, self.T)
+        val = np.interp(np.clip(t, 0.0, self.T), self.fine_t, self.fine[order + 2])
         after = np.maximum(t - self.T, 0.0)
         if order == -2:
-            SS = np.interp(inside, self.fine_t, self.fine_SS)
-            SS = SS + self.fine_S[-1] * after + 0.5 * after**2
-            return np.where(t <= 0.0, 0.0, SS)
-        if order == -1:
-            S = np.interp(inside, self.fine_t, self.fine_S)
-            return np.where(t <= 0.0, 0.0, S + after)
-        if order == 0:
-            val = (np.asarray(self.traj(inside))[:, self.k] - self.q0k) / self.dk
-            val = np.clip(val, 0.0, 1.0)
-            return np.where(t <= 0.0, 0.0, np.where(t >= self.T, 1.0, val))
-        val = np.asarray(self.traj(inside, order))[:, self.k] / self.dk
-        return np.where((t <= 0.0) | (t >= self.T), 0.0, val)
+            val = val + self.fine[1, -1] * after + 0.5 * after**2
+        elif order == -1:
+            val = val + after
+        elif order == 0:
+            val = np.where(t >= self.T, 1.0, val)
+        else:
+            val = np.where(t >= self.T, 0.0, val)
+        return np.where(t <= 0.0, 0.0, val)
 
     def _once(self, t: FloatArray, order: int) -> FloatArray:
         """``s`` averaged over ``w1`` (``order`` -1 .. 2)."""
@@ -247,7 +248,7 @@ def toppra_segment(
     needs more than its given torque bound). Raises
     :class:`~yori.planning.toppra_param.ParameterizationError` when TOPP-RA finds no timing."""
     from yori.exceptions import InvalidInputError
-    from yori.planning.toppra_param import ParameterizationError, solve_path
+    from yori.planning.toppra_param import ParameterizationError, velocity_profile
 
     a, b = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
     if float(np.max(np.abs(b - a))) <= 1e-12:
@@ -260,12 +261,12 @@ def toppra_segment(
     aim = lim.scaled(
         velocity=CHECK_MARGIN, acceleration=CHECK_MARGIN, jerk=JERK_MARGIN, torque=CHECK_MARGIN
     )
-    traj, code = solve_path(path, aim, model, GRIDPOINTS)
-    if traj is None:
+    ss, sd, code = velocity_profile(path, aim, model, GRIDPOINTS)
+    if ss is None or sd is None:
         raise ParameterizationError(f"TOPP-RA failed on the line ({code})", code, "combined")
-    T = float(traj.duration)
+    T = float(np.sum(2.0 * np.diff(ss) / np.maximum(sd[1:] + sd[:-1], 1e-12)))
     w = min(2.0 * float(np.max(lim.acceleration / lim.jerk)), 0.5 * T)
-    law = _Averaged.of(traj, path, w, min(SMOOTH, 0.5 * w))
+    law = _Averaged.of(ss, sd, w, min(SMOOTH, 0.5 * w))
     fitted = fit_duration(
         lambda D: _line_trajectory(law, path, D, CHECK_DT, label), aim, model, rel_tol=2e-3
     )

@@ -39,6 +39,7 @@ __all__ = [
     "inverse_dynamics",
     "solve_path",
     "toppra_parameterize",
+    "velocity_profile",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -111,13 +112,14 @@ def inverse_dynamics(path: GeometricPath, model: RobotModel) -> Any:
     return inv_dyn
 
 
-def solve_path(
+def _solved(
     path: GeometricPath,
     lim: JointLimits,
     model: RobotModel | None,
     gridpoints: int,
     kinds: tuple[str, ...] = ("velocity", "acceleration", "torque"),
-) -> tuple[Any, str]:
+) -> tuple[Any, Any, str]:
+    """(the TOPPRA instance, its constant-acceleration trajectory or None, the return code)."""
     ta = require("toppra")
     constraint = require("toppra.constraint")
     algorithm = require("toppra.algorithm")
@@ -140,7 +142,31 @@ def solve_path(
         cons, _geometric_path(path), gridpoints=grid, parametrizer="ParametrizeConstAccel"
     )
     traj = inst.compute_trajectory(0.0, 0.0)
-    return traj, str(inst.problem_data.return_code)
+    return inst, traj, str(inst.problem_data.return_code)
+
+
+def solve_path(
+    path: GeometricPath,
+    lim: JointLimits,
+    model: RobotModel | None,
+    gridpoints: int,
+    kinds: tuple[str, ...] = ("velocity", "acceleration", "torque"),
+) -> tuple[Any, str]:
+    """toppra's time-optimal trajectory of ``path`` (None when infeasible) and return code."""
+    _inst, traj, code = _solved(path, lim, model, gridpoints, kinds)
+    return traj, code
+
+
+def velocity_profile(
+    path: GeometricPath, lim: JointLimits, model: RobotModel | None, gridpoints: int
+) -> tuple[FloatArray | None, FloatArray | None, str]:
+    """TOPP-RA's grid points ``s_i`` and path speeds ``ds/dt`` there (None, None when
+    infeasible), and the return code: the solution before toppra's slow evaluation."""
+    inst, traj, code = _solved(path, lim, model, gridpoints)
+    if traj is None:
+        return None, None, code
+    data = inst.problem_data
+    return np.asarray(data.gridpoints, dtype=float), np.asarray(data.sd_vec, dtype=float), code
 
 
 def _diagnose(path: JointPath, lim: JointLimits, model: RobotModel | None, gridpoints: int) -> str:
