@@ -147,3 +147,26 @@ def test_planned_path_timed_by_toppra_stays_on_its_segments() -> None:
     assert max(dist) < 1e-9
     bounds = Timer(robot, limits, 1.0).bounds()
     assert fast.resample(0.001).check_limits(bounds, robot, kinds=KINDS).ok
+
+
+@pytest.mark.slow
+def test_toppra_dish_executes_in_simulation(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The TOPP-RA dish runs to completion at 1 kHz in MuJoCo: no fault, no safe stop, every
+    step succeeded, in the predicted time."""
+    from yori.cli import main
+    from yori.telemetry.reader import read_log
+
+    log = tmp_path / "toppra.mcap"
+    code = main(["execute", str(RECIPES / "timing_toppra.yaml"), "--record", str(log), "--quiet"])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    data = read_log(log)
+    started = [e for e in data.events if e.kind == "step_started"]
+    succeeded = [e for e in data.events if e.kind == "step_succeeded"]
+    assert len(started) == len(succeeded) >= 4
+    assert not [e for e in data.events if e.kind in ("step_failed", "fault", "safe_stop")]
+    _, steps = _predict("toppra")
+    predicted = sum(s.plan.duration for s in steps)
+    assert float(np.asarray(data.joints.t)[-1]) == pytest.approx(predicted, rel=0.1, abs=0.3)
