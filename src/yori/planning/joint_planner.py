@@ -18,7 +18,7 @@ import copy
 import zlib
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -101,6 +101,130 @@ class Unreachable(NoSolutionFound):
         return NoSolutionFound, (str(self),)
 
 
+class _Solve:
+    """One multi-start WDLS solve: the target, the owned joints ``idx`` and their bounds,
+    shared by its steps (a start, its evaluation, its continuation past a stall)."""
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        target: ToolTarget,
+        q0: FloatArray,
+        idx: list[int],
+        frame: str,
+        lo: FloatArray,
+        hi: FloatArray,
+        tolerance: float,
+        params: WDLSParams,
+    ) -> None:
+        self.robot, self.target, self.q0, self.idx, self.frame = robot, target, q0, idx, frame
+        self.lo, self.hi, self.tolerance, self.params = lo, hi, tolerance, params
+        self.goal = np.asarray(target.position, dtype=float)
+        self.axis = None if target.axis is None else np.asarray(target.axis, dtype=float)
+        self.rotation = target.rotation
+        self.soft = self.axis is not None and self.rotation is None and target.axis_weight < 1.0
+        self.kinematics = frame_kinematics(robot, q0, idx, frame)
+        self.eye3 = np.eye(3)
+        self.failed: list[tuple[FloatArray, WDLSResult]] = []
+
+    def residual(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The stacked task: position, plus the full orientation or the (weighted) tool axis."""
+        R, p, J = self.kinematics(x)
+        err_p = self.goal - p
+        if self.rotation is not None:
+            return np.concatenate([err_p, rotvec(self.rotation @ R.T)]), J
+        if self.axis is None:
+            return err_p, J[:3]
+        z = R[:, 2]
+        err_r = cross3(z, self.axis)
+        P = self.eye3 - z[:, None] * z  # np.outer(z, z)
+        w = self.target.axis_weight
+        return np.concatenate([err_p, w * err_r]), np.concatenate([J[:3], w * (P @ J[3:])])
+
+    def position(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The position task alone."""
+        _R, p, J = self.kinematics(x)
+        return self.goal - p, J[:3]
+
+    def start(self, seed: FloatArray, p: WDLSParams) -> tuple[FloatArray, WDLSResult]:
+        """One WDLS start (soft axis: position first, then the axis in its null space)."""
+        lo, hi = self.lo, self.hi
+        if self.soft:
+            result = wdls_solve(self.position, seed, lo, hi, p)
+            axis = cast(FloatArray, self.axis)  # soft: an axis is given
+            x = refine_axis(
+                self.robot, self.q0, self.idx, self.frame, self.goal, axis, result.q, lo, hi
+            )
+            return x, result
+        result = wdls_solve(self.residual, seed, lo, hi, p)
+        return result.q, result
+
+    def evaluate(self, x: FloatArray) -> tuple[Reach, bool]:
+        """The answer at ``x`` checked by FK, and whether it meets the target."""
+        q = self.q0.copy()
+        q[self.idx] = x
+        T = self.robot.fk(q, self.frame)
+        perr = float(np.linalg.norm(T[:3, 3] - self.goal))
+        if self.rotation is not None:
+            aerr = float(np.linalg.norm(rotvec(self.rotation @ T[:3, :3].T)))
+        elif self.axis is not None:
+            aerr = float(np.arccos(np.clip(T[:3, 2] @ self.axis, -1.0, 1.0)))
+        else:
+            aerr = 0.0
+        margin = float(np.min(np.minimum(x - self.lo, self.hi - x)))
+        tol = self.tolerance
+        ok = perr < tol and (self.target.axis_weight < 1.0 or aerr < 10 * tol)
+        return Reach(q, perr, aerr, margin), ok
+
+    def finish(self, x: FloatArray, result: WDLSResult) -> FloatArray:
+        """Where a start ends without the stall exit: run on from where it stalled for the
+        iterations it had left (the very iterates of an uninterrupted start)."""
+        params = self.params
+        if result.converged or result.iterations >= params.max_iterations:
+            return x
+        rest = replace(params, max_iterations=params.max_iterations - result.iterations)
+        return self.start(result.q, replace(rest, stall_window=0))[0]
+
+    def run(self, seeds: list[FloatArray]) -> Reach | None:
+        """The answer nearest ``q0`` over the starts (None: none met the target; the failed
+        starts are kept for :meth:`detail`)."""
+        best: Reach | None = None
+        worst: Reach | None = None
+        q0 = self.q0
+        for attempt, seed in enumerate(seeds):
+            if best is None and worst is not None and attempt >= 3 and worst.position_error > FAR:
+                break  # every start ends far away: out of reach, do not burn the other restarts
+            x, result = self.start(seed, self.params)
+            cand, ok = self.evaluate(x)
+            if ok and not result.converged:  # good enough where it stalled: use where it ends
+                x = self.finish(x, result)
+                cand, ok = self.evaluate(x)
+            if ok and (best is None or np.abs(cand.q - q0).sum() < np.abs(best.q - q0).sum()):
+                best = cand
+                if np.abs(x - q0[self.idx]).max() < 2.0:
+                    break
+            elif worst is None or cand.position_error < worst.position_error:
+                worst = cand
+            if not ok:
+                self.failed.append((x, result))
+        return best
+
+    def detail(self) -> str:
+        """The best residual of the failed starts, each run on where it stalled for the
+        iterations it had left (the very iterates a start without the stall exit ends at)."""
+        worst: Reach | None = None
+        for x, result in self.failed:
+            cand = self.evaluate(self.finish(x, result))[0]
+            if worst is None or cand.position_error < worst.position_error:
+                worst = cand
+        if worst is None:
+            return "no IK iterate"
+        return (
+            f"best residual {worst.position_error * 1000:.1f} mm, "
+            f"axis {np.degrees(worst.axis_error):.1f} deg"
+        )
+
+
 class JointPlanner:
     """IK + minimum-jerk segments on the robot model (pure: no backend, no I/O)."""
 
@@ -173,115 +297,25 @@ class JointPlanner:
         with_waist: bool,
         tolerance: float,
     ) -> Reach:
-        """Multi-start WDLS with its stall test, memo and axis refinement.
-
-        Long because the restarts, the stall test and the result memo share the closure state of
-        one solve (the residual, the best answer so far); split, they would pass it all around."""
+        """The closed form for a full pose with the waist, else multi-start WDLS with its stall
+        test and axis refinement (:class:`_Solve`)."""
         idx = self.owned(arm, with_waist)
-        frame = f"{arm}_tcp"
         lo, hi = self.limits.lower[idx] + LIMIT_MARGIN, self.limits.upper[idx] - LIMIT_MARGIN
         goal = np.asarray(target.position, dtype=float)
-        axis = None if target.axis is None else np.asarray(target.axis, dtype=float)
-        rotation = target.rotation
-
-        kinematics = frame_kinematics(self.robot, q0, idx, frame)
-        eye3 = np.eye(3)
-
-        def residual(x: FloatArray) -> tuple[FloatArray, FloatArray]:
-            R, p, J = kinematics(x)
-            err_p = goal - p
-            if rotation is not None:
-                R_err = rotation @ R.T
-                angle_axis = rotvec(R_err)
-                return np.concatenate([err_p, angle_axis]), J
-            if axis is None:
-                return err_p, J[:3]
-            z = R[:, 2]
-            err_r = cross3(z, axis)
-            P = eye3 - z[:, None] * z  # np.outer(z, z)
-            w = target.axis_weight
-            return np.concatenate([err_p, w * err_r]), np.concatenate([J[:3], w * (P @ J[3:])])
-
+        if target.rotation is not None and with_waist:  # 6 joints, 6 constraints: closed form
+            exact = self._analytic(arm, goal, target.rotation, q0, tolerance)
+            if exact is not None:
+                return exact
         params = WDLSParams(max_iterations=200, tolerance=tolerance * 0.01, stall_window=STALL)
         # restarts seeded by the target's name: the same plan in every process (hash() is not)
         rng = np.random.default_rng(zlib.crc32(f"{arm}/{target.label}".encode()))
         seeds = [q0[idx]] + [rng.uniform(lo, hi) for _ in range(6)]
-        best: Reach | None = None
-        worst: Reach | None = None
-        if rotation is not None and with_waist:  # 6 joints, 6 constraints: closed form first
-            exact = self._analytic(arm, goal, rotation, q0, tolerance)
-            if exact is not None:
-                return exact
-        soft = axis is not None and rotation is None and target.axis_weight < 1.0
-        position = self._residual_fn(ToolTarget(goal, None, target.label), q0, idx, frame)
-
-        def start(seed: FloatArray, p: WDLSParams) -> tuple[FloatArray, WDLSResult]:
-            if soft:  # position first, then the axis in the position task's null space
-                result = wdls_solve(position, seed, lo, hi, p)
-                return refine_axis(self.robot, q0, idx, frame, goal, axis, result.q, lo, hi), result  # type: ignore[arg-type]
-            result = wdls_solve(residual, seed, lo, hi, p)
-            return result.q, result
-
-        def evaluate(x: FloatArray) -> tuple[Reach, bool]:
-            q = q0.copy()
-            q[idx] = x
-            T = self.robot.fk(q, frame)
-            perr = float(np.linalg.norm(T[:3, 3] - goal))
-            if rotation is not None:
-                aerr = float(np.linalg.norm(rotvec(rotation @ T[:3, :3].T)))
-            elif axis is not None:
-                aerr = float(np.arccos(np.clip(T[:3, 2] @ axis, -1.0, 1.0)))
-            else:
-                aerr = 0.0
-            margin = float(np.min(np.minimum(x - lo, hi - x)))
-            ok = perr < tolerance and (target.axis_weight < 1.0 or aerr < 10 * tolerance)
-            return Reach(q, perr, aerr, margin), ok
-
-        def finish(x: FloatArray, result: WDLSResult) -> FloatArray:
-            """Where a start ends without the stall exit: run on from where it stalled for the
-            iterations it had left (the very iterates of an uninterrupted start)."""
-            if result.converged or result.iterations >= params.max_iterations:
-                return x
-            rest = replace(params, max_iterations=params.max_iterations - result.iterations)
-            return start(result.q, replace(rest, stall_window=0))[0]
-
-        failed: list[tuple[FloatArray, WDLSResult]] = []
-        for attempt, seed in enumerate(seeds):
-            if best is None and worst is not None and attempt >= 3 and worst.position_error > FAR:
-                break  # every start ends far away: out of reach, do not burn the other restarts
-            x, result = start(seed, params)
-            cand, ok = evaluate(x)
-            if ok and not result.converged:  # good enough where it stalled: use where it ends
-                x = finish(x, result)
-                cand, ok = evaluate(x)
-            if ok and (best is None or np.abs(cand.q - q0).sum() < np.abs(best.q - q0).sum()):
-                best = cand
-                if np.abs(x - q0[idx]).max() < 2.0:
-                    break
-            elif worst is None or cand.position_error < worst.position_error:
-                worst = cand
-            if not ok:
-                failed.append((x, result))
+        solve = _Solve(self.robot, target, q0, idx, f"{arm}_tcp", lo, hi, tolerance, params)
+        best = solve.run(seeds)
         if best is not None:
             return best
-
-        def detail() -> str:
-            """The best residual of the failed starts, each run on where it stalled for the
-            iterations it had left (the very iterates a start without the stall exit ends at)."""
-            worst: Reach | None = None
-            for x, result in failed:
-                cand = evaluate(finish(x, result))[0]
-                if worst is None or cand.position_error < worst.position_error:
-                    worst = cand
-            if worst is None:
-                return "no IK iterate"
-            return (
-                f"best residual {worst.position_error * 1000:.1f} mm, "
-                f"axis {np.degrees(worst.axis_error):.1f} deg"
-            )
-
         raise Unreachable(
-            f"{arm} arm cannot reach {target.label or goal.round(3).tolist()}", detail
+            f"{arm} arm cannot reach {target.label or goal.round(3).tolist()}", solve.detail
         )
 
     def _analytic(
@@ -307,16 +341,6 @@ class JointPlanner:
             return None
         margin = float(np.min(np.minimum(branch.q - lo, hi - branch.q)))
         return Reach(q, perr, aerr, margin)
-
-    def _residual_fn(self, target: ToolTarget, q0: FloatArray, idx: list[int], frame: str):  # type: ignore[no-untyped-def]
-        goal = np.asarray(target.position, dtype=float)
-        kinematics = frame_kinematics(self.robot, q0, idx, frame)
-
-        def residual(x: FloatArray) -> tuple[FloatArray, FloatArray]:
-            _R, p, J = kinematics(x)
-            return goal - p, J[:3]
-
-        return residual
 
     def duration_for(self, q0: ArrayLike, q1: ArrayLike, minimum: float = 0.3) -> float:
         """Shortest duration of the motion ``q0 -> q1`` under the planner's timing ``law``
