@@ -23,7 +23,6 @@ OVERSIZED_MODULES: dict[str, str] = {
     # for it to be taken off this list.
     "telemetry/writer.py": "issue 14: split of the MCAP writer",
     "engine/runtime/executor.py": "issue 14: split of the executor",
-    "planning/joint_planner.py": "issue 14: split of the joint planner",
     "engine/validation/physics.py": "issue 14: split of the physics level",
 }
 """Path (under ``src/yori``) -> why it is still allowed to be over :data:`MAX_MODULE_LINES`."""

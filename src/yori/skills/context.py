@@ -61,8 +61,10 @@ class PlanContext(FoodModel, CarriedLoads):
     _models: dict[tuple[Any, ...], Any] = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
-        # this context's own view of the planner (shared IK memo): its law, its loads
-        self.planner = self.planner.bind(self.timing, self.loaded_model)
+        # this context's own view of the planner (shared IK memo): its law, its loads; a copy
+        # of a context (a skill's trial, ``dataclasses.replace``) keeps the law in effect
+        law = self.timing if self.planner.dynamics is None else self.planner.law
+        self.planner = self.planner.bind(law, self.loaded_model)
 
     def loaded_model(self) -> Any:
         """The robot model carrying what the arms hold now (full mass properties), for the
