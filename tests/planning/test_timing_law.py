@@ -97,7 +97,7 @@ def test_unknown_timing_is_refused_with_the_valid_ones(tmp_path: Path) -> None:
     bad = tmp_path / "bad.yaml"
     bad.write_text(
         text.replace("timing: toppra", "timing: fastest").replace(
-            "pose: ready, timing: min_jerk", "pose: ready, timing: quick"
+            "pose: home, timing: min_jerk", "pose: home, timing: quick"
         ),
         encoding="utf-8",
     )
@@ -150,23 +150,12 @@ def test_planned_path_timed_by_toppra_stays_on_its_segments() -> None:
 
 
 @pytest.mark.slow
-def test_toppra_dish_executes_in_simulation(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    """The TOPP-RA dish runs to completion at 1 kHz in MuJoCo: no fault, no safe stop, every
-    step succeeded, in the predicted time."""
-    from yori.cli import main
-    from yori.telemetry.reader import read_log
-
-    log = tmp_path / "toppra.mcap"
-    code = main(["execute", str(RECIPES / "timing_toppra.yaml"), "--record", str(log), "--quiet"])
-    out = capsys.readouterr().out
-    assert code == 0, out
-    data = read_log(log)
-    started = [e for e in data.events if e.kind == "step_started"]
-    succeeded = [e for e in data.events if e.kind == "step_succeeded"]
-    assert len(started) == len(succeeded) >= 4
-    assert not [e for e in data.events if e.kind in ("step_failed", "fault", "safe_stop")]
-    _, steps = _predict("toppra")
-    predicted = sum(s.plan.duration for s in steps)
-    assert float(np.asarray(data.joints.t)[-1]) == pytest.approx(predicted, rel=0.1, abs=0.3)
+def test_toppra_dish_passes_the_physics_level() -> None:
+    """The TOPP-RA dish run whole in MuJoCo at 1 kHz and judged (no unplanned contact, the
+    steak where it was put, the simulated time the planned one)."""
+    report = validate_files([RECIPES / "timing_toppra.yaml"], "physics")
+    (file_report,) = report.files
+    assert file_report.levels_run == ("static", "kinematic", "dynamic", "physics")
+    assert not file_report.errors, [f"{d.code} {d.message}" for d in file_report.errors]
+    dish = [d for d in file_report.diagnostics if d.code == "P101"]
+    assert dish and "(completed)" in dish[0].message

@@ -8,4 +8,4 @@ steps:
   - grasp: {arm: left, object: steak}
   - transport: {arm: left, object: steak, to: induction_pan}
   - release: {arm: left, object: steak}
-  - move: {arm: left, pose: ready, timing: min_jerk}
+  - move: {arm: left, pose: home, timing: min_jerk}
