@@ -7,37 +7,38 @@ is what a 5-DoF arm with a tool changer can always honour). It runs the seed's W
 position + axis task over the joints the step owns (the arm's five, plus the waist when the step
 is not inside a ``parallel`` block), from several seeds, and verifies the answer by FK.
 
-``segment`` makes the minimum-jerk (quintic, zero boundary velocity/acceleration) joint motion
-between two configurations, with the shortest duration that keeps every joint inside its
-velocity, acceleration and jerk limits (peak |dq| = 1.875 dq/T, |ddq| = 5.7735 dq/T^2,
-|jerk| = 60 dq/T^3).
+``segment`` makes the joint motion between two configurations under the planner's timing law
+(:mod:`yori.planning.timing_law`: minimum jerk by default, TOPP-RA or the seed's jerk/time
+optimisation), with the shortest duration within the limits unless one is given.
 """
 
 from __future__ import annotations
 
+import copy
 import zlib
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
-import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
 from yori.exceptions import NoSolutionFound
 from yori.planning.ik.wdls import WDLSParams, WDLSResult, wdls_solve
 from yori.planning.limits import JointLimits
-from yori.planning.min_jerk import min_jerk
+from yori.planning.reach_kinematics import cross3, refine_axis, rotvec
+from yori.planning.reach_kinematics import kinematics as frame_kinematics
+from yori.planning.timing_law import DEFAULT_LAW, Timer, check_law
 from yori.planning.trajectory import Trajectory
 from yori.robot.model import RobotModel
+
+if TYPE_CHECKING:
+    from yori.planning.paths.result import PathResult
 
 __all__ = ["JointPlanner", "Reach", "ToolTarget", "Unreachable"]
 
 FloatArray = NDArray[np.float64]
 
-#: Peak |velocity| and |acceleration| of the unit minimum-jerk profile over unit time.
-_PEAK_V = 1.875
-_PEAK_A = 5.773502691896258
-_PEAK_J = 60.0
 LIMIT_MARGIN = 0.0
 """How far (rad) IK solutions keep inside the joint limits (0: the dishes are fitted to the full
 range; the safety guard allows 0.02 rad of tracking overshoot)."""
@@ -76,46 +77,6 @@ class Reach:
     """Smallest distance (rad) of an owned joint to its limit."""
 
 
-_LINALG = getattr(np.linalg, "_umath_linalg", None)
-
-
-def _inv(A: FloatArray) -> FloatArray:
-    """``np.linalg.inv`` of a positive-definite float64 matrix: the gufunc it calls (the same
-    numbers) without the wrapper's checks."""
-    if _LINALG is None:
-        return np.asarray(np.linalg.inv(A), dtype=float)
-    return _LINALG.inv(A, signature="d->d")  # type: ignore[no-any-return]
-
-
-def _solve(A: FloatArray, b: FloatArray) -> FloatArray:
-    """``np.linalg.solve(A, b)`` for a positive-definite float64 ``A`` and a vector ``b`` (as
-    :func:`_inv`)."""
-    if _LINALG is None:
-        return np.asarray(np.linalg.solve(A, b), dtype=float)
-    return _LINALG.solve1(A, b, signature="dd->d")  # type: ignore[no-any-return]
-
-
-def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
-    """``np.cross`` of two 3-vectors (the same products and differences, a tenth of the cost)."""
-    a0, a1, a2 = a
-    b0, b1, b2 = b
-    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
-
-
-def _rotvec(R: FloatArray) -> FloatArray:
-    """Rotation vector (axis * angle) of a rotation matrix (closed form; scipy near pi)."""
-    cos = float(np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0))
-    skew = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-    if cos > 0.999999:  # small angle: log(R) ~ vee(R - R^T) / 2
-        return 0.5 * skew
-    if cos < -0.99:
-        from scipy.spatial.transform import Rotation
-
-        return np.asarray(Rotation.from_matrix(R).as_rotvec())
-    angle = float(np.arccos(cos))
-    return angle / (2.0 * np.sin(angle)) * skew
-
-
 def _bytes(a: FloatArray | None) -> bytes | None:
     return None if a is None else np.asarray(a, dtype=float).tobytes()
 
@@ -140,6 +101,130 @@ class Unreachable(NoSolutionFound):
         return NoSolutionFound, (str(self),)
 
 
+class _Solve:
+    """One multi-start WDLS solve: the target, the owned joints ``idx`` and their bounds,
+    shared by its steps (a start, its evaluation, its continuation past a stall)."""
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        target: ToolTarget,
+        q0: FloatArray,
+        idx: list[int],
+        frame: str,
+        lo: FloatArray,
+        hi: FloatArray,
+        tolerance: float,
+        params: WDLSParams,
+    ) -> None:
+        self.robot, self.target, self.q0, self.idx, self.frame = robot, target, q0, idx, frame
+        self.lo, self.hi, self.tolerance, self.params = lo, hi, tolerance, params
+        self.goal = np.asarray(target.position, dtype=float)
+        self.axis = None if target.axis is None else np.asarray(target.axis, dtype=float)
+        self.rotation = target.rotation
+        self.soft = self.axis is not None and self.rotation is None and target.axis_weight < 1.0
+        self.kinematics = frame_kinematics(robot, q0, idx, frame)
+        self.eye3 = np.eye(3)
+        self.failed: list[tuple[FloatArray, WDLSResult]] = []
+
+    def residual(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The stacked task: position, plus the full orientation or the (weighted) tool axis."""
+        R, p, J = self.kinematics(x)
+        err_p = self.goal - p
+        if self.rotation is not None:
+            return np.concatenate([err_p, rotvec(self.rotation @ R.T)]), J
+        if self.axis is None:
+            return err_p, J[:3]
+        z = R[:, 2]
+        err_r = cross3(z, self.axis)
+        P = self.eye3 - z[:, None] * z  # np.outer(z, z)
+        w = self.target.axis_weight
+        return np.concatenate([err_p, w * err_r]), np.concatenate([J[:3], w * (P @ J[3:])])
+
+    def position(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The position task alone."""
+        _R, p, J = self.kinematics(x)
+        return self.goal - p, J[:3]
+
+    def start(self, seed: FloatArray, p: WDLSParams) -> tuple[FloatArray, WDLSResult]:
+        """One WDLS start (soft axis: position first, then the axis in its null space)."""
+        lo, hi = self.lo, self.hi
+        if self.soft:
+            result = wdls_solve(self.position, seed, lo, hi, p)
+            axis = cast(FloatArray, self.axis)  # soft: an axis is given
+            x = refine_axis(
+                self.robot, self.q0, self.idx, self.frame, self.goal, axis, result.q, lo, hi
+            )
+            return x, result
+        result = wdls_solve(self.residual, seed, lo, hi, p)
+        return result.q, result
+
+    def evaluate(self, x: FloatArray) -> tuple[Reach, bool]:
+        """The answer at ``x`` checked by FK, and whether it meets the target."""
+        q = self.q0.copy()
+        q[self.idx] = x
+        T = self.robot.fk(q, self.frame)
+        perr = float(np.linalg.norm(T[:3, 3] - self.goal))
+        if self.rotation is not None:
+            aerr = float(np.linalg.norm(rotvec(self.rotation @ T[:3, :3].T)))
+        elif self.axis is not None:
+            aerr = float(np.arccos(np.clip(T[:3, 2] @ self.axis, -1.0, 1.0)))
+        else:
+            aerr = 0.0
+        margin = float(np.min(np.minimum(x - self.lo, self.hi - x)))
+        tol = self.tolerance
+        ok = perr < tol and (self.target.axis_weight < 1.0 or aerr < 10 * tol)
+        return Reach(q, perr, aerr, margin), ok
+
+    def finish(self, x: FloatArray, result: WDLSResult) -> FloatArray:
+        """Where a start ends without the stall exit: run on from where it stalled for the
+        iterations it had left (the very iterates of an uninterrupted start)."""
+        params = self.params
+        if result.converged or result.iterations >= params.max_iterations:
+            return x
+        rest = replace(params, max_iterations=params.max_iterations - result.iterations)
+        return self.start(result.q, replace(rest, stall_window=0))[0]
+
+    def run(self, seeds: list[FloatArray]) -> Reach | None:
+        """The answer nearest ``q0`` over the starts (None: none met the target; the failed
+        starts are kept for :meth:`detail`)."""
+        best: Reach | None = None
+        worst: Reach | None = None
+        q0 = self.q0
+        for attempt, seed in enumerate(seeds):
+            if best is None and worst is not None and attempt >= 3 and worst.position_error > FAR:
+                break  # every start ends far away: out of reach, do not burn the other restarts
+            x, result = self.start(seed, self.params)
+            cand, ok = self.evaluate(x)
+            if ok and not result.converged:  # good enough where it stalled: use where it ends
+                x = self.finish(x, result)
+                cand, ok = self.evaluate(x)
+            if ok and (best is None or np.abs(cand.q - q0).sum() < np.abs(best.q - q0).sum()):
+                best = cand
+                if np.abs(x - q0[self.idx]).max() < 2.0:
+                    break
+            elif worst is None or cand.position_error < worst.position_error:
+                worst = cand
+            if not ok:
+                self.failed.append((x, result))
+        return best
+
+    def detail(self) -> str:
+        """The best residual of the failed starts, each run on where it stalled for the
+        iterations it had left (the very iterates a start without the stall exit ends at)."""
+        worst: Reach | None = None
+        for x, result in self.failed:
+            cand = self.evaluate(self.finish(x, result))[0]
+            if worst is None or cand.position_error < worst.position_error:
+                worst = cand
+        if worst is None:
+            return "no IK iterate"
+        return (
+            f"best residual {worst.position_error * 1000:.1f} mm, "
+            f"axis {np.degrees(worst.axis_error):.1f} deg"
+        )
+
+
 class JointPlanner:
     """IK + minimum-jerk segments on the robot model (pure: no backend, no I/O)."""
 
@@ -149,6 +234,11 @@ class JointPlanner:
         self.speed = speed
         """Fraction of the velocity/acceleration limits used by default (cooking is not a race)."""
         self._memo: dict[tuple[object, ...], Reach | NoSolutionFound] = {}
+        self.timer = Timer(robot, limits, speed)
+        self.law = DEFAULT_LAW
+        """The timing law of :meth:`segment` (set per step by the planning context)."""
+        self.dynamics: Callable[[], RobotModel] | None = None
+        """The robot model with what the arms carry now (None: the bare robot)."""
 
     def owned(self, arm: str, with_waist: bool) -> list[int]:
         """Joint indices a step of ``arm`` may move."""
@@ -207,115 +297,25 @@ class JointPlanner:
         with_waist: bool,
         tolerance: float,
     ) -> Reach:
-        """Multi-start WDLS with its stall test, memo and axis refinement.
-
-        Long because the restarts, the stall test and the result memo share the closure state of
-        one solve (the residual, the best answer so far); split, they would pass it all around."""
+        """The closed form for a full pose with the waist, else multi-start WDLS with its stall
+        test and axis refinement (:class:`_Solve`)."""
         idx = self.owned(arm, with_waist)
-        frame = f"{arm}_tcp"
         lo, hi = self.limits.lower[idx] + LIMIT_MARGIN, self.limits.upper[idx] - LIMIT_MARGIN
         goal = np.asarray(target.position, dtype=float)
-        axis = None if target.axis is None else np.asarray(target.axis, dtype=float)
-        rotation = target.rotation
-
-        kinematics = self._kinematics(q0, idx, frame)
-        eye3 = np.eye(3)
-
-        def residual(x: FloatArray) -> tuple[FloatArray, FloatArray]:
-            R, p, J = kinematics(x)
-            err_p = goal - p
-            if rotation is not None:
-                R_err = rotation @ R.T
-                angle_axis = _rotvec(R_err)
-                return np.concatenate([err_p, angle_axis]), J
-            if axis is None:
-                return err_p, J[:3]
-            z = R[:, 2]
-            err_r = _cross(z, axis)
-            P = eye3 - z[:, None] * z  # np.outer(z, z)
-            w = target.axis_weight
-            return np.concatenate([err_p, w * err_r]), np.concatenate([J[:3], w * (P @ J[3:])])
-
+        if target.rotation is not None and with_waist:  # 6 joints, 6 constraints: closed form
+            exact = self._analytic(arm, goal, target.rotation, q0, tolerance)
+            if exact is not None:
+                return exact
         params = WDLSParams(max_iterations=200, tolerance=tolerance * 0.01, stall_window=STALL)
         # restarts seeded by the target's name: the same plan in every process (hash() is not)
         rng = np.random.default_rng(zlib.crc32(f"{arm}/{target.label}".encode()))
         seeds = [q0[idx]] + [rng.uniform(lo, hi) for _ in range(6)]
-        best: Reach | None = None
-        worst: Reach | None = None
-        if rotation is not None and with_waist:  # 6 joints, 6 constraints: closed form first
-            exact = self._analytic(arm, goal, rotation, q0, tolerance)
-            if exact is not None:
-                return exact
-        soft = axis is not None and rotation is None and target.axis_weight < 1.0
-        position = self._residual_fn(ToolTarget(goal, None, target.label), q0, idx, frame)
-
-        def start(seed: FloatArray, p: WDLSParams) -> tuple[FloatArray, WDLSResult]:
-            if soft:  # position first, then the axis in the position task's null space
-                result = wdls_solve(position, seed, lo, hi, p)
-                return self._refine_axis(q0, idx, frame, goal, axis, result.q, lo, hi), result  # type: ignore[arg-type]
-            result = wdls_solve(residual, seed, lo, hi, p)
-            return result.q, result
-
-        def evaluate(x: FloatArray) -> tuple[Reach, bool]:
-            q = q0.copy()
-            q[idx] = x
-            T = self.robot.fk(q, frame)
-            perr = float(np.linalg.norm(T[:3, 3] - goal))
-            if rotation is not None:
-                aerr = float(np.linalg.norm(_rotvec(rotation @ T[:3, :3].T)))
-            elif axis is not None:
-                aerr = float(np.arccos(np.clip(T[:3, 2] @ axis, -1.0, 1.0)))
-            else:
-                aerr = 0.0
-            margin = float(np.min(np.minimum(x - lo, hi - x)))
-            ok = perr < tolerance and (target.axis_weight < 1.0 or aerr < 10 * tolerance)
-            return Reach(q, perr, aerr, margin), ok
-
-        def finish(x: FloatArray, result: WDLSResult) -> FloatArray:
-            """Where a start ends without the stall exit: run on from where it stalled for the
-            iterations it had left (the very iterates of an uninterrupted start)."""
-            if result.converged or result.iterations >= params.max_iterations:
-                return x
-            rest = replace(params, max_iterations=params.max_iterations - result.iterations)
-            return start(result.q, replace(rest, stall_window=0))[0]
-
-        failed: list[tuple[FloatArray, WDLSResult]] = []
-        for attempt, seed in enumerate(seeds):
-            if best is None and worst is not None and attempt >= 3 and worst.position_error > FAR:
-                break  # every start ends far away: out of reach, do not burn the other restarts
-            x, result = start(seed, params)
-            cand, ok = evaluate(x)
-            if ok and not result.converged:  # good enough where it stalled: use where it ends
-                x = finish(x, result)
-                cand, ok = evaluate(x)
-            if ok and (best is None or np.abs(cand.q - q0).sum() < np.abs(best.q - q0).sum()):
-                best = cand
-                if np.abs(x - q0[idx]).max() < 2.0:
-                    break
-            elif worst is None or cand.position_error < worst.position_error:
-                worst = cand
-            if not ok:
-                failed.append((x, result))
+        solve = _Solve(self.robot, target, q0, idx, f"{arm}_tcp", lo, hi, tolerance, params)
+        best = solve.run(seeds)
         if best is not None:
             return best
-
-        def detail() -> str:
-            """The best residual of the failed starts, each run on where it stalled for the
-            iterations it had left (the very iterates a start without the stall exit ends at)."""
-            worst: Reach | None = None
-            for x, result in failed:
-                cand = evaluate(finish(x, result))[0]
-                if worst is None or cand.position_error < worst.position_error:
-                    worst = cand
-            if worst is None:
-                return "no IK iterate"
-            return (
-                f"best residual {worst.position_error * 1000:.1f} mm, "
-                f"axis {np.degrees(worst.axis_error):.1f} deg"
-            )
-
         raise Unreachable(
-            f"{arm} arm cannot reach {target.label or goal.round(3).tolist()}", detail
+            f"{arm} arm cannot reach {target.label or goal.round(3).tolist()}", solve.detail
         )
 
     def _analytic(
@@ -336,100 +336,42 @@ class JointPlanner:
         q[chain] = branch.q
         T = self.robot.fk(q, f"{arm}_tcp")  # verify independently of the closed form
         perr = float(np.linalg.norm(T[:3, 3] - goal))
-        aerr = float(np.linalg.norm(_rotvec(rotation @ T[:3, :3].T)))
+        aerr = float(np.linalg.norm(rotvec(rotation @ T[:3, :3].T)))
         if perr > tolerance or aerr > 10 * tolerance:
             return None
         margin = float(np.min(np.minimum(branch.q - lo, hi - branch.q)))
         return Reach(q, perr, aerr, margin)
 
-    def _kinematics(
-        self, q0: FloatArray, idx: list[int], frame: str
-    ) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
-        """``x -> (R, p, J)``: rotation, position and the 6 x len(idx) Jacobian of ``frame`` with
-        the ``idx`` joints of ``q0`` set to ``x``. The same numbers as ``RobotModel.fk`` and
-        ``RobotModel.jacobian`` (pinocchio's frame Jacobian runs the forward kinematics the
-        placement then reuses: one pass instead of two, no 4x4 copies)."""
-        model, data = self.robot.model, self.robot.data
-        fid = self.robot.frame_id(frame)
-        world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-        jacobian, placement = pin.computeFrameJacobian, pin.updateFramePlacement
-
-        cols = np.asarray(idx, dtype=np.intp)
-
-        def kinematics(x: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-            q = q0.copy()
-            q[cols] = x
-            J = jacobian(model, data, q, fid, world)[:, cols]
-            T = np.asarray(placement(model, data, fid).homogeneous)  # a fresh array already
-            return T[:3, :3], T[:3, 3], J
-
-        return kinematics
-
-    def _residual_fn(self, target: ToolTarget, q0: FloatArray, idx: list[int], frame: str):  # type: ignore[no-untyped-def]
-        goal = np.asarray(target.position, dtype=float)
-        kinematics = self._kinematics(q0, idx, frame)
-
-        def residual(x: FloatArray) -> tuple[FloatArray, FloatArray]:
-            _R, p, J = kinematics(x)
-            return goal - p, J[:3]
-
-        return residual
-
-    def _refine_axis(
-        self,
-        q0: FloatArray,
-        idx: list[int],
-        frame: str,
-        goal: FloatArray,
-        axis: FloatArray,
-        x: FloatArray,
-        lo: FloatArray,
-        hi: FloatArray,
-        iterations: int = 100,
-        damping: float = 1e-4,
-    ) -> FloatArray:
-        """Task-priority refinement (Siciliano-Slotine): hold the position, turn the tool axis
-        towards ``axis`` as far as the position task's null space allows."""
-        x = x.copy()
-        kinematics = self._kinematics(q0, idx, frame)
-        eye3, eye_n = np.eye(3), np.eye(len(idx))
-        damp, reg = damping * eye3, 1e-3 * eye3
-        for _ in range(iterations):
-            R, p, J = kinematics(x)
-            z = R[:, 2]
-            e_p = goal - p
-            e_r = _cross(z, axis)
-            Jp = J[:3]
-            Jr = (eye3 - z[:, None] * z) @ J[3:]  # z[:, None] * z is np.outer(z, z)
-            Jp_pinv = Jp.T @ _inv(Jp @ Jp.T + damp)
-            dq1 = Jp_pinv @ e_p
-            N = eye_n - Jp_pinv @ Jp
-            JrN = Jr @ N
-            dq2 = N @ JrN.T @ _solve(JrN @ JrN.T + reg, e_r - Jr @ dq1)
-            step = dq1 + 0.5 * dq2
-            biggest = float(np.abs(step).max())
-            scale = min(1.0, 0.2 / max(biggest, 1e-12))
-            step *= scale
-            moved = np.minimum(np.maximum(x + step, lo), hi)  # np.clip, without its wrapper
-            # at rest: the step (or, pressed against a joint limit, what the clip leaves of it)
-            # is below 1e-7 rad
-            done = float(np.abs(moved - x).max()) < 1e-7
-            x = moved
-            if done:
-                break
-        return x
-
     def duration_for(self, q0: ArrayLike, q1: ArrayLike, minimum: float = 0.3) -> float:
-        """Shortest min-jerk duration within ``speed`` x the velocity/acceleration limits."""
-        d = np.abs(np.asarray(q1, dtype=float) - np.asarray(q0, dtype=float))
-        v = self.speed * self.limits.velocity
-        a = self.speed * self.limits.acceleration
-        t_v = float(np.max(_PEAK_V * d / v))
-        t_a = float(np.max(np.sqrt(_PEAK_A * d / a)))
-        t_j = float(np.max(np.cbrt(_PEAK_J * d / (self.speed * self.limits.jerk))))
-        return max(minimum, t_v, t_a, t_j)
+        """Shortest duration of the motion ``q0 -> q1`` under the planner's timing ``law``
+        (:mod:`yori.planning.timing_law`; torques with the ``dynamics`` model's payload)."""
+        if self.law == "min_jerk":
+            return self.timer.min_jerk_duration(q0, q1, minimum)
+        return max(minimum, self.timer.duration(self.law, q0, q1, self._model()))
 
     def segment(self, q0: ArrayLike, q1: ArrayLike, duration: float | None = None) -> Trajectory:
-        """Min-jerk motion of all 11 joints from ``q0`` to ``q1``."""
-        T = self.duration_for(q0, q1) if duration is None else float(duration)
-        return min_jerk(q0, q1, self.robot.joint_names, T, dt=0.01, label="min_jerk")
+        """The motion of all 11 joints from ``q0`` to ``q1`` under the timing ``law``
+        (``duration``: uniformly time-scaled to it)."""
+        if duration is None:
+            duration = self.duration_for(q0, q1)
+        return self.timer.motion(self.law, q0, q1, duration, self._model())
+
+    def time_path(self, result: PathResult, limits: JointLimits, label: str) -> Trajectory:
+        """A planned path (:mod:`yori.planning.paths`) timed by the planner's ``law`` within
+        ``limits`` (minimum jerk: as :func:`~yori.planning.paths.timing.path_trajectory` always
+        has, without torque; the others with the torques of what the arms carry)."""
+        from yori.planning.paths.timing import path_trajectory
+
+        model = None if self.law == "min_jerk" else self._model()
+        return path_trajectory(result, limits, model, label=label, law=self.law)
+
+    def _model(self) -> RobotModel:
+        return self.robot if self.dynamics is None else self.dynamics()
+
+    def bind(self, law: str, dynamics: Callable[[], RobotModel] | None) -> JointPlanner:
+        """This planner (sharing its IK memo and timer) timing by ``law`` with the robot model
+        ``dynamics()`` returns (what the arms carry now): one per planning context."""
+        view = copy.copy(self)
+        view.law = check_law(law)
+        view.dynamics = dynamics
+        return view

@@ -252,6 +252,7 @@ class Compiler(UseExpansion):
             robot=header.robot,
             params=dict(params),
             files=tuple(self.files),
+            timing=header.timing,
         )
 
     def _motion(self, node: Node, shown: str) -> Plan | None:
