@@ -10,6 +10,7 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from yori.cli import main
@@ -26,18 +27,24 @@ def _validate(tmp_path: Path, steps: str, level: str, capsys: pytest.CaptureFixt
     return captured.out + captured.err
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="docs/limitations.md item 1")
-def test_1_a_block_cannot_name_its_waist_angle(
+def test_1_a_block_names_its_waist_angle(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
+    """Lifted: ``waist: 60 deg`` beside the branches turns the waist there before the block."""
+    from yori.engine.cell import Cell
+
     steps = (
         "  - parallel:\n"
         "      waist: 60 deg\n"
         "      left:\n"
         "        - move: {arm: left, to: spice_dispenser.outlet}\n"
     )
-    out = _validate(tmp_path, steps, "static", capsys)
-    assert "parallel 'waist' must be 'keep'" not in out, out
+    out = _validate(tmp_path, steps, "kinematic", capsys)
+    assert "1 ok, 0 invalid" in out, out
+    predicted = Cell.from_recipe(tmp_path / "limit.yaml").predict()
+    (turn,) = [p for p in predicted if p.call.skill == "waist_turn"]
+    assert turn.plan is not None
+    assert abs(float(turn.plan.q_end[0]) - np.radians(60.0)) < 1e-9
 
 
 @pytest.mark.slow

@@ -75,3 +75,25 @@ def test_plan_tree_says_the_block_keeps_the_waist(tmp_path: Path, capsys) -> Non
     turned = [line for line in lines if "face the dispenser  parallel" in line]
     assert len(kept) == 1 and kept[0].endswith("(waist kept)"), lines
     assert len(turned) == 1 and "(waist " in turned[0] and "kept" not in turned[0]
+
+
+def test_a_written_angle_compiles_to_radians_and_the_turn_ends_there(tmp_path: Path) -> None:
+    path = tmp_path / "keep.yaml"
+    path.write_text(RECIPE.replace("WAIST", "waist: 10 deg"), encoding="utf-8")
+    blocks = [n for n in compile_or_raise(path).root.steps if isinstance(n, Parallel)]
+    assert [b.waist_angle for b in blocks] == [None, np.radians(10.0)]
+    assert not blocks[1].keep_waist
+    predicted = Cell.from_recipe(path).predict()
+    assert all(p.error is None for p in predicted), [str(p.error) for p in predicted]
+    turns = [p.plan for p in predicted if p.call.skill == "waist_turn"]
+    assert abs(float(turns[1].q_end[0]) - np.radians(10.0)) < 1e-9  # type: ignore[union-attr]
+
+
+def test_an_angle_outside_the_waist_range_is_an_error_at_its_line(tmp_path: Path) -> None:
+    for bad, why in (("waist: 170 deg", "outside the waist's range"), ("waist: 2 m", "angle")):
+        path = tmp_path / "keep.yaml"
+        path.write_text(RECIPE.replace("WAIST", bad), encoding="utf-8")
+        errors = compile_file(path).errors
+        assert [e.code for e in errors] == ["S003"], errors
+        assert errors[0].position.line == 11 and why in errors[0].message, errors[0].message
+        assert "-150 deg to 150 deg" in errors[0].message

@@ -93,9 +93,14 @@ def _step_defs(registry: SkillRegistry) -> dict[str, Any]:
                 "left": steps,
                 "right": steps,
                 "waist": {
-                    "enum": ["keep"],
-                    "description": "keep: work from the waist angle the block starts at "
-                    "(default: turn to face the branches' first places).",
+                    "anyOf": [
+                        {"enum": ["keep"]},
+                        {"type": "string", "pattern": r"^-?[0-9.]+\s*(deg|rad)$"},
+                        {"type": "number"},
+                    ],
+                    "description": "keep: work from the waist angle the block starts at; an "
+                    "angle ('60 deg'): turn there (default: the planner chooses the angle "
+                    "from which every branch reaches its first places).",
                 },
             },
             "additionalProperties": False,

@@ -128,6 +128,9 @@ class Parallel(PlanNode):
     keep_waist: bool = False
     """``waist: keep``: the block works from the waist angle it starts at (no turn to face the
     branches' first places)."""
+    waist_angle: float | None = None
+    """``waist: <angle>`` (rad): the block turns the waist to this angle; None: the planner
+    chooses it (or keeps it, with ``keep_waist``)."""
 
     def children(self) -> tuple[PlanNode, ...]:
         return tuple(seq for _arm, seq in self.branches)

@@ -8,6 +8,7 @@ A step is a mapping with exactly one *step key* (a registered skill, or ``sequen
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 from pydantic import ValidationError
@@ -28,6 +29,8 @@ __all__ = ["MODIFIERS", "StepCompiler"]
 
 MODIFIERS: tuple[str, ...] = ("name", "retry", "timeout", "on_failure")
 CONTROL = ("sequence", "parallel", "use")
+WAIST_RANGE = (-math.radians(150.0), math.radians(150.0))
+"""The waist joint's range (rad, robot description): a block's ``waist:`` angle lies in it."""
 
 
 def _has_placeholder(node: Node) -> bool:
@@ -168,18 +171,10 @@ class StepCompiler:
             )
             return None
         branches: list[tuple[str, Sequence]] = []
-        keep = False
+        keep, angle = False, None
         for arm, steps in body.value.items():
             if arm == "waist":
-                keep = steps.value == "keep"
-                if not keep:
-                    self.error(
-                        "S003",
-                        f"parallel 'waist' must be 'keep' (work from the waist angle the block "
-                        f"starts at), got {steps.value!r}",
-                        steps.pos,
-                        scope,
-                    )
+                keep, angle = self._waist(steps, scope)
                 continue
             if arm not in ARMS:
                 exc = UnknownNameError("parallel branch (arm)", arm, ARMS)
@@ -193,7 +188,36 @@ class StepCompiler:
             policy=policy,
             branches=tuple(branches),
             keep_waist=keep,
+            waist_angle=angle,
         )
+
+    def _waist(self, node: Node, scope: Scope) -> tuple[bool, float | None]:
+        """A block's ``waist:``: ``keep`` (no turn) or an angle within the waist's range (the
+        block turns there); anything else is S003 at its position."""
+        if node.value == "keep":
+            return True, None
+        from pydantic_core import PydanticCustomError
+
+        from yori.schemas.units import Dimension, parse_quantity
+
+        lower, upper = WAIST_RANGE
+        try:
+            angle = parse_quantity(node.value, Dimension.ANGLE)
+        except PydanticCustomError as exc:
+            problem = str(exc)
+        else:
+            if lower - 1e-9 <= angle <= upper + 1e-9:
+                return False, angle
+            problem = f"{angle * 180 / math.pi:.4g} deg is outside the waist's range"
+        self.error(
+            "S003",
+            f"parallel 'waist' must be 'keep' (work from the waist angle the block starts at) or "
+            f"an angle from {math.degrees(lower):.0f} deg to {math.degrees(upper):.0f} deg "
+            f"(e.g. '60 deg'), got {node.value!r}: {problem}",
+            node.pos,
+            scope,
+        )
+        return False, None
 
     def _skill(
         self, node: Node, verb: str, body: Node, scope: Scope, label: str, policy: Policy

@@ -4,7 +4,8 @@ Inside a parallel block each branch moves only its own arm (the waist is shared,
 branch may turn it). Before the block starts, the waist turns to the circular mean of the
 bearings of the first place each branch works at, so both arms face their work (a branch that
 starts by grasping: at an angle from which the grasp pose itself is reachable). A block with
-``waist: keep`` works from the angle it starts at: its turn is empty.
+``waist: keep`` works from the angle it starts at: its turn is empty; one with ``waist: <angle>``
+turns to that angle.
 """
 
 from __future__ import annotations
@@ -74,7 +75,10 @@ class WaistTurn(Skill):
             picked = first.params.picks_up() if first is not None else None
             if picked is not None:
                 grasps[arm] = picked
-        angle = self._choose(ctx, q_start, goals, grasps) if goals else float(q_start[0])
+        if self.block.waist_angle is not None:  # written: the author's angle
+            angle = float(self.block.waist_angle)
+        else:
+            angle = self._choose(ctx, q_start, goals, grasps) if goals else float(q_start[0])
         turn = self._turn(ctx, angle)
         if collision(ctx, turn.trajectory) is None:  # type: ignore[arg-type]
             return SkillPlan((turn,), ctx.state.q.copy())
