@@ -41,4 +41,8 @@ def test_the_example_passes_static_kinematic_dynamic(capsys: pytest.CaptureFixtu
     assert main(["validate", str(RECIPE), "--level", "dynamic", "--format", "json"]) == 0
     (report,) = json.loads(capsys.readouterr().out)["files"]
     assert report["levels_run"] == ["static", "kinematic", "dynamic"]
-    assert report["diagnostics"] == []
+    assert [d for d in report["diagnostics"] if d["severity"] == "error"] == []
+    # the one warning: the right arm waits at ready in the left arm's way to the pan's handle
+    # (docs/limitations.md item 4; the planner does not move a waiting arm yet)
+    assert [(d["code"], d["line"]) for d in report["diagnostics"]] == [("K003", 35)]
+    assert "right_forearm into left_tool_changer" in report["diagnostics"][0]["message"]

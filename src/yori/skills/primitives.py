@@ -145,11 +145,14 @@ def collision(
     ignore: tuple[str, ...] = (),
     arm: str | None = None,
 ) -> Contact | None:
-    """The first contact along a planned joint motion (None: clear, or no checker).
+    """The first contact along a planned joint motion (None: clear, or no checker): the robot
+    and its loads against the cell, then robot against robot (arm against arm, a load against
+    the other arm, an arm against itself and the torso).
 
     ``arm``: inside a parallel block (waist fixed) the motion moves only that arm, and the other
-    arm's contacts belong to its own branch, which checks its own motion; a moving waist
-    carries the whole robot, so then every part counts."""
+    arm's contacts belong to its own branch, which checks its own motion (the two branches are
+    checked against each other in time by the kinematic level); a moving waist carries the
+    whole robot, so then every part counts."""
     if ctx.collisions is None:
         return None
     moving = set(ctx.carried(ctx.state.q))
@@ -159,9 +162,12 @@ def collision(
     for holder, h in ctx.state.held.items():  # each load also against the other arm
         holders[h.name] = holder
         holders.update(dict.fromkeys(ctx.state.contents(h.name), holder))
-    hit = ctx.collisions.first_contact(
-        np.asarray(traj.q), ctx.carried, ignore, parts=parts, holders=holders
-    )
+    qs = np.asarray(traj.q)
+    hit = ctx.collisions.first_contact(qs, ctx.carried, ignore, parts=parts, holders=holders)
+    if hit is None and len(qs):
+        query = ctx.collisions.state_query(qs[0], ctx.carried(qs[0]), holders, ignore)
+        pairs = ("robot",) if arm is None or parts is None else (arm,)
+        hit = ctx.collisions.first_robot_contact(qs, query, pairs)
     return None if hit is None else hit[1]
 
 

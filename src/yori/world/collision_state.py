@@ -21,7 +21,15 @@ from yori.world.contact import ARM_PENETRATION, PENETRATION, Contact
 from yori.world.contact import geom_name as _name
 from yori.world.contact import pose_from as _pose
 
-__all__ = ["ARM_LINK", "SELF_BITS", "SELF_PARTNERS", "StateQuery", "WholeStateChecks"]
+__all__ = [
+    "ARM_LINK",
+    "ARM_OWNER",
+    "BETWEEN",
+    "SELF_BITS",
+    "SELF_PARTNERS",
+    "StateQuery",
+    "WholeStateChecks",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -64,6 +72,13 @@ SELF_PARTNERS = {
 
 ARM_LINK = {"left": "left_link6", "right": "right_link6"}
 """The body a carried load rides on (the tool changer's link)."""
+ARM_OWNER = {"left": 1, "right": 2}
+TORSO_OWNER = 3
+"""Owner codes of the robot side's geoms (an arm with its load, the torso; 0: the cell)."""
+BETWEEN = ("robot", "arms", "left", "right")
+"""Which robot-robot pairs :meth:`WholeStateChecks.robot_contacts` reports: all of them, the
+two arms (with their loads) against each other, or one arm (with its load) against itself and
+the torso."""
 
 
 class WholeStateChecks:
@@ -178,6 +193,46 @@ class WholeStateChecks:
             Contact(_name(m, int(ours[k])), _name(m, int(other[k])), float(-dist[k]))
             for k in np.flatnonzero(keep)
         ]
+
+    def robot_contacts(self, q: FloatArray, query: StateQuery, between: str) -> list[Contact]:
+        """The robot-robot contacts at ``q`` that count (:data:`BETWEEN` says which pairs):
+        arm against arm, a load against the other arm or its load, links of one arm that are
+        not neighbours against each other and against the torso."""
+        if between not in BETWEEN:
+            raise ValueError(f"between must be one of {BETWEEN}, got {between!r}")
+        if self._collide(q, query) == 0:
+            return []
+        keep, ours, other, dist = self._counting(query)
+        mine, owner = query.mine, query.owner
+        a, b = owner[ours], owner[other]
+        keep = keep & mine[ours] & mine[other]
+        if between == "arms":
+            keep &= (a != b) & (a != TORSO_OWNER) & (b != TORSO_OWNER)
+        elif between in ARM_OWNER:
+            o = ARM_OWNER[between]
+            keep &= (
+                ((a == o) | (b == o)) & np.isin(a, (o, TORSO_OWNER)) & np.isin(b, (o, TORSO_OWNER))
+            )
+        m = self.model
+        return [
+            Contact(_name(m, int(ours[k])), _name(m, int(other[k])), float(-dist[k]))
+            for k in np.flatnonzero(keep)
+        ]
+
+    def first_robot_contact(
+        self, qs: FloatArray, query: StateQuery, between: tuple[str, ...], stride: int = 2
+    ) -> tuple[int, Contact] | None:
+        """The first sample of a joint path (rows of ``qs``, 11 joints) with a robot-robot
+        contact of :meth:`robot_contacts` for any of ``between`` (the deepest there), or None;
+        the last row is always checked."""
+        rows = [*range(0, len(qs), stride)]
+        if rows and rows[-1] != len(qs) - 1:
+            rows.append(len(qs) - 1)
+        for i in rows:
+            found = [c for b in between for c in self.robot_contacts(qs[i], query, b)]
+            if found:
+                return i, max(found, key=lambda c: c.depth)
+        return None
 
     def valid(self, q: FloatArray, query: StateQuery) -> bool:
         """Whether ``q`` is free of every contact :meth:`state_contacts` counts (the fast

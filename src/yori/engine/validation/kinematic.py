@@ -2,7 +2,9 @@
 
 Both plan every skill in order against the predicted belief (:meth:`Cell.predict`), with no
 backend. ``kinematic``: every IK target of every step is reachable within the joint limits
-(failures name the step, the arm and the residual). ``dynamic``: every planned trajectory stays
+and every stiff motion clears the cell, the other arm and the arm itself (failures name the
+step, the arm and the residual or the contact); the two branches of a ``parallel`` block are
+checked against each other in time (K003, :mod:`.parallel_arms`). ``dynamic``: every planned trajectory stays
 within the position, velocity, acceleration, jerk and peak-torque limits with the payload each
 arm carries (RNEA), and (D002) the RMS torque over any 15 s of the dish within each actuator's
 continuous rating (the 15 s stall torque) -- a sustained load, not a peak -- every violation
@@ -70,7 +72,16 @@ def _steps(ctx: CheckContext) -> tuple:  # type: ignore[type-arg]
 
 
 def kinematic(ctx: CheckContext) -> Iterable[Diagnostic]:
-    _cell, steps = _steps(ctx)
+    cell, steps = _steps(ctx)
+    yield from _step_errors(steps)
+    if cell is not None:
+        from yori.engine.validation.parallel_arms import parallel_crossings
+
+        yield from parallel_crossings(cell, steps)
+
+
+def _step_errors(steps: tuple) -> Iterable[Diagnostic]:  # type: ignore[type-arg]
+    """K001 (infeasible), K002 (skipped after a failure) or X001 (a bug) of each step."""
     for step in steps:
         if step.error is None:
             continue

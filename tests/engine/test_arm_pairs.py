@@ -1,0 +1,100 @@
+"""Every pair that can touch is checked at plan time: an arm against itself and the torso, and
+(in time) the two branches of a ``parallel`` block against each other."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from yori.cli import main
+from yori.engine.cell import Cell
+
+CROSSING = """yori: 1
+kind: recipe
+name: crossing
+kitchen: kitchens/yori_cell.yaml
+steps:
+  - parallel:
+      waist: 0 deg
+      left:
+        - move: {arm: left, to: cooktop.pan_lift}
+        - move: {arm: left, pose: ready}
+      right:
+        - wait: {duration: WAIT}
+        - move: {arm: right, to: cooktop.pan_lift}
+    name: both arms to one point
+"""
+
+
+def _diagnostics(tmp_path: Path, wait: str, capsys: pytest.CaptureFixture[str]) -> list[dict]:  # type: ignore[type-arg]
+    path = tmp_path / "crossing.yaml"
+    path.write_text(CROSSING.replace("WAIT", wait), encoding="utf-8")
+    main(["validate", str(path), "--level", "kinematic", "--format", "json"])
+    (report,) = json.loads(capsys.readouterr().out)["files"]
+    return report["diagnostics"]  # type: ignore[no-any-return]
+
+
+def test_two_branches_crossing_at_the_same_moment_are_refused_naming_both_links(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # each branch alone is clear (the left arm ends at ready, away from the point); together
+    # the right arm reaches the point while the left one is still there
+    (diag,) = _diagnostics(tmp_path, "0 s", capsys)
+    assert (diag["code"], diag["severity"]) == ("K003", "warning"), diag
+    message = diag["message"]
+    assert "left_tool_changer" in message and "right_tool_changer" in message, message
+    t = float(message.split("collide ")[1].split(" s")[0])
+    assert 0.3 < t < 1.5, message  # while both are on their way to the point
+    assert diag["line"] == 6  # the block
+
+
+def test_the_same_motions_one_after_the_other_pass(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert _diagnostics(tmp_path, "3 s", capsys) == []
+
+
+@pytest.fixture(scope="module")
+def checker(tmp_path_factory: pytest.TempPathFactory) -> tuple[object, object]:
+    path = tmp_path_factory.mktemp("pairs") / "crossing.yaml"
+    path.write_text(CROSSING.replace("WAIT", "0 s"), encoding="utf-8")
+    cell = Cell.from_recipe(path)
+    return cell, cell.collisions()
+
+
+def test_an_arm_folded_onto_the_pedestal_is_a_self_contact(checker: tuple) -> None:  # type: ignore[type-arg]
+    cell, ch = checker
+    q = np.zeros(11)
+    query = ch.state_query(q, {}, {})
+    assert ch.robot_contacts(q, query, "robot") == []  # home: nothing touches
+    left = list(cell.robot.description.chain_indices("left"))[1:]
+    q[left] = [
+        -1.5,
+        0.0,
+        0.5,
+        0.0,
+        0.0,
+    ]  # shoulder yawed inwards, elbow bent: wrist at the pedestal
+    hits = ch.robot_contacts(q, query, "left")
+    assert {"pedestal"} <= {c.robot_geom for c in hits} | {c.other_geom for c in hits}
+    assert max(c.depth for c in hits) > 0.01
+    assert ch.robot_contacts(q, query, "right") == []  # not the right arm's
+    assert ch.robot_contacts(q, query, "arms") == []  # nor arm against arm
+    with pytest.raises(ValueError, match="between must be one of"):
+        ch.robot_contacts(q, query, "elbows")
+
+
+def test_a_segment_through_the_pedestal_is_a_collision(checker: tuple) -> None:  # type: ignore[type-arg]
+    from yori.skills.primitives import collision
+
+    cell, _ = checker
+    ctx = cell.context()
+    left = list(cell.robot.description.chain_indices("left"))[1:]
+    q1 = np.zeros(11)
+    q1[left] = [-1.5, 0.0, 0.5, 0.0, 0.0]
+    hit = collision(ctx, ctx.planner.segment(np.zeros(11), q1, 2.0), arm="left")
+    assert hit is not None and "pedestal" in (hit.robot_geom, hit.other_geom), hit
+    assert collision(ctx, ctx.planner.segment(np.zeros(11), np.zeros(11), 1.0)) is None
