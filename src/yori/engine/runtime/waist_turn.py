@@ -34,16 +34,23 @@ TUCKS = (0.15, 0.25, 0.35)
 before a blocked turn, in the order tried."""
 
 
+def _where(name: str, ctx: PlanContext) -> np.ndarray | None:
+    if name in ctx.state.poses:  # believed: where it rests, or in the hand
+        return ctx.pose(name)[:3, 3]
+    if name in ctx.layout.frames():
+        return ctx.frame(name)[:3, 3]
+    if name in ctx.layout.appliances():
+        return ctx.layout.module_pose(name)[:3, 3]
+    return None
+
+
 def first_location(node: PlanNode, ctx: PlanContext) -> np.ndarray | None:
     """World position of the first frame/tool/object a node's skills refer to."""
     if isinstance(node, SkillCall):
         for name in node.params.places():
-            if name in ctx.state.poses:  # believed: where it rests, or in the hand
-                return ctx.pose(name)[:3, 3]
-            if name in ctx.layout.frames():
-                return ctx.frame(name)[:3, 3]
-            if name in ctx.layout.appliances():
-                return ctx.layout.module_pose(name)[:3, 3]
+            loc = _where(name, ctx)
+            if loc is not None:
+                return loc
         return None
     kids = node.children() if not isinstance(node, Sequence) else node.steps
     for child in kids:
@@ -51,6 +58,19 @@ def first_location(node: PlanNode, ctx: PlanContext) -> np.ndarray | None:
         if loc is not None:
             return loc
     return None
+
+
+def later_locations(node: PlanNode, ctx: PlanContext) -> list[np.ndarray]:
+    """World positions of the frames a branch works at after its first place: the first
+    place of each of its later steps that names a kitchen frame (objects move as the branch
+    works, so only frames, where they are now)."""
+    out = []
+    for call in list(node.skill_calls())[1:]:
+        for name in call.params.places():
+            if name in ctx.layout.frames():
+                out.append(ctx.frame(name)[:3, 3])
+                break
+    return out
 
 
 class WaistTurn(Skill):
@@ -67,10 +87,13 @@ class WaistTurn(Skill):
         if self.block.keep_waist:
             return SkillPlan((), ctx.state.q.copy())
         grasps: dict[str, str] = {}
+        later: list[tuple[str, np.ndarray, float]] = []
         for arm, seq in self.block.branches:
             loc = first_location(seq, ctx)
             if loc is not None:
                 goals.append((arm, loc))
+            held = _held_reach(ctx, arm, seq)
+            later += [(arm, p, held) for p in later_locations(seq, ctx)]
             first = seq.first_call()
             picked = first.params.picks_up() if first is not None else None
             if picked is not None:
@@ -78,7 +101,7 @@ class WaistTurn(Skill):
         if self.block.waist_angle is not None:  # written: the author's angle
             angle = float(self.block.waist_angle)
         else:
-            angle = self._choose(ctx, q_start, goals, grasps) if goals else float(q_start[0])
+            angle = self._choose(ctx, q_start, goals, grasps, later) if goals else float(q_start[0])
         turn = self._turn(ctx, angle)
         if collision(ctx, turn.trajectory) is None:  # type: ignore[arg-type]
             return SkillPlan((turn,), ctx.state.q.copy())
@@ -147,26 +170,61 @@ class WaistTurn(Skill):
         q: np.ndarray,
         goals: list[tuple[str, np.ndarray]],
         grasps: dict[str, str] | None = None,
+        later: list[tuple[str, np.ndarray, float]] | None = None,
     ) -> float:
-        """The waist angle nearest the mean bearing from which every branch reaches its first
-        place (tool point at the place, tool axis free; a branch that starts by grasping
-        reaches the grasp pose itself); the mean bearing if none is found."""
-        from yori.exceptions import NoSolutionFound
+        """The waist angle from which every branch reaches every frame it works at (``later``:
+        the frames after the first places; the waist stays put inside the block), or failing
+        that its first place (tool point at the place, tool axis free; a branch that starts by
+        grasping reaches the grasp pose itself): of those, the one nearest the mean bearing of
+        the first places; the mean bearing if none is found."""
+        first = WaistTurn._search(ctx, q, goals, grasps, goals)
+        if later and (
+            first is None or not all(_plausible(ctx, arm, p, first, held) for arm, p, held in later)
+        ):  # a later frame is out of reach from there: search for an angle for all
+            more = [(arm, p) for arm, p, _held in later]
+            every = WaistTurn._search(ctx, q, goals + more, grasps, goals + more, wide=True)
+            if every is not None:
+                return every
+        if first is not None:
+            return first
+        waist = ctx.robot.description.joint("waist")
+        return float(np.clip(WaistTurn._mean(ctx, goals), waist.lower, waist.upper))
 
+    @staticmethod
+    def _mean(ctx: PlanContext, goals: list[tuple[str, np.ndarray]]) -> float:
+        """Circular mean of the goals' bearings from the robot (rad, body frame)."""
         bearings = []
         for _arm, loc in goals:
             p = ctx.to_body(
                 np.block([[np.eye(3), loc[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]])
             )
             bearings.append(np.arctan2(p[1, 3], p[0, 3]))
-        mean = float(np.arctan2(np.mean(np.sin(bearings)), np.mean(np.cos(bearings))))
+        return float(np.arctan2(np.mean(np.sin(bearings)), np.mean(np.cos(bearings))))
+
+    @staticmethod
+    def _search(
+        ctx: PlanContext,
+        q: np.ndarray,
+        goals: list[tuple[str, np.ndarray]],
+        grasps: dict[str, str] | None,
+        facing: list[tuple[str, np.ndarray]],
+        only: tuple[float, ...] | None = None,
+        wide: bool = False,
+    ) -> float | None:
+        """The waist angle nearest the mean bearing of ``facing`` from which each arm reaches
+        every one of its ``goals`` (and its ``grasps``), on a 10 deg grid within 90 deg of that
+        bearing (``wide``: the whole range; ``only``: just these angles); None if none."""
+        from yori.exceptions import NoSolutionFound
+
+        mean = WaistTurn._mean(ctx, facing)
         waist = ctx.robot.description.joint("waist")
         grid = np.arange(waist.lower, waist.upper + 1e-9, np.radians(10.0))
         order = sorted(grid, key=lambda w: abs(np.angle(np.exp(1j * (w - mean)))))
+        candidates = list(only) if only is not None else order if wide else order[:18]
         with_waist = ctx.with_waist
         ctx.with_waist = False
         try:
-            for w in order[:18]:
+            for w in candidates:
                 if not all(_plausible(ctx, arm, loc, float(w)) for arm, loc in goals):
                     continue  # cheap geometric test first: IK only where it can succeed
                 qw = q.copy()
@@ -184,7 +242,7 @@ class WaistTurn(Skill):
                 return float(w)
         finally:
             ctx.with_waist = with_waist
-        return float(np.clip(mean, waist.lower, waist.upper))
+        return None
 
     def __repr__(self) -> str:
         return f"WaistTurn({self.block.label})"
@@ -195,21 +253,48 @@ REACH = 0.3988 + 0.3748 + 0.15 + 0.05
 shoulder offsets), m: beyond it no IK can succeed."""
 
 
-def _plausible(ctx: PlanContext, arm: str, loc: np.ndarray, waist: float) -> bool:
+HELD_REACH = 0.35
+"""How far (m) a held load may put the frame it is carried to from the tool point (the pan's
+0.30 m handle and its radius): a later frame of a branch may be a load's."""
+
+
+def _held_reach(ctx: PlanContext, arm: str, seq: Sequence) -> float:
+    """How far from ``arm``'s tool point the frames of its branch may be: :data:`HELD_REACH`
+    when it holds something at the start or the branch names a tool (worn on the changer, held
+    out on a handle), else the largest size of the objects the branch names (0: none)."""
+    if arm in ctx.state.held:
+        return HELD_REACH
+    out = 0.0
+    for call in seq.skill_calls():
+        for name in call.params.places():
+            if name in ctx.layout.tools():
+                return HELD_REACH
+            spec = ctx.layout.objects().get(name)
+            if spec is not None:
+                out = max(out, float(max(spec.size)))
+    return out
+
+
+def _plausible(
+    ctx: PlanContext, arm: str, loc: np.ndarray, waist: float, held: float = 0.0
+) -> bool:
     """Can ``arm`` possibly reach world point ``loc`` with the waist at ``waist``? (distance from
-    its shoulder and the shoulder-yaw range; a necessary condition only)."""
+    its shoulder and the shoulder-yaw range, ``held`` m further for a load's frame; a necessary
+    condition only)."""
     from yori.kitchen.reach import shoulder_centre
 
     T = np.eye(4)
     T[:3, 3] = loc
     p = ctx.to_body(T)[:3, 3]
     d = p - shoulder_centre(arm, waist)
-    if float(np.linalg.norm(d)) > REACH:
+    distance = float(np.linalg.norm(d))
+    if distance > REACH + held:
         return False
     yaw = float(np.arctan2(d[1], d[0])) - waist
     limit = ctx.robot.description.joint(f"{arm}_shoulder_yaw")
     wrapped = float(np.angle(np.exp(1j * yaw)))
-    return limit.lower - 0.3 <= wrapped <= limit.upper + 0.3
+    slack = 0.3 + float(np.arcsin(min(1.0, held / max(distance, held, 1e-9))))
+    return limit.lower - slack <= wrapped <= limit.upper + slack
 
 
 def _ready(ctx: PlanContext, arm: str) -> Segment:

@@ -1,0 +1,74 @@
+"""Dishes written as a new user would from docs/recipes.md: the default kitchen, no waypoint
+frames, no empty-arm moves to steer the waist. The planner chooses each block's waist angle
+from every frame the block's branches work at.
+
+* ``new_user_one_arm``: one block in which the left arm takes the steak off the shelf and
+  puts it into the pan (shelf and cooktop ~110 deg apart: the waist faces both).
+* ``new_user_two_modules``: the left arm at the shelf while the right arm takes the fry basket
+  off the fryer, in one ``parallel`` block.
+* ``new_user_plating``: the left arm at the shelf and the cooktop, the right arm plating the
+  steak onto a plate on the trolley (behind the robot: a turn of ~130 deg from the cooktop).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from yori.cli import main
+from yori.engine.cell import Cell
+from yori.exceptions import EXIT_OK
+
+RECIPES = Path(__file__).resolve().parent / "recipes"
+DISHES = ["new_user_one_arm.yaml", "new_user_two_modules.yaml", "new_user_plating.yaml"]
+
+
+def test_the_dishes_name_no_waypoint_frame() -> None:
+    from yori.kitchen import load_layout
+
+    kitchen = Path(__file__).resolve().parents[2] / "src/yori/data/kitchens/yori_cell.yaml"
+    waypoints = {n for n, f in load_layout(kitchen).frames().items() if f.kind == "work"}
+    for dish in DISHES:
+        text = (RECIPES / dish).read_text(encoding="utf-8")
+        assert not [w for w in waypoints if w in text], dish
+
+
+def test_each_dish_passes_static_kinematic_dynamic(capsys: pytest.CaptureFixture[str]) -> None:
+    paths = [str(RECIPES / d) for d in DISHES]
+    assert main(["validate", *paths, "--level", "dynamic", "--format", "json"]) == 0
+    files = json.loads(capsys.readouterr().out)["files"]
+    assert [f["levels_run"] for f in files] == [["static", "kinematic", "dynamic"]] * 3
+    assert [f["diagnostics"] for f in files] == [[], [], []]
+
+
+def test_the_planner_turns_the_waist_to_face_every_place_of_a_branch() -> None:
+    predicted = Cell.from_recipe(RECIPES / "new_user_plating.yaml").predict()
+    assert all(p.error is None for p in predicted), [str(p.error) for p in predicted]
+    turns = [np.degrees(float(p.plan.q_end[0])) for p in predicted if p.call.skill == "waist_turn"]  # type: ignore[union-attr]
+    # shelf (bearing 108 deg) and cooktop (0 deg) from one angle; the cooktop for the right
+    # arm's grasp; the trolley (180 deg) behind the robot for the right arm's plating
+    assert len(turns) == 3
+    assert 0.0 < turns[0] < 60.0, turns
+    assert turns[2] < -90.0, turns
+    placed = predicted[-1].after
+    assert placed is not None and placed.inside.get("steak", ("",))[0] == "plate_1"
+
+
+@pytest.mark.slow
+def test_the_one_arm_dish_executes_in_mujoco(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from yori.telemetry.reader import read_log
+
+    log = tmp_path / "one_arm.mcap"
+    code = main(["execute", str(RECIPES / DISHES[0]), "--record", str(log), "--quiet"])
+    out = capsys.readouterr()
+    assert code == EXIT_OK, out.out + out.err
+    data = read_log(log)
+    started = {e.step_id for e in data.events if e.kind == "step_started"}
+    succeeded = {e.step_id for e in data.events if e.kind == "step_succeeded"}
+    assert data.complete and started and started == succeeded
+    assert not [e for e in data.events if e.kind in ("step_failed", "fault", "safe_stop")]
