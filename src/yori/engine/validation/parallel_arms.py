@@ -44,6 +44,8 @@ class _Piece:
     """The belief whose ``held`` says what the arm carries during this piece."""
     call: SkillCall
     label: str
+    still: bool = False
+    """A segment without a trajectory (a wait): the arm stays where ``trajectory`` ends."""
 
 
 def _calls(node: PlanNode) -> Iterator[SkillCall | None]:
@@ -60,7 +62,7 @@ def _calls(node: PlanNode) -> Iterator[SkillCall | None]:
 def _lane(seq: Sequence, by_key: dict[Any, Any], start: Any) -> list[_Piece] | None:
     """The pieces of one branch, or None when a step has no plan (failed or skipped)."""
     pieces: list[_Piece] = []
-    t, before = 0.0, start
+    t, before, last = 0.0, start, None
     for call in _calls(seq):
         step = by_key.get(id(call)) if call is not None else None
         if call is None or step is None or step.plan is None or step.after is None:
@@ -69,7 +71,10 @@ def _lane(seq: Sequence, by_key: dict[Any, Any], start: Any) -> list[_Piece] | N
         for seg in step.plan.segments:
             if any(a.kind in (ActionKind.ATTACH, ActionKind.DETACH) for a in seg.start):
                 state = step.after
-            pieces.append(_Piece(t, t + seg.duration, seg.trajectory, state, call, seg.label))
+            traj = seg.trajectory if seg.trajectory is not None else last
+            still = seg.trajectory is None
+            pieces.append(_Piece(t, t + seg.duration, traj, state, call, seg.label, still))
+            last = traj
             if any(a.kind in (ActionKind.ATTACH, ActionKind.DETACH) for a in seg.end):
                 state = step.after
             t += seg.duration
@@ -138,6 +143,8 @@ def _first_crossing(
             now[arm] = piece
             traj = piece.trajectory
             local = min(float(t), piece.t1) - piece.t0 + float(traj.times[0])
+            if piece.still:
+                local = float(traj.times[-1])
             qa = np.asarray(traj.sample(local)[0], dtype=float)
             for j, name in enumerate(traj.joint_names):
                 idx = names.index(name)
