@@ -98,3 +98,34 @@ def test_a_segment_through_the_pedestal_is_a_collision(checker: tuple) -> None: 
     hit = collision(ctx, ctx.planner.segment(np.zeros(11), q1, 2.0), arm="left")
     assert hit is not None and "pedestal" in (hit.robot_geom, hit.other_geom), hit
     assert collision(ctx, ctx.planner.segment(np.zeros(11), np.zeros(11), 1.0)) is None
+
+
+IDLE = """yori: 1
+kind: recipe
+name: idle
+kitchen: kitchens/yori_cell.yaml
+steps:
+  - parallel:
+      waist: 0 deg
+      left:
+        - move: {arm: left, to: cooktop.pan_lift}
+    name: left arm over the cooktop
+  - parallel:
+      waist: keep
+      right:
+        - move: {arm: right, to: cooktop.pan_lift}
+    name: right arm to the same point
+"""
+
+
+def test_a_branch_moving_into_the_idle_arm_is_reported(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "idle.yaml"
+    path.write_text(IDLE, encoding="utf-8")
+    main(["validate", str(path), "--level", "kinematic", "--format", "json"])
+    (report,) = json.loads(capsys.readouterr().out)["files"]
+    (diag,) = report["diagnostics"]
+    assert (diag["code"], diag["line"]) == ("K003", 11), diag  # the second block
+    assert "the other arm idle" in diag["message"]
+    assert "left_" in diag["message"] and "right_" in diag["message"]

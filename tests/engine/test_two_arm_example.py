@@ -42,7 +42,13 @@ def test_the_example_passes_static_kinematic_dynamic(capsys: pytest.CaptureFixtu
     (report,) = json.loads(capsys.readouterr().out)["files"]
     assert report["levels_run"] == ["static", "kinematic", "dynamic"]
     assert [d for d in report["diagnostics"] if d["severity"] == "error"] == []
-    # the one warning: the right arm waits at ready in the left arm's way to the pan's handle
-    # (docs/limitations.md item 4; the planner does not move a waiting arm yet)
-    assert [(d["code"], d["line"]) for d in report["diagnostics"]] == [("K003", 35)]
+    # the warnings: the arms touch around the held pan -- the right arm waits at ready in the
+    # left arm's way to the pan's handle, the squeegee arm's way up passes the left wrist, and
+    # the two forearms overlap before the pan goes back (docs/limitations.md item 4: the
+    # planner does not move a waiting or idle arm out of the way yet)
+    assert [(d["code"], d["line"]) for d in report["diagnostics"]] == [
+        ("K003", 35),
+        ("K003", 49),
+        ("K003", 55),
+    ]
     assert "right_forearm into left_tool_changer" in report["diagnostics"][0]["message"]

@@ -2,7 +2,7 @@
 
 Prediction plans a block's branches one after the other (their joints are disjoint) and each
 branch checks its own arm against the cell and itself; whether the arms meet depends on where
-each one is *at the same moment*. This check replays both branches on the block's clock (from
+each one is *at the same moment*. This check replays both branches (or the one branch and the idle arm) on the block's clock (from
 the end of the waist turn, each step's planned segments in order, an arm that has finished
 holding its last pose) every :data:`SAMPLE` s and reports the first sample at which one arm or
 what it holds touches the other arm or what that one holds (``K003``, naming both steps and
@@ -89,6 +89,11 @@ def _at(lane: list[_Piece], t: float) -> _Piece | None:
     return lane[-1] if lane else None
 
 
+def _still(piece: _Piece | None) -> bool:
+    """Whether the arm does not move during ``piece`` (a wait, a hold, or no piece)."""
+    return piece is None or piece.still or piece.trajectory is None or piece.trajectory.is_hold
+
+
 def _carried(ctx: Any, arm: str, state: Any, q: np.ndarray) -> dict[str, np.ndarray]:
     held = state.held.get(arm)
     if held is None:
@@ -101,13 +106,14 @@ def _carried(ctx: Any, arm: str, state: Any, q: np.ndarray) -> dict[str, np.ndar
 
 
 def parallel_crossings(cell: Any, steps: tuple[Any, ...]) -> Iterator[Diagnostic]:
-    """K003 for every two-branch block whose arms touch at some moment (module docstring)."""
+    """K003 for every block whose arms touch at some moment (module docstring); in a block
+    with one branch the other arm is idle, where the block found it."""
     checker = cell.collisions()
     if checker is None:
         return
     by_key = {s.key: s for s in steps}
     for block in cell.plan.root.walk():
-        if not isinstance(block, Parallel) or len(block.branches) < 2:
+        if not isinstance(block, Parallel) or not block.branches:
             continue
         turn = by_key.get(("turn", id(block)))
         if turn is None or turn.after is None:
@@ -129,11 +135,22 @@ def _first_crossing(
     desc = cell.robot.description
     names = list(desc.joint_names)
     chains = {arm: list(desc.chain_indices(arm))[1:] for arm in lanes}
-    end = max(lane[-1].t1 for lane in lanes.values() if lane)
+    idle: dict[str, np.ndarray] = {}  # an arm without a branch stays, with what it holds
+    idle_arm = ""
+    for arm in ("left", "right"):
+        if arm not in lanes:
+            idle = _carried(ctx, arm, start, np.asarray(start.q, dtype=float))
+            idle_arm = arm
+    end = max((lane[-1].t1 for lane in lanes.values() if lane), default=0.0)
     queries: dict[tuple[int, ...], Any] = {}
+    previous: tuple[int, ...] = ()
     for t in np.arange(0.0, end + SAMPLE / 2, SAMPLE):
         q = np.array(start.q, dtype=float)
         now: dict[str, _Piece] = {}
+        pieces = tuple(id(_at(lane, float(t))) for lane in lanes.values())
+        if pieces == previous and all(_still(_at(lane, float(t))) for lane in lanes.values()):
+            continue  # nothing moves since the last sample
+        previous = pieces
         for arm, lane in lanes.items():
             piece = _at(lane, float(t))
             if piece is None or piece.trajectory is None:
@@ -151,8 +168,8 @@ def _first_crossing(
                 if idx in chains[arm]:
                     q[idx] = qa[j]
         key = tuple(id(p.state) for p in now.values())
-        carried: dict[str, np.ndarray] = {}
-        holders: dict[str, str] = {}
+        carried: dict[str, np.ndarray] = dict(idle)
+        holders: dict[str, str] = dict.fromkeys(idle, idle_arm) if idle else {}
         for arm, piece in now.items():
             loads = _carried(ctx, arm, piece.state, q)
             carried.update(loads)
@@ -169,6 +186,8 @@ def _diagnostic(block: Parallel, t: float, now: dict[str, _Piece], hit: Any) -> 
     where = "; ".join(
         f"the {arm} arm in step {p.call.label!r} (segment {p.label!r})" for arm, p in now.items()
     )
+    if len(now) == 1:
+        where += "; the other arm idle where the block found it"
     return Diagnostic(
         "K003",
         f"parallel block {block.label!r}: the arms collide {t:.2f} s into the block "
