@@ -50,5 +50,6 @@ def test_the_example_passes_static_kinematic_dynamic(capsys: pytest.CaptureFixtu
         ("K003", 35),
         ("K003", 49),
         ("K003", 55),
+        ("K003", 60),  # the forearms still overlap as the squeegee leaves for the rack
     ]
     assert "right_forearm into left_tool_changer" in report["diagnostics"][0]["message"]

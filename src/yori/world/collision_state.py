@@ -224,12 +224,25 @@ class WholeStateChecks:
     ) -> tuple[int, Contact] | None:
         """The first sample of a joint path (rows of ``qs``, 11 joints) with a robot-robot
         contact of :meth:`robot_contacts` for any of ``between`` (the deepest there), or None;
-        the last row is always checked."""
+        the last row is always checked. A pair of geoms already in contact at the first row is
+        not the path's doing (the step that brought them together answers for it) and does
+        not count."""
         rows = [*range(0, len(qs), stride)]
         if rows and rows[-1] != len(qs) - 1:
             rows.append(len(qs) - 1)
+        start = {
+            pair
+            for b in between
+            for c in self.robot_contacts(qs[0], query, b)
+            for pair in ((c.robot_geom, c.other_geom), (c.other_geom, c.robot_geom))
+        }
         for i in rows:
-            found = [c for b in between for c in self.robot_contacts(qs[i], query, b)]
+            found = [
+                c
+                for b in between
+                for c in self.robot_contacts(qs[i], query, b)
+                if (c.robot_geom, c.other_geom) not in start
+            ]
             if found:
                 return i, max(found, key=lambda c: c.depth)
         return None

@@ -9,7 +9,7 @@ what it holds touches the other arm or what that one holds (``K003``, naming bot
 both geoms). A block in which a step failed is left to that step's own diagnostic.
 
 K003 is a warning, not yet an error: the planner does not yet move a waiting arm out of the
-other's way (docs/limitations.md item 4), and the shipped steak frites has three such
+other's way (docs/limitations.md item 4), and the shipped steak frites has four such
 contacts around the held pan (the first: the left arm's pre-grasp of the pan's handle into
 the forearm of the right arm waiting at ``ready`` with the squeegee, 14 mm).
 """
