@@ -177,7 +177,8 @@ def _assets(root: ET.Element, layout: KitchenLayout) -> None:
         ET.SubElement(asset, "material", {"name": name, "rgba": rgba})
     bodies: list[ToolSpec | ObjectSpec] = [*layout.tool_specs, *layout.object_specs]
     for body in bodies:
-        rgba = _BODY_RGBA.get(body.type, "0.7 0.72 0.75 1")
+        rgb = body.material.rgb
+        rgba = _BODY_RGBA.get(body.type, "0.7 0.72 0.75 1") if rgb is None else _f(*rgb, 1.0)
         ET.SubElement(asset, "material", {"name": f"{body.name}_mat", "rgba": rgba})
 
 

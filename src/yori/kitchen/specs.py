@@ -5,7 +5,10 @@ See :mod:`yori.kitchen.layout` for the conventions (frames, units) and the top-l
 
 from __future__ import annotations
 
+import functools
+import json
 import math
+from importlib import resources
 from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -31,6 +34,7 @@ __all__ = [
     "RingSpec",
     "RobotPlacement",
     "ToolSpec",
+    "smdra_table",
 ]
 
 MODULE_TYPES: tuple[str, ...] = (
@@ -187,13 +191,88 @@ class RobotPlacement(Model):
     yaw: float = Field(default=0.0, description="Body frame heading, rad.")
 
 
-class Material(Model):
-    """Surface material of a movable body (the grasp force law uses its friction)."""
+_SMDRA_TABLE = ("data", "friction", "materials", "materials.json")
+"""Package data: SMDRA's measured mean coefficient and mean texture colour of each measured
+material (written by ``benchmarks/smdra_materials.py`` from the dataset; read, never the dataset,
+at run time)."""
 
-    name: str = Field(description="Material name, e.g. stainless_steel, raw_beef.")
-    friction: float = Field(
-        gt=0, le=2.0, description="Coulomb friction coefficient against the tool."
+
+@functools.lru_cache(maxsize=1)
+def smdra_table() -> dict[str, tuple[float, tuple[float, float, float]]]:
+    """SMDRA material (snake_case) -> (measured mean friction, mean texture RGB in [0, 1])."""
+    index = json.loads(resources.files("yori").joinpath(*_SMDRA_TABLE).read_text())
+    rgb = index.get("rgb", {})
+    return {
+        name.replace(" ", "_"): (float(mu), tuple(rgb.get(name, (0.7, 0.7, 0.7))))
+        for name, mu in index["friction"].items()
+    }
+
+
+class Material(Model):
+    """Surface material of a movable body (the grasp force law uses its friction).
+
+    Either ``smdra: <material>`` -- one of the SMDRA dataset's measured materials, which sets the
+    friction (the dataset's mean measured coefficient) and the colour (its texture's mean) and
+    lets ``friction: estimate`` grasps look at its texture -- or an explicit ``friction``.
+    """
+
+    model_config = ConfigDict(
+        extra="forbid",
+        frozen=True,
+        populate_by_name=True,
+        json_schema_extra=lambda schema: schema.update(required=[]),
     )
+
+    smdra: str | None = Field(
+        default=None,
+        description="SMDRA material (cardboard, carpet, concrete, grass, rubber, sand, "
+        "stainless_steel, wood): friction and colour from the dataset.",
+    )
+    name: str = Field(
+        default="",
+        description="Material name, e.g. stainless_steel, raw_beef (default: the SMDRA material).",
+    )
+    friction: float = Field(
+        default=0.0,
+        gt=0,
+        le=2.0,
+        description="Coulomb friction coefficient against the tool (required without 'smdra').",
+    )
+    rgb: Vec3 | None = Field(
+        default=None, description="Display colour, 0-1 (default: the SMDRA texture's mean)."
+    )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _from_smdra(cls, data: object) -> object:
+        if not isinstance(data, dict):
+            return data
+        smdra = data.get("smdra")
+        if smdra is None:
+            missing = [k for k in ("name", "friction") if k not in data]
+            if missing:
+                raise ValueError(
+                    f"missing {' and '.join(repr(k) for k in missing)}: give 'name' and "
+                    "'friction', or 'smdra' (a measured SMDRA material)"
+                )
+            return data
+        table = smdra_table()
+        key = str(smdra).replace(" ", "_")
+        if key not in table:
+            raise ValueError(f"unknown SMDRA material {smdra!r}; valid: {', '.join(sorted(table))}")
+        if "friction" in data:
+            raise ValueError(
+                "give either 'smdra' (the friction is the dataset's measured one) or "
+                "'friction', not both"
+            )
+        mu, rgb = table[key]
+        return {
+            **data,
+            "smdra": key,
+            "friction": mu,
+            "name": data.get("name") or key,
+            "rgb": data.get("rgb", rgb),
+        }
 
 
 class ModuleSpec(Model):

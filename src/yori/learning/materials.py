@@ -20,7 +20,14 @@ from numpy.typing import NDArray
 from yori._optional import require
 from yori.exceptions import InvalidInputError, UnknownNameError
 
-__all__ = ["TEXTURE_SIZE", "Material", "export_materials", "material", "material_names"]
+__all__ = [
+    "TEXTURE_SIZE",
+    "Material",
+    "export_materials",
+    "material",
+    "material_names",
+    "texture_rgb",
+]
 
 TEXTURE_SIZE = 64
 
@@ -91,11 +98,20 @@ def export_materials(data: str | Path | None, out: str | Path, seed: int = 0) ->
     index = {
         "source": "SMDRA (Noh et al., ICPR 2020), MIT licence, copyright 2023 donghunnoh",
         "friction": {m: round(float(np.mean(v)), 4) for m, v in sorted(sums.items())},
+        "rgb": {m: texture_rgb(out_dir / f"{m.replace(' ', '_')}.png") for m in sorted(picked)},
         "tile_friction": 0.24,
         "textures_from": {m: f"image_IR_{n}.png" for m, (n, _b) in sorted(picked.items())},
     }
     (out_dir / "materials.json").write_text(json.dumps(index, indent=1) + "\n")
     return [*written, "tile.png", "materials.json"]
+
+
+def texture_rgb(path: Path) -> list[float]:
+    """Mean colour of a texture PNG, 0-1 (3 decimals): the material's colour in the kitchen."""
+    image_mod = require("PIL.Image")
+    with image_mod.open(path) as img:
+        rgb = np.asarray(img.convert("RGB"), dtype=np.float64) / 255.0
+    return [round(float(c), 3) for c in rgb.reshape(-1, 3).mean(axis=0)]
 
 
 def _centre(

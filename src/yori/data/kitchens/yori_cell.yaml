@@ -152,11 +152,11 @@ tools:
   - {name: squeegee, type: squeegee, mass: 0.25, size: [0.22, 0.12, 0.04], at: tool_rack.squeegee, tip: [0.10, 0.0, 0.0],
      material: {name: silicone, friction: 0.8}, grasp: {position: [-0.09, 0.0, 0.04]}}
 objects:
-  - {name: fries, type: food, mass: 0.15, size: [0.10, 0.10, 0.05], at: shelf.slot_1, material: {name: paper_tray, friction: 0.5}}
-  - {name: steak, type: food, mass: 0.25, size: [0.12, 0.08, 0.025], at: shelf.slot_2, material: {name: raw_beef, friction: 0.6}}
+  - {name: fries, type: food, mass: 0.15, size: [0.10, 0.10, 0.05], at: shelf.slot_1, material: {name: paper_tray, smdra: cardboard}}
+  - {name: steak, type: food, mass: 0.25, size: [0.12, 0.08, 0.025], at: shelf.slot_2, material: {name: raw_beef, smdra: rubber}}
   - {name: chicken, type: food, mass: 0.2, size: [0.10, 0.08, 0.05], at: shelf.slot_3, material: {name: breaded_chicken, friction: 0.7}}
-  - {name: penne, type: food, mass: 0.12, size: [0.10, 0.10, 0.05], at: shelf.slot_4, material: {name: paper_cup, friction: 0.45}}
+  - {name: penne, type: food, mass: 0.12, size: [0.10, 0.10, 0.05], at: shelf.slot_4, material: {name: paper_cup, smdra: cardboard}}
   - {name: plate_1, type: plate, shape: cylinder, mass: 0.35, size: [0.18, 0.18, 0.02], at: trolley.plate_1, material: {name: ceramic, friction: 0.5}}
   - {name: plate_2, type: plate, shape: cylinder, mass: 0.35, size: [0.18, 0.18, 0.02], at: trolley.plate_2, material: {name: ceramic, friction: 0.5}}
-  - {name: brownie_tray, type: tray, mass: 0.4, size: [0.20, 0.15, 0.03], at: trolley.tray, material: {name: aluminium, friction: 0.45}}
-  - {name: box, type: box, mass: 0.2, size: [0.12, 0.12, 0.12], at: trolley.box, material: {name: cardboard, friction: 0.55}}
+  - {name: brownie_tray, type: tray, mass: 0.4, size: [0.20, 0.15, 0.03], at: trolley.tray, material: {name: aluminium, smdra: stainless_steel}}
+  - {name: box, type: box, mass: 0.2, size: [0.12, 0.12, 0.12], at: trolley.box, material: {smdra: cardboard}}

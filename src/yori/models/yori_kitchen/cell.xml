@@ -30,14 +30,14 @@
     <material name="tongs_mat" rgba="0.7 0.72 0.75 1" />
     <material name="spatula_mat" rgba="0.7 0.72 0.75 1" />
     <material name="squeegee_mat" rgba="0.7 0.72 0.75 1" />
-    <material name="fries_mat" rgba="0.78 0.52 0.25 1" />
-    <material name="steak_mat" rgba="0.78 0.52 0.25 1" />
+    <material name="fries_mat" rgba="0.704 0.466 0.261 1" />
+    <material name="steak_mat" rgba="0.043 0.049 0.045 1" />
     <material name="chicken_mat" rgba="0.78 0.52 0.25 1" />
-    <material name="penne_mat" rgba="0.78 0.52 0.25 1" />
+    <material name="penne_mat" rgba="0.704 0.466 0.261 1" />
     <material name="plate_1_mat" rgba="0.96 0.96 0.94 1" />
     <material name="plate_2_mat" rgba="0.96 0.96 0.94 1" />
-    <material name="brownie_tray_mat" rgba="0.7 0.72 0.75 1" />
-    <material name="box_mat" rgba="0.72 0.56 0.38 1" />
+    <material name="brownie_tray_mat" rgba="0.883 0.869 0.826 1" />
+    <material name="box_mat" rgba="0.704 0.466 0.261 1" />
   </asset>
   <worldbody>
     <light name="top" pos="0 0 3.2" dir="0 0 -1" diffuse="0.8 0.8 0.8" />
@@ -232,12 +232,12 @@
     </body>
     <body name="fries" pos="-0.339229 0.720433 0.862" quat="0.5877852523 0 0 0.8090169944" childclass="kitchen_movable">
       <freejoint name="fries__joint" />
-      <geom name="fries/body" class="kitchen_movable" type="box" pos="0 0 0.025" size="0.05 0.05 0.025" material="fries_mat" mass="0.15" friction="0.5 0.005 0.0001" />
+      <geom name="fries/body" class="kitchen_movable" type="box" pos="0 0 0.025" size="0.05 0.05 0.025" material="fries_mat" mass="0.15" friction="0.2631 0.005 0.0001" />
       <site name="fries__grasp" pos="0 0 0.05" quat="0.0314573666 -0.8643097259 -0.0544857572 -0.4990094529" />
     </body>
     <body name="steak" pos="-0.149018 0.782236 0.862" quat="0.5877852523 0 0 0.8090169944" childclass="kitchen_movable">
       <freejoint name="steak__joint" />
-      <geom name="steak/body" class="kitchen_movable" type="box" pos="0 0 0.0125" size="0.06 0.04 0.0125" material="steak_mat" mass="0.25" friction="0.6 0.005 0.0001" />
+      <geom name="steak/body" class="kitchen_movable" type="box" pos="0 0 0.0125" size="0.06 0.04 0.0125" material="steak_mat" mass="0.25" friction="0.4674 0.005 0.0001" />
       <site name="steak__grasp" pos="0 0 0.025" quat="0.0314573666 0.8643097259 -0.0544857572 0.4990094529" />
     </body>
     <body name="chicken" pos="-0.408758 0.934421 1.062" quat="0.5877852523 0 0 0.8090169944" childclass="kitchen_movable">
@@ -247,7 +247,7 @@
     </body>
     <body name="penne" pos="-0.218547 0.996224 1.062" quat="0.5877852523 0 0 0.8090169944" childclass="kitchen_movable">
       <freejoint name="penne__joint" />
-      <geom name="penne/body" class="kitchen_movable" type="box" pos="0 0 0.025" size="0.05 0.05 0.025" material="penne_mat" mass="0.12" friction="0.45 0.005 0.0001" />
+      <geom name="penne/body" class="kitchen_movable" type="box" pos="0 0 0.025" size="0.05 0.05 0.025" material="penne_mat" mass="0.12" friction="0.2631 0.005 0.0001" />
       <site name="penne__grasp" pos="0 0 0.05" quat="0.0245414451 0.8649815908 -0.0425070298 0.4993973543" />
     </body>
     <body name="plate_1" pos="-0.79 -0.1 0.862" quat="0 0 0 1" childclass="kitchen_movable">
@@ -262,12 +262,12 @@
     </body>
     <body name="brownie_tray" pos="-1.025 -0.1 1.002" quat="0 0 0 1" childclass="kitchen_movable">
       <freejoint name="brownie_tray__joint" />
-      <geom name="brownie_tray/body" class="kitchen_movable" type="box" pos="0 0 0.015" size="0.1 0.075 0.015" material="brownie_tray_mat" mass="0.4" friction="0.45 0.005 0.0001" />
+      <geom name="brownie_tray/body" class="kitchen_movable" type="box" pos="0 0 0.015" size="0.1 0.075 0.015" material="brownie_tray_mat" mass="0.4" friction="0.1781 0.005 0.0001" />
       <site name="brownie_tray__grasp" pos="0 0 0.03" quat="0.024303719 -0.865001727 -0.0420952762 -0.4994089799" />
     </body>
     <body name="box" pos="-1.025 0.1 1.002" quat="0 0 0 1" childclass="kitchen_movable">
       <freejoint name="box__joint" />
-      <geom name="box/body" class="kitchen_movable" type="box" pos="0 0 0.06" size="0.06 0.06 0.06" material="box_mat" mass="0.2" friction="0.55 0.005 0.0001" />
+      <geom name="box/body" class="kitchen_movable" type="box" pos="0 0 0.06" size="0.06 0.06 0.06" material="box_mat" mass="0.2" friction="0.2631 0.005 0.0001" />
       <site name="box__grasp" pos="0 0 0.12" quat="0.024303719 0.865001727 -0.0420952762 0.4994089799" />
     </body>
   </worldbody>
