@@ -76,9 +76,12 @@ def test_spill_angles_follow_the_friction_angle(ctx) -> None:  # type: ignore[no
     ctx.settle("chicken", _above(ctx, "fry_basket", 0.2))
     ctx.settle("steak", _above(ctx, "plate_2", 0.1))
     # breaded chicken (0.7) on steel (0.4): it lies on the basket's wall until that tips past
-    # horizontal by atan(0.7); the steak (0.6) slides off the ceramic plate (0.5) at atan(0.6)
+    # horizontal by atan(0.7); the steak (SMDRA rubber, 0.467) slides off the ceramic plate
+    # (0.5) at atan of the larger of the two
+    mu = {n: ctx.layout.body(n).material.friction for n in ("steak", "plate_2")}
+    assert mu["steak"] == pytest.approx(0.4674) and mu["plate_2"] == 0.5
     assert ctx.spill_angle("fry_basket") == pytest.approx(np.pi / 2 + np.arctan(0.7) + SPILL_MARGIN)
-    assert ctx.spill_angle("plate_2") == pytest.approx(np.arctan(0.6) + SPILL_MARGIN)
+    assert ctx.spill_angle("plate_2") == pytest.approx(np.arctan(0.5) + SPILL_MARGIN)
     assert np.degrees(ctx.spill_angle("pot")) == pytest.approx(55.0)  # empty: a sauce
 
 
@@ -153,7 +156,8 @@ def test_carrying_loose_food_on_a_pan_is_slowed_to_what_friction_holds(ctx) -> N
     bare = carry_time(ctx, q0, q1)
     ctx.settle("steak", _above(ctx, "induction_pan", 0.1))
     allowed = ctx.loose()["steak"]
-    assert allowed == pytest.approx(LOOSE_GRIP * 0.6 * GRAVITY)
+    steak = ctx.layout.body("steak").material.friction  # SMDRA rubber, above the pan's 0.4
+    assert allowed == pytest.approx(LOOSE_GRIP * steak * GRAVITY)
     slowed = carry_time(ctx, q0, q1)
     assert slowed > 1.5 * bare
     # the steak's largest acceleration on the min-jerk motion of that duration, sampled finely

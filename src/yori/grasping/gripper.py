@@ -45,6 +45,8 @@ PINION_RADIUS = 0.01
 """Pinion radius of the finger drive, m: gripper motor torque = squeeze x radius (assumption)."""
 POSITION_KP = 20000.0
 """Position-grasp servo stiffness, N/m (on twice the finger travel, the actuator's length)."""
+PAD_RADIUS = 0.008
+"""Radius of the sphere pads, m."""
 POSITION_SQUEEZE = 0.006
 """How far past the box faces the position grasp commands the fingers, m."""
 
@@ -59,23 +61,47 @@ class GripperScene:
     """``force``: a motor on the fingers (the friction-aware law); ``position``: a servo."""
 
 
-def gripper_mjcf(scene: GripperScene) -> str:
-    """The MJCF text of the gripper, wrist and box (module docstring).
-
-    Long because it writes one MJCF document top to bottom."""
-    b, off, gap = BOX_HALF, WRIST_OFFSET, FINGER_GAP_OPEN
-    pad = 0.008
-    if scene.mode == "force":
-        squeeze = (
+def _squeeze_actuator(mode: str) -> str:
+    """The finger drive: a motor (the friction-aware law's force) or a position servo."""
+    if mode == "force":
+        return (
             f'<motor name="squeeze" joint="left" gear="2" ctrlrange="0 {MAX_GRIP_FORCE}" '
             'ctrllimited="true"/>'
         )
-    else:
-        squeeze = (
-            f'<position name="squeeze" joint="left" gear="2" kp="{POSITION_KP}" '
-            f'kv="{POSITION_KP * 0.01}" ctrlrange="-0.02 0.1" forcerange="-{MAX_GRIP_FORCE} {MAX_GRIP_FORCE}" '
-            'forcelimited="true"/>'
-        )
+    return (
+        f'<position name="squeeze" joint="left" gear="2" kp="{POSITION_KP}" '
+        f'kv="{POSITION_KP * 0.01}" ctrlrange="-0.02 0.1" '
+        f'forcerange="-{MAX_GRIP_FORCE} {MAX_GRIP_FORCE}" forcelimited="true"/>'
+    )
+
+
+def _finger(side: str, sign: float) -> str:
+    """One finger body: a slide joint closing toward the box and its sphere pad."""
+    b, off, gap, pad = BOX_HALF, WRIST_OFFSET, FINGER_GAP_OPEN, PAD_RADIUS
+    axis = "0 -1 0" if sign > 0 else "0 1 0"
+    return f"""
+        <body name="{side}_finger">
+          <joint name="{side}" type="slide" axis="{axis}" range="-0.01 0.05" damping="2"/>
+          <geom name="{side}_pad" type="sphere" size="{pad}"
+                pos="0 {sign * (b + gap + pad):.4f} {-(off - 0.02):.4f}" mass="0.03"
+                friction="0.01 0.001 0.0001"/>
+        </body>"""
+
+
+def _box(scene: GripperScene) -> str:
+    """The free box between the pads (its friction wins the contacts: priority 1)."""
+    b = BOX_HALF
+    return f"""
+    <body name="box" pos="0 0 {0.4 - WRIST_OFFSET:.4f}">
+      <freejoint name="box"/>
+      <geom name="box" type="box" size="{b} {b} {b}" mass="{scene.mass}" priority="1"
+            friction="{scene.friction} 0.005 0.0001" rgba="0.7 0.5 0.3 1"/>
+    </body>"""
+
+
+def gripper_mjcf(scene: GripperScene) -> str:
+    """The MJCF text of the gripper, wrist and box (module docstring)."""
+    off = WRIST_OFFSET
     return f"""
 <mujoco model="friction_grip">
   <option timestep="0.001" cone="elliptic" impratio="10" integrator="implicitfast"
@@ -90,32 +116,17 @@ def gripper_mjcf(scene: GripperScene) -> str:
             conaffinity="0"/>
       <body name="palm" pos="0 0 -0.02">
         <geom type="box" size="0.02 0.06 0.01" mass="0.2" contype="0" conaffinity="0"/>
-        <site name="imu" pos="0 0 {-(off - 0.02):.4f}" size="0.004"/>
-        <body name="left_finger">
-          <joint name="left" type="slide" axis="0 -1 0" range="-0.01 0.05" damping="2"/>
-          <geom name="left_pad" type="sphere" size="{pad}"
-                pos="0 {b + gap + pad:.4f} {-(off - 0.02):.4f}" mass="0.03"
-                friction="0.01 0.001 0.0001"/>
-        </body>
-        <body name="right_finger">
-          <joint name="right" type="slide" axis="0 1 0" range="-0.01 0.05" damping="2"/>
-          <geom name="right_pad" type="sphere" size="{pad}"
-                pos="0 {-(b + gap + pad):.4f} {-(off - 0.02):.4f}" mass="0.03"
-                friction="0.01 0.001 0.0001"/>
-        </body>
+        <site name="imu" pos="0 0 {-(off - 0.02):.4f}" size="0.004"/>{_finger("left", 1.0)}{
+        _finger("right", -1.0)
+    }
       </body>
-    </body>
-    <body name="box" pos="0 0 {0.4 - off:.4f}">
-      <freejoint name="box"/>
-      <geom name="box" type="box" size="{b} {b} {b}" mass="{scene.mass}" priority="1"
-            friction="{scene.friction} 0.005 0.0001" rgba="0.7 0.5 0.3 1"/>
-    </body>
+    </body>{_box(scene)}
   </worldbody>
   <equality>
     <joint joint1="right" joint2="left" polycoef="0 1 0 0 0" solref="0.002 1"/>
   </equality>
   <actuator>
-    {squeeze}
+    {_squeeze_actuator(scene.mode)}
     <position name="wrist" joint="wrist" kp="400" kv="8" forcerange="-40 40"
               forcelimited="true"/>
   </actuator>

@@ -32,6 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 __all__ = [
     "Backend",
     "BackendFault",
+    "FrictionGrip",
     "JointCommand",
     "JointState",
     "SimulatedCell",
@@ -100,6 +101,27 @@ class BackendFault:
     details: dict[str, float] = field(default_factory=dict)
 
 
+@dataclass(frozen=True)
+class FrictionGrip:
+    """How a two-finger grip holds a latched object: by friction, not rigidly.
+
+    A simulation holds the object only while the load in the finger faces stays within
+    ``2 mu_true force`` (``mu_true``: the object's contact coefficient in the simulation);
+    ``law_mu`` is the coefficient the grasp's force law assumed (reported when it slips)."""
+
+    force: float
+    """Squeeze per finger, N."""
+    law_mu: float
+
+    @classmethod
+    def from_args(cls, args: Any) -> FrictionGrip | None:
+        """The grip an attach action asks for (``grip_force`` and ``grip_friction`` in its
+        arguments, as the ``grasp`` skill writes them), or None for a rigid latch."""
+        if "grip_force" not in args:
+            return None
+        return cls(float(args["grip_force"]), float(args["grip_friction"]))
+
+
 class SimulatedCell(abc.ABC):
     """What only a simulation of the cell can do: see every free body (tools, objects, food),
     latch and free them, throw one, tell whether everything is at rest.
@@ -127,8 +149,9 @@ class SimulatedCell(abc.ABC):
         """The body ``arm`` has latched, if any."""
 
     @abc.abstractmethod
-    def attach(self, arm: str, name: str) -> None:
-        """Latch body ``name`` to ``arm``'s tool point where it is now."""
+    def attach(self, arm: str, name: str, grip: FrictionGrip | None = None) -> None:
+        """Latch body ``name`` to ``arm``'s tool point where it is now: rigidly (the tool
+        changer), or held by friction only while ``grip`` can."""
 
     @abc.abstractmethod
     def detach(self, arm: str) -> None:

@@ -30,7 +30,7 @@ from yori.engine.runtime.stop_signals import (
     interrupt_reason,
     restore_signals,
 )
-from yori.hardware.backend import Backend, BackendFault, JointCommand
+from yori.hardware.backend import Backend, BackendFault, FrictionGrip, JointCommand
 from yori.skills.base import Action, ControlMode, Status
 from yori.skills.context import PlanContext, Runtime
 
@@ -163,7 +163,7 @@ class Executor:
         cell = rt.cell
         if action.kind == "attach" and action.arm is not None:
             if cell is not None:
-                cell.attach(action.arm, action.target)
+                cell.attach(action.arm, action.target, FrictionGrip.from_args(action.args))
             rt.payloads[action.arm] = self._law.payload(action.target)
         elif action.kind == "detach" and action.arm is not None:
             if cell is not None:

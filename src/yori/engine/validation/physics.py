@@ -18,7 +18,10 @@ backend counts contacts every control tick. Findings, each at the step's ``file:
 * ``P005`` tracking: the run's largest |q_ref - q| over :data:`TRACKING_BOUND`, or a step whose
   arm ends more than :data:`SETTLE_BOUND` from its planned final configuration;
 * ``P006`` an appliance does not report the state its last command asks for (``heat``: setpoint
-  and heater on; ``off``; basket, door), or reports a module error.
+  and heater on; ``off``; basket, door), or reports a module error;
+* ``P007`` a grasped object slipped out of its friction grip (:mod:`yori.hardware.sim.grip`):
+  the load in the finger faces exceeded ``2 mu_true F`` for longer than the debounce -- at the
+  step driving that arm then, naming the object, both coefficients and the force.
 
 Every finding exits 3 (the dish as planned does not work); ``P000`` (the simulation could not
 run at all: an exception in the executor or the scene) exits 1. ``P100`` notes give each step's
@@ -47,6 +50,7 @@ from yori.engine.validation.physics_findings import (
     check_objects,
     compliant_at,
     diag,
+    slip_message,
     who,
 )
 from yori.engine.validation.physics_probe import (
@@ -56,9 +60,15 @@ from yori.engine.validation.physics_probe import (
     replay_appliances,
     settle,
 )
+from yori.engine.validation.physics_timing import (
+    SETTLE_BOUND,
+    TRACKING_BOUND,
+    timing_notes,
+    tracking_findings,
+)
 from yori.exceptions import EXIT_RUNTIME
 from yori.kitchen.geometry import is_disc
-from yori.schemas.diagnostics import Diagnostic, Severity
+from yori.schemas.diagnostics import Diagnostic
 
 __all__ = [
     "OBJECT_TOLERANCE",
@@ -71,16 +81,10 @@ __all__ = [
     "physics",
 ]
 
-TRACKING_BOUND = 0.05
-"""Largest joint tracking error (rad) allowed during the run."""
-SETTLE_BOUND = 0.02
-"""Largest joint error (rad) of a step's arm against its planned final configuration."""
 SETTLE_S = 0.3
 """Simulated seconds after a completed run before the final object poses are read."""
 
 
-# -- the probe ---------------------------------------------------------------------------------
-# -- the level ---------------------------------------------------------------------------------
 def physics(ctx: CheckContext) -> Iterable[Diagnostic]:
     if ctx.plan.kind != "recipe":
         return ()
@@ -123,9 +127,10 @@ def _physics(path: str, mtime: float, over: str = "sim") -> tuple[Diagnostic, ..
             np.array(backend.data.xipos, copy=True),
         )
         bodies = {name: backend.body_id(name) for name in backend.objects}
+        slips = backend.slips
     finally:
         backend.shutdown()
-    run = _Run(cell, predicted, recorder, result, final, bodies)
+    run = _Run(cell, predicted, recorder, result, final, bodies, slips)
     return tuple(run.diagnostics())
 
 
@@ -147,8 +152,10 @@ class _Run:
         result: Any,
         final: Final,
         bodies: dict[str, int],
+        slips: tuple[Any, ...] = (),
     ) -> None:
         self.cell, self.rec, self.result, self.final, self.bodies = cell, rec, result, final, bodies
+        self.slips = slips
         self.predicted = predicted
         queues: dict[tuple[str, str], deque[Any]] = defaultdict(deque)
         for p in predicted:
@@ -173,9 +180,14 @@ class _Run:
         out += self._contacts()
         if self.result.status == "completed":
             out += check_objects(self._objects())
-            out += self._tracking()
+            out += tracking_findings(self.cell, self.result, self.leaves)
             out += self._appliances()
-        return out + self._timing()
+        out += [diag("P007", self._node_at(t.t, t.arm), slip_message(t)) for t in self.slips]
+        return out + timing_notes(self.cell, self.predicted, self.result, self.leaves)
+
+    def _node_at(self, t: float, arm: str) -> Any:
+        i = self._driver(t, arm)
+        return self.leaves[i][1].call if i >= 0 else self.cell.plan.root
 
     def _run_status(self) -> list[Diagnostic]:
         status, reason = self.result.status, self.result.reason
@@ -323,41 +335,6 @@ class _Run:
         container = after.inside[name][0]
         return self.cell.context(after).pose(name)[:3, 3], f"in {container}", container
 
-    def _tracking(self) -> list[Diagnostic]:
-        out = []
-        if self.result.max_tracking_error > TRACKING_BOUND:
-            out.append(
-                diag(
-                    "P005",
-                    self.cell.plan.root,
-                    f"largest joint tracking error {self.result.max_tracking_error:.3f} rad, bound {TRACKING_BOUND:g} rad",
-                )
-            )
-        planner = self.cell.planner
-        for s, p in self.leaves:
-            if p.plan is None or s.q_end is None or s.kind != "step_succeeded":
-                continue
-            idx = (
-                [0]
-                if p.call.skill == "waist_turn"
-                else sorted({j for a in p.call.arms for j in planner.owned(a, False)})
-            )
-            if not idx:
-                continue
-            planned = p.plan.q_end if s.q_ref_end is None else s.q_ref_end
-            err = np.abs(s.q_end[idx] - planned[idx])
-            j = int(np.argmax(err))
-            if err[j] > SETTLE_BOUND:
-                joint = self.cell.robot.joint_names[idx[j]]
-                out.append(
-                    diag(
-                        "P005",
-                        p.call,
-                        f"{who(p.call)}: {joint} ended {err[j]:.3f} rad from its planned position (bound {SETTLE_BOUND:g} rad)",
-                    )
-                )
-        return out
-
     def _appliances(self) -> list[Diagnostic]:
         last: dict[str, tuple[str, dict[str, Any], Any]] = {}
         for _s, p in self.leaves:
@@ -375,35 +352,6 @@ class _Run:
             problem = appliance_problem(command, args, status)
             if problem:
                 out.append(diag("P006", call, f"{device} after {command}: {problem}"))
-        return out
-
-    def _timing(self) -> list[Diagnostic]:
-        from yori.engine.compiler.render_tree import estimate
-
-        times = estimate(self.cell.plan, self.predicted)
-        out = []
-        for s, p in self.leaves:
-            planned = (
-                sum(g.duration for g in p.plan.segments) if p.plan is not None else float("nan")
-            )
-            ran = (s.finished if s.finished is not None else self.result.duration) - s.started
-            out.append(
-                diag(
-                    "P100",
-                    p.call,
-                    f"{who(p.call)}: planned {planned:.2f} s, simulated {ran:.2f} s",
-                    severity=Severity.NOTE,
-                )
-            )
-        speed = self.result.duration / max(self.result.wall_time, 1e-9)
-        out.append(
-            diag(
-                "P101",
-                self.cell.plan.root,
-                f"dish {self.cell.plan.name!r}: planned {times.seconds(self.cell.plan.root):.2f} s, simulated {self.result.duration:.2f} s ({self.result.status}) in {self.result.wall_time:.1f} s wall ({speed:.1f}x real time)",
-                severity=Severity.NOTE,
-            )
-        )
         return out
 
 

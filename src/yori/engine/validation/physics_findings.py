@@ -1,6 +1,7 @@
 """What the physics level judges and how it words it: objects where their step put them
-(``P003``), appliances in the state their last command asks for (``P006``), and the
-diagnostics of every finding at its step's ``file:line:col``."""
+(``P003``), appliances in the state their last command asks for (``P006``), objects a
+friction grip let go of (``P007``), and the diagnostics of every finding at its step's
+``file:line:col``."""
 
 from __future__ import annotations
 
@@ -22,6 +23,7 @@ __all__ = [
     "check_objects",
     "compliant_at",
     "diag",
+    "slip_message",
     "who",
     "xyz",
 ]
@@ -169,3 +171,15 @@ def compliant_at(p: Any, elapsed: float) -> bool:
         if elapsed <= t + 1e-9:
             return any(m.kind == "compliant" for m in seg.modes.values())
     return False
+
+
+def slip_message(slip: Any) -> str:
+    """The ``P007`` text of a :class:`yori.hardware.sim.grip.Slip`: the object, both
+    coefficients, the squeeze, the load, and what to change."""
+    return (
+        f"{slip.body} slipped out of the {slip.arm} grip at t={slip.t:.2f} s: "
+        f"{slip.load:.2f} N of load in the finger faces, friction holds 2 x mu {slip.true_mu:.3f} "
+        f"(true) x {slip.force:.2f} N = {slip.capacity:.2f} N; the grip force was set for mu "
+        f"{slip.law_mu:.3f} (used): give the grasp a lower 'friction' (or 'estimate'), a larger "
+        "'force' or 'safety_factor'"
+    )

@@ -32,10 +32,12 @@ from yori.exceptions import HardwareError, InvalidInputError, UnknownNameError
 from yori.hardware.backend import (
     Backend,
     BackendFault,
+    FrictionGrip,
     JointCommand,
     JointState,
     SimulatedCell,
 )
+from yori.hardware.sim.grip import SLIP_DEBOUNCE_S, GripWatch, Slip, body_friction, watch
 from yori.hardware.sim.options import SimOptions
 from yori.hardware.sim.scene import CompiledScene, compile_scene
 from yori.robot.description import ARMS, RobotDescription, load_description
@@ -91,6 +93,8 @@ class MujocoBackend(Backend, SimulatedCell):
         self._sleep_policy: dict[int, int] = {}
         """Sleep policy of each held body's kinematic tree before it was welded."""
         self._faults: list[BackendFault] = []
+        self._grips: dict[str, GripWatch] = {}
+        self._slips: list[Slip] = []
 
     # lifecycle ---------------------------------------------------------------------------
     def connect(self) -> None:
@@ -110,6 +114,8 @@ class MujocoBackend(Backend, SimulatedCell):
         self._stale_ticks = 0
         self._wrenches.clear()
         self._held.clear()
+        self._grips.clear()
+        self._slips.clear()
         self._faults.clear()
         self._state = self._measure()
 
@@ -168,6 +174,8 @@ class MujocoBackend(Backend, SimulatedCell):
         for _ in range(scene.substeps):
             self._apply_wrenches()
             mujoco.mj_step(scene.model, data)
+            if self._grips:
+                self._watch_grips()
         if int(data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number) > warnings_before:
             self._faults.append(BackendFault(None, "simulation became unstable", "sim_unstable"))
         self._tick_wrenches()
@@ -291,8 +299,9 @@ class MujocoBackend(Backend, SimulatedCell):
         _, data = self._require()
         return not data.qvel.size or float(np.max(np.abs(data.qvel))) < velocity
 
-    def attach(self, arm: str, body_name: str) -> None:
-        """Hold free body ``body_name`` rigidly at ``arm``'s flange, in its current pose."""
+    def attach(self, arm: str, body_name: str, grip: FrictionGrip | None = None) -> None:
+        """Hold free body ``body_name`` at ``arm``'s flange, in its current pose: rigidly, or
+        -- with a ``grip`` -- only while friction can (:mod:`yori.hardware.sim.grip`)."""
         mujoco = require("mujoco")
         scene, data = self._require()
         if arm not in ARMS:
@@ -323,11 +332,28 @@ class MujocoBackend(Backend, SimulatedCell):
         tree = int(scene.model.body_treeid[obj_id])
         self._sleep_policy.setdefault(tree, int(scene.model.tree_sleep_policy[tree]))
         scene.model.tree_sleep_policy[tree] = mujoco.mjtSleepPolicy.mjSLEEP_NEVER
+        if grip is not None:
+            mu = body_friction(scene.model, obj_id)
+            self._grips[arm] = GripWatch(arm, body_name, eq, grip.force, mu, grip.law_mu)
+
+    @property
+    def slips(self) -> tuple[Slip, ...]:
+        """Every object a friction grip let go of since :meth:`connect`, in time order."""
+        return tuple(self._slips)
+
+    def _watch_grips(self) -> None:
+        ticks = max(1, round(SLIP_DEBOUNCE_S / float(self._require()[0].model.opt.timestep)))
+        for arm, g in list(self._grips.items()):
+            slip = watch(g, self._data, self.site_pose(f"{arm}_tcp")[:3, :3], ticks)
+            if slip is not None:
+                self._slips.append(slip)
+                self.detach(arm)
 
     def detach(self, arm: str) -> None:
         """Let go of what ``arm`` holds (it falls under gravity). No-op if nothing is held."""
         scene, data = self._require()
         obj = self._held.pop(arm, None)
+        self._grips.pop(arm, None)
         if obj is not None:
             data.eq_active[scene.hold_eq[(arm, obj)]] = 0
             tree = int(scene.model.body_treeid[self.body_id(obj)])
