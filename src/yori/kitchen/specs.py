@@ -191,6 +191,7 @@ class RobotPlacement(Model):
     yaw: float = Field(default=0.0, description="Body frame heading, rad.")
 
 
+_Unit = Annotated[float, Field(ge=0.0, le=1.0)]
 _SMDRA_TABLE = ("data", "friction", "materials", "materials.json")
 """Package data: SMDRA's measured mean coefficient and mean texture colour of each measured
 material (written by ``benchmarks/smdra_materials.py`` from the dataset; read, never the dataset,
@@ -238,7 +239,7 @@ class Material(Model):
         le=2.0,
         description="Coulomb friction coefficient against the tool (required without 'smdra').",
     )
-    rgb: Vec3 | None = Field(
+    rgb: tuple[_Unit, _Unit, _Unit] | None = Field(
         default=None, description="Display colour, 0-1 (default: the SMDRA texture's mean)."
     )
 

@@ -41,8 +41,9 @@ class GraspParams(SkillParams):
     friction: Annotated[float, Field(gt=0.0, le=2.0)] | Literal["estimate"] = Field(
         default="estimate",
         description=(
-            "Friction coefficient the grip law uses: 'estimate' (the camera's learned estimate, "
-            "seed 4.3; the object's material friction where no view is simulated) or a number."
+            "Friction coefficient the grip law uses: 'estimate' (the shipped estimator on a "
+            "rendered view of the object's SMDRA material, seed 4.3; the material's friction "
+            "where it names none or nothing can render) or a number."
         ),
     )
     safety_factor: float = Field(default=3.0, ge=1.0, le=10.0, description="Grip safety factor.")
