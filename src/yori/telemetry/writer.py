@@ -39,36 +39,20 @@ import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from types import TracebackType
-from typing import IO, Any
+from typing import Any
 
 from numpy.typing import ArrayLike
 
-import yori
-from yori._optional import require
-from yori.exceptions import EXIT_TERMINATED, InvalidInputError, Terminated, YoriError
+from yori.exceptions import EXIT_TERMINATED, InvalidInputError, Terminated
 from yori.hardware.backend import BackendFault, JointCommand, JointState
 from yori.telemetry import messages as msg
 from yori.telemetry.downsample import Downsampler
 from yori.telemetry.ownership import LogClaim
-from yori.telemetry.schemas import (
-    MESSAGE_ENCODING,
-    SCHEMA_ENCODING,
-    EventKind,
-    channel_for_topic,
-    object_pose_topic,
-    schema_bytes,
-    tool_pose_topic,
-)
+from yori.telemetry.schemas import EventKind, object_pose_topic, tool_pose_topic
 from yori.telemetry.signals import SignalHold
-from yori.telemetry.writer_thread import WriterThread
+from yori.telemetry.stream import COMPRESSION, McapStream, RunLogError
 
 __all__ = ["RunLog", "RunLogError"]
-
-_COMPRESSION = ("zstd", "lz4", "none")
-
-
-class RunLogError(YoriError):
-    """The log file cannot be written (closed, or the disk refused)."""
 
 
 class RunLog:
@@ -99,8 +83,8 @@ class RunLog:
         claim: LogClaim | None = None,
         queue_size: int = 0,
     ) -> None:
-        if compression not in _COMPRESSION:
-            raise InvalidInputError(f"compression {compression!r}: choose one of {_COMPRESSION}")
+        if compression not in COMPRESSION:
+            raise InvalidInputError(f"compression {compression!r}: choose one of {COMPRESSION}")
         rates = {
             "joint": joint_rate,
             "command": command_rate,
@@ -117,22 +101,17 @@ class RunLog:
         self.start_ns = start_ns
         self._down = {k: Downsampler(1.0 / r if r else 0.0) for k, r in rates.items()}
         self._enc = msg.FastEncoder(self.joint_names, digits)
-        self._chunk_size = chunk_size
-        self._flush_interval = flush_interval
-        self._compression = compression
-        self._writer: Any = None
-        self._stream: IO[bytes] | None = None
-        self._schemas: dict[str, int] = {}
-        self._channels: dict[str, int] = {}
-        self._discrete: dict[str, tuple[tuple[str, Any], ...]] = {}
-        self._counts: dict[str, int] = {}
-        self._t = 0.0
-        self._last_flush = 0.0
         self._hold = SignalHold(defer_signals)
-        self._broken = False
-        self._queue_size = int(queue_size)
-        self._worker: WriterThread | None = None
-        self._dropped = 0
+        self._out = McapStream(
+            self.claim,
+            chunk_size=chunk_size,
+            flush_interval=flush_interval,
+            compression=compression,
+            hold=self._hold,
+            queue_size=int(queue_size),
+        )
+        self._discrete: dict[str, tuple[tuple[str, Any], ...]] = {}
+        self._t = 0.0
         self._finished_run = False
         self._interrupted = False
 
@@ -140,12 +119,18 @@ class RunLog:
 
     @property
     def is_open(self) -> bool:
-        return self._writer is not None
+        return self._out.writer is not None
+
+    @property
+    def _writer(self) -> Any:
+        """The ``mcap`` writer (None when closed)."""
+        return self._out.writer
 
     @property
     def dropped(self) -> int:
         """Samples not logged because the writer thread's queue was full (``queue_size``)."""
-        return self._worker.dropped if self._worker is not None else self._dropped
+        worker = self._out.worker
+        return worker.dropped if worker is not None else self._out.dropped
 
     @property
     def t(self) -> float:
@@ -160,33 +145,16 @@ class RunLog:
     @property
     def counts(self) -> Mapping[str, int]:
         """Messages written so far per topic."""
-        return dict(self._counts)
+        return dict(self._out.counts)
 
     def open(self) -> RunLog:
         """Create the file and start the MCAP stream."""
-        if self._writer is not None:
+        if self.is_open:
             return self
-        mcap_writer = require("mcap.writer")
         if self.start_ns is None:
             self.start_ns = time.time_ns()
         self.claim.acquire()
-        compression = {
-            "zstd": mcap_writer.CompressionType.ZSTD,
-            "lz4": mcap_writer.CompressionType.LZ4,
-            "none": mcap_writer.CompressionType.NONE,
-        }[self._compression]
-        try:
-            self._stream = open(self.claim.part_path, "wb")  # noqa: SIM115 (closed in close())
-        except OSError as exc:
-            self.claim.release()
-            raise RunLogError(f"cannot write the run log {self.path}: {exc}") from exc
-        self._writer = mcap_writer.Writer(
-            self._stream, chunk_size=self._chunk_size, compression=compression
-        )
-        self._writer.start(profile="", library=f"yori/{yori.__version__}")
-        self._last_flush = time.monotonic()
-        if self._queue_size > 0:
-            self._worker = WriterThread(self._queue_size)
+        self._out.open()
         self._hold.install()
         return self
 
@@ -201,7 +169,7 @@ class RunLog:
     ) -> None:
         self._hold.closing = True  # hold signals until the file is finished
         try:
-            if exc is not None and self.is_open and not self._broken:
+            if exc is not None and self.is_open and not self._out.broken:
                 self._record_abort(exc)
         finally:
             self.close()
@@ -232,25 +200,14 @@ class RunLog:
         If a write itself failed half-way the writer's state cannot be trusted; then the file is
         closed without a summary and stays readable up to the last flushed chunk.
         """
-        writer, stream = self._writer, self._stream
-        if writer is None:
+        if not self.is_open:
             return
         hold = self._hold
         hold.closing = True  # hold signals while finishing
         try:
-            worker, self._worker = self._worker, None
-            if worker is not None:  # write what is queued, then finish here
-                worker.stop()
-                self._dropped = worker.dropped
-                self._broken = self._broken or worker.error is not None
-            if not self._broken:
-                writer.finish()
+            self._out.close()
         finally:
-            self._writer = None
-            self._stream = None
             try:
-                if stream is not None:
-                    stream.close()
                 self._commit()
             finally:
                 previous = hold.restore()
@@ -271,9 +228,7 @@ class RunLog:
 
     def flush(self) -> None:
         """Close the current chunk and hand everything to the OS (a killed process keeps it)."""
-        if self._writer is not None and not self._broken:
-            self._guarded(self._writer.flush)
-            self._last_flush = time.monotonic()
+        self._out.flush()
 
     # ------------------------------------------------------------ channels
 
@@ -398,13 +353,13 @@ class RunLog:
         info = run_info(self._require_start(), self.joint_names, backend, recipe, git_sha, details)
         self._write("/run", 0.0, info)
         flat = {k: v if isinstance(v, str) else json.dumps(v) for k, v in info.items()}
-        self._guarded(lambda: self._writer.add_metadata("yori.run", flat))
+        self._out.guarded(lambda: self._writer.add_metadata("yori.run", flat))
         self.flush()
 
     # ------------------------------------------------------------ internals
 
     def _require_start(self) -> int:
-        if self._writer is None or self.start_ns is None:
+        if not self.is_open or self.start_ns is None:
             raise RunLogError(f"the run log {self.path} is not open (use it as a context manager)")
         return self.start_ns
 
@@ -417,68 +372,24 @@ class RunLog:
     def _stamp(self, t: float) -> dict[str, int]:
         return msg.stamp(self._ns(t))
 
-    def _channel(self, topic: str) -> int:
-        spec = channel_for_topic(topic)
-        schema_id = self._schemas.get(spec.schema_name)
-        if schema_id is None:
-            schema_id = self._writer.register_schema(
-                spec.schema_name, SCHEMA_ENCODING, schema_bytes(spec.schema_name)
-            )
-            self._schemas[spec.schema_name] = schema_id
-        cid: int = self._writer.register_channel(topic, MESSAGE_ENCODING, schema_id)
-        self._channels[topic] = cid
-        return cid
-
     def _write(self, topic: str, t: float, message: Mapping[str, Any]) -> bool:
         ns = self._ns(t)
         return self._put(topic, t, ns, msg.dumps(message))
 
     def _put(self, topic: str, t: float, ns: int, data: bytes) -> bool:
         """Add one encoded message (the hot path: keep it lean)."""
-        if self._writer is None:
+        if not self.is_open:
             self._require_start()
-
-        def add() -> None:
-            cid = self._channels.get(topic)
-            if cid is None:
-                cid = self._channel(topic)
-            self._writer.add_message(cid, ns, data, ns)
-
-        if not self._guarded(add, droppable=topic in _SAMPLED or topic.endswith("/pose")):
+        droppable = topic in _SAMPLED or topic.endswith("/pose")
+        if not self._out.put(topic, ns, data, droppable):
             return False
-        self._counts[topic] = self._counts.get(topic, 0) + 1
         if t > self._t:
             self._t = t
-        if time.monotonic() - self._last_flush >= self._flush_interval:
-            self.flush()
         return True
 
     def _guarded(self, fn: Any, droppable: bool = False) -> bool:
-        """Run one writer mutation with signals held (or queue it for the writer thread, where
-        a full queue drops a ``droppable`` sample); a failure marks the writer broken. Returns
-        whether the mutation was taken."""
-        if self._broken:
-            raise RunLogError(f"the run log {self.path} failed earlier; it is closed as it is")
-        worker = self._worker
-        if worker is not None:
-            if worker.error is not None:
-                self._broken = True
-                raise RunLogError(f"cannot write the run log {self.path}: {worker.error}")
-            return worker.submit(fn, droppable)
-        hold = self._hold
-        hold.busy = True
-        try:
-            fn()
-        except BaseException as exc:
-            self._broken = True
-            if isinstance(exc, OSError):
-                raise RunLogError(f"cannot write the run log {self.path}: {exc}") from exc
-            raise
-        finally:
-            hold.busy = False
-        if hold.pending and not hold.closing:
-            hold.release()
-        return True
+        """One writer mutation through the stream (signals held, or the writer thread)."""
+        return self._out.guarded(fn, droppable)
 
 
 _SAMPLED = frozenset({"/joint_states", "/joint_commands"})
