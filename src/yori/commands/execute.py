@@ -184,7 +184,9 @@ def _execute(
     Long because every way a run can end (completed, interrupted, terminated, a start-up
     fault) writes its report in the same place, around one log."""
     from yori.commands._execute_backends import bus_report, drill_report, make_backend
+    from yori.robot.description import load_description
     from yori.telemetry.ownership import write_text_atomic
+    from yori.telemetry.scene import cell_scene
     from yori.telemetry.video import VideoRecorder
     from yori.telemetry.writer import RunLog
 
@@ -198,7 +200,10 @@ def _execute(
     try:
         hardware = args.backend == "bear" and not args.emulate  # paced by the clock
         queue = LOG_QUEUE if hardware else 0
-        with RunLog(log_path, cell.robot.joint_names, claim=claim, queue_size=queue) as log:
+        scene = cell_scene(cell.layout, load_description())
+        with RunLog(
+            log_path, cell.robot.joint_names, claim=claim, queue_size=queue, scene=scene
+        ) as log:
             log.metadata(recipe=str(args.file), backend=args.backend)
             backend = make_backend(args, cell, drills)
             video = VideoRecorder(args.video) if args.video else None

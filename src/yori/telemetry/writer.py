@@ -1,15 +1,8 @@
 """`RunLog`: the MCAP log every run writes (see :mod:`yori.telemetry.schemas` for channels).
 
-Usage::
-
-    with RunLog("runs/steak.mcap", backend.joint_names) as log:
-        log.metadata(recipe="recipes/steak_frites.yaml", backend="sim")
-        log.plan(plan)
-        log.event("run_started", t=0.0)
-        ...                                  # every control tick:
-        log.joint_state(state)
-        log.joint_command(state.t, command, applied=command.effort(state.q, state.dq))
-        log.tool_pose("left", state.t, T_left)
+Usage: ``with RunLog(path, joint_names, scene=...) as log:`` then ``log.metadata(...)``, every
+tick ``log.joint_state(state)`` / ``log.joint_command(...)`` / ``log.tool_pose(...)``, and
+``log.event(...)`` on the run's life cycle (docs/telemetry.md).
 
 Decisions (docs/telemetry.md has the long version):
 
@@ -39,18 +32,23 @@ import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from types import TracebackType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from numpy.typing import ArrayLike
 
-from yori.exceptions import EXIT_TERMINATED, InvalidInputError, Terminated
+from yori.exceptions import InvalidInputError
 from yori.hardware.backend import BackendFault, JointCommand, JointState
 from yori.telemetry import messages as msg
+from yori.telemetry.abort import record_abort
 from yori.telemetry.downsample import Downsampler
 from yori.telemetry.ownership import LogClaim
+from yori.telemetry.scene_log import SceneChannels
 from yori.telemetry.schemas import EventKind, object_pose_topic, tool_pose_topic
 from yori.telemetry.signals import SignalHold
 from yori.telemetry.stream import COMPRESSION, McapStream, RunLogError
+
+if TYPE_CHECKING:
+    from yori.telemetry.scene import CellScene
 
 __all__ = ["RunLog", "RunLogError"]
 
@@ -82,6 +80,8 @@ class RunLog:
         defer_signals: bool = True,
         claim: LogClaim | None = None,
         queue_size: int = 0,
+        scene: CellScene | None = None,
+        tf_rate: float = 30.0,
     ) -> None:
         if compression not in COMPRESSION:
             raise InvalidInputError(f"compression {compression!r}: choose one of {COMPRESSION}")
@@ -113,6 +113,7 @@ class RunLog:
         self._discrete: dict[str, tuple[tuple[str, Any], ...]] = {}
         self._t = 0.0
         self._finished_run = False
+        self._scene = SceneChannels(scene, tf_rate) if scene is not None else None
         self._interrupted = False
 
     # ------------------------------------------------------------ life cycle
@@ -138,6 +139,11 @@ class RunLog:
         return self._t
 
     @property
+    def interrupted(self) -> bool:
+        """Whether an ``interrupted`` event was written."""
+        return self._interrupted
+
+    @property
     def finished_run(self) -> bool:
         """Whether a ``run_finished`` event was written."""
         return self._finished_run
@@ -156,6 +162,8 @@ class RunLog:
         self.claim.acquire()
         self._out.open()
         self._hold.install()
+        if self._scene is not None:
+            self._scene.start(self._out, self._put, self._ns(0.0))
         return self
 
     def __enter__(self) -> RunLog:
@@ -170,29 +178,9 @@ class RunLog:
         self._hold.closing = True  # hold signals until the file is finished
         try:
             if exc is not None and self.is_open and not self._out.broken:
-                self._record_abort(exc)
+                record_abort(self, exc)
         finally:
             self.close()
-
-    def _record_abort(self, exc: BaseException) -> None:
-        terminated = isinstance(exc, Terminated) or (
-            isinstance(exc, SystemExit) and exc.code == EXIT_TERMINATED
-        )
-        interrupt = (
-            terminated
-            or isinstance(exc, KeyboardInterrupt)
-            or (isinstance(exc, SystemExit) and exc.code not in (0, None))
-        )
-        text = f"{type(exc).__name__}: {exc}".rstrip(": ")
-        if interrupt and not self._interrupted:
-            self.event(EventKind.INTERRUPTED, message=text)
-        if not self._finished_run:
-            status = "terminated" if terminated else "interrupted" if interrupt else "error"
-            self.event(
-                EventKind.RUN_FINISHED,
-                message=f"run aborted: {text}",
-                details={"status": status, "reason": f"run aborted: {text}"},
-            )
 
     def close(self) -> None:
         """Finish the MCAP (summary, indexes, footer) and close the file. Idempotent.
@@ -238,6 +226,8 @@ class RunLog:
         if not self._down["joint"].due("/joint_states", t):
             return False
         ns = self._ns(t)
+        if self._scene is not None:
+            self._scene.joint_state(state, ns, self._put)
         return self._put("/joint_states", t, ns, self._enc.joint_state(state, ns))
 
     def joint_command(
@@ -261,7 +251,10 @@ class RunLog:
         topic = object_pose_topic(name)
         if not self._down["pose"].due(topic, t):
             return False
-        return self._write(topic, t, msg.pose_message(t, T, frame_id, self._stamp(t)))
+        m = msg.pose_message(t, T, frame_id, self._stamp(t))
+        if self._scene is not None:
+            self._scene.object_pose(name, m)
+        return self._write(topic, t, m)
 
     def event(
         self,
