@@ -199,3 +199,23 @@ def test_shipped_layout_parses_and_names_logged_topics(
             yield from leaves(node["second"])
 
     assert sorted(leaves(layout["layout"])) == sorted(panels)
+
+
+def test_render_draws_the_logged_frames(scene_log: Path, tmp_path: Path, robot: RobotModel) -> None:
+    pytest.importorskip("matplotlib")
+    from mcap.reader import make_reader
+
+    from yori.telemetry.scene_render import frame_poses, render_scene
+
+    with scene_log.open("rb") as f:
+        schema, _, message = next(make_reader(f).iter_messages(topics=["/tf"]))
+    poses = frame_poses(_decoder(schema).FromString(message.data))
+    base = poses["base"]
+    layout = load_default_layout()
+    np.testing.assert_allclose(base[:3, 3], layout.robot.position)
+    from yori.telemetry import read_log
+
+    q0 = read_log(scene_log).joints.q[0]
+    np.testing.assert_allclose(poses["right_tcp"], base @ robot.fk(q0, "right_tcp"), atol=1e-9)
+    out = render_scene(scene_log, 0.5, tmp_path / "cell.png")
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and out.stat().st_size > 20_000

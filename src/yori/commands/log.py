@@ -4,12 +4,15 @@ Usage::
 
     yori-cli log info runs/steak_frites.mcap [--json]
     yori-cli log plot runs/steak_frites.mcap [--out plots/]
+    yori-cli log render runs/steak_frites.mcap [--at 12.5] [--out cell.png]
 
 ``info`` prints the duration, every channel with its message count and rate, each step with
 its outcome, duration and recipe position, the faults, whether every joint stayed within its
 limits (robot description) and the final status. It also reads a log whose writer was killed
 (up to its last flushed chunk) and says so. ``plot`` writes ``run.png`` and one PNG per step
 (joint positions and torques) into ``--out`` (default: ``<LOG>_plots/`` beside the log).
+``render`` draws the cell (robot, modules, tools, objects) at run time ``--at`` from the log's
+``/scene`` and ``/tf``, as Foxglove's 3D panel shows them.
 """
 
 from __future__ import annotations
@@ -37,6 +40,22 @@ def register(sub: Any) -> None:
     plot.add_argument("--out", type=Path, help="output folder (default: <LOG>_plots/)")
     plot.add_argument("--dpi", type=int, default=100, help="resolution (default 100)")
     plot.set_defaults(func=_plot)
+
+    render = lsub.add_parser("render", help="PNG of the cell in 3D from the log's /scene and /tf")
+    render.add_argument("log", type=Path, metavar="LOG", help="the .mcap file of a run")
+    render.add_argument("--at", type=float, default=0.0, help="run time, s (default 0)")
+    render.add_argument("--out", type=Path, help="PNG path (default: <LOG>_cell.png)")
+    render.set_defaults(func=_render)
+
+
+def _render(args: argparse.Namespace) -> int:
+    from yori.telemetry.reader import check_regular
+    from yori.telemetry.scene_render import render_scene
+
+    check_regular(args.log)
+    out = args.out if args.out is not None else args.log.with_name(args.log.stem + "_cell.png")
+    print(render_scene(args.log, args.at, out))
+    return 0
 
 
 def _info(args: argparse.Namespace) -> int:

@@ -66,7 +66,7 @@ class LogScanner:
             RuntimeError,
             *_decompression_errors(),
         )
-        _check_regular(self.path)
+        check_regular(self.path)
         try:
             stream: IO[bytes] = open(self.path, "rb")  # noqa: SIM115 (closed below)
         except OSError as exc:
@@ -110,7 +110,7 @@ class LogScanner:
                     footer_seen = True
 
 
-def _check_regular(path: Path) -> None:
+def check_regular(path: Path) -> None:
     """Refuse what is not a regular file before opening it (a FIFO would block, a device
     would never end); a missing log whose killed writer left ``<log>.part`` says so."""
     import os
