@@ -15,4 +15,4 @@ def synthetic_run(
     tmp_path_factory: pytest.TempPathFactory, description: RobotDescription, robot: RobotModel
 ) -> SyntheticRun:
     path = tmp_path_factory.mktemp("telemetry") / "synthetic.mcap"
-    return write_run(path, description, robot)
+    return write_run(path, description, robot, digits=17)  # exact float64: values compare equal

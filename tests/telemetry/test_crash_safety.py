@@ -14,7 +14,7 @@ import pytest
 
 from yori.exceptions import Terminated
 from yori.hardware.backend import JointState
-from yori.telemetry import EventKind, LogReadError, RunLog, RunLogError, read_log
+from yori.telemetry import EventKind, LogReadError, LogScanner, RunLog, RunLogError, read_log
 
 from .synthetic import SyntheticRun
 
@@ -88,7 +88,7 @@ def test_run_finished_is_not_duplicated(tmp_path: Path) -> None:
 def test_sigint_during_a_write_is_held_until_the_write_is_done(tmp_path: Path) -> None:
     """The signal lands inside the writer's add_message; the message still lands whole."""
     path = tmp_path / "sigint.mcap"
-    with pytest.raises(KeyboardInterrupt), RunLog(path, NAMES, start_ns=0) as log:
+    with pytest.raises(KeyboardInterrupt), RunLog(path, NAMES, start_ns=0, block_ticks=1) as log:
         for k in range(5):
             log.joint_state(_state(k))
         writer = log._writer
@@ -150,7 +150,7 @@ def test_mcap_library_streams_a_killed_writers_file(synthetic_run: SyntheticRun)
     data = synthetic_run.path.read_bytes()
     cut = synthetic_run.path.parent / "half.mcap"
     cut.write_bytes(data[: len(data) // 2])
-    ours = sum(read_log(cut).counts.values())
+    ours = sum(1 for _ in LogScanner(cut))  # messages (a joint block is one)
     theirs = 0
     with pytest.raises(EndOfFile):
         reader = NonSeekingReader(io.BytesIO(data[: len(data) // 2]))

@@ -40,7 +40,7 @@ def scene_log(
     scene: CellScene,
 ) -> Path:
     path = tmp_path_factory.mktemp("scene") / "scene.mcap"
-    write_run(path, description, robot, scene=scene)
+    write_run(path, description, robot, scene=scene, digits=17)
     return path
 
 

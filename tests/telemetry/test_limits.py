@@ -113,10 +113,10 @@ def test_nan_samples_and_unknown_joints(tmp_path: Path, description: RobotDescri
     with RunLog(path, names, start_ns=0) as log:
         for k in range(10):
             q = np.zeros(n)
-            q[3] = np.nan if k == 4 else 0.1
+            q[3] = np.nan if k == 4 else 0.125  # exact in the float32 blocks
             log.joint_state(JointState(k * DT, q, np.zeros(n), np.zeros(n)))
     data = read_log(path)
-    assert np.isnan(data.joints.q[4, 3]) and data.joints.q[5, 3] == 0.1
+    assert np.isnan(data.joints.q[4, 3]) and data.joints.q[5, 3] == 0.125
     assert check_joint_limits(data, description) == []
 
     other = tmp_path / "other_robot.mcap"

@@ -21,8 +21,9 @@ def test_info_json(synthetic_run: SyntheticRun, capsys: pytest.CaptureFixture[st
     assert out["status"] == "cancelled" and out["complete"] is True
     assert out["duration"] == pytest.approx((TICKS - 1) * 1e-3)
     channels = {c["topic"]: c for c in out["channels"]}
-    assert channels["/joint_states"]["messages"] == TICKS
-    assert channels["/joint_states"]["rate_hz"] == pytest.approx(1000.0)
+    assert channels["/joint_states/block"]["messages"] == TICKS  # samples, in blocks
+    assert channels["/joint_states/block"]["rate_hz"] == pytest.approx(1000.0)
+    assert channels["/joint_states"]["rate_hz"] == pytest.approx(50.0)  # JSON, for plots
     assert channels["/left/tool_pose"]["rate_hz"] == pytest.approx(100.0)
     assert channels["/run"]["rate_hz"] is None
     steps = {s["id"]: s for s in out["steps"]}
@@ -44,7 +45,7 @@ def test_info_text(synthetic_run: SyntheticRun, capsys: pytest.CaptureFixture[st
     assert main(["log", "info", str(synthetic_run.path)]) == 0
     out = capsys.readouterr().out
     assert out.splitlines()[0].endswith(": cancelled, 1.499 s")
-    assert "/joint_states" in out and "1000.0 Hz" in out
+    assert "/joint_states/block" in out and "1000.0 Hz" in out
     assert "flip" in out and "(attempts 2, retries 1)" in out
     assert "cancelled by the user" in out
     assert "right_elbow  overheat: winding over temperature" in out

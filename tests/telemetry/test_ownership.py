@@ -163,7 +163,9 @@ def test_the_writer_thread_writes_the_same_log_and_counts_what_it_drops(tmp_path
         stuck.set()
         gate.wait(30)
 
-    with RunLog(tmp_path / "full.mcap", NAMES, start_ns=0, queue_size=2) as log:
+    with RunLog(
+        tmp_path / "full.mcap", NAMES, start_ns=0, queue_size=2, block_ticks=1, plot_rate=None
+    ) as log:
         try:
             log._guarded(slow_disk)  # the writer thread is stuck on a slow disk
             assert stuck.wait(30)

@@ -25,8 +25,10 @@ def test_counts_per_channel(synthetic_run: SyntheticRun) -> None:
     assert log.counts == {
         "/run": 1,
         "/plan": 1,
-        "/joint_states": TICKS,
-        "/joint_commands": TICKS,
+        "/joint_states": TICKS // 20,  # JSON for plots, 50 Hz
+        "/joint_commands": TICKS // 20,
+        "/joint_states/block": TICKS,  # every sample, in blocks
+        "/joint_commands/block": TICKS,
         "/left/tool_pose": poses,
         "/right/tool_pose": poses,
         "/objects/fry_basket/pose": poses,
@@ -133,11 +135,19 @@ def test_mcap_summary_is_what_foxglove_reads(synthetic_run: SyntheticRun) -> Non
     with open(synthetic_run.path, "rb") as f:
         summary = make_reader(f).get_summary()
     assert summary is not None
-    assert {c.message_encoding for c in summary.channels.values()} == {"json"}
+    blocks = {c.topic for c in summary.channels.values() if c.message_encoding != "json"}
+    assert blocks == {"/joint_states/block", "/joint_commands/block"}
     assert {s.encoding for s in summary.schemas.values()} == {"jsonschema"}
-    names = {summary.schemas[c.schema_id].name for c in summary.channels.values()}
+    names = {summary.schemas[c.schema_id].name for c in summary.channels.values() if c.schema_id}
     assert "foxglove.PoseInFrame" in names and "yori.JointState" in names
-    assert summary.statistics.message_count == sum(read_log(synthetic_run.path).counts.values())
+    counts = read_log(synthetic_run.path).counts
+    stats = summary.statistics.channel_message_counts
+    by_topic = {summary.channels[cid].topic: n for cid, n in stats.items()}
+    assert {t: n for t, n in by_topic.items() if t not in blocks} == {
+        t: n for t, n in counts.items() if t not in blocks
+    }
+    for topic in blocks:  # blocks of 50 samples, some cut short by events and flushes
+        assert counts[topic] / 50 <= by_topic[topic] <= counts[topic] / 50 + 15
     assert summary.statistics.message_start_time == START_NS
 
 
@@ -146,7 +156,7 @@ def test_downsampling_by_rate(tmp_path, description: RobotDescription, robot: Ro
     log = read_log(run.path)
     assert len(log.joints) == TICKS // 4
     np.testing.assert_allclose(np.diff(log.joints.t), 0.004, atol=1e-12)
-    assert log.counts["/joint_commands"] == TICKS  # command_rate stays at 1 kHz
+    assert log.counts["/joint_commands/block"] == TICKS  # command_rate stays at 1 kHz
     assert log.counts["/left/tool_pose"] == TICKS // 50
 
 
@@ -168,15 +178,17 @@ def test_downsampling_tolerates_loop_jitter(tmp_path: Path, rng: np.random.Gener
     assert gaps.min() > 8.5e-3 and gaps.mean() == pytest.approx(10e-3, rel=0.03)
 
 
-def test_nine_digits_is_float32_exact_and_smaller(
+def test_default_blocks_are_float32_and_smaller(
     tmp_path, description: RobotDescription, robot: RobotModel, synthetic_run: SyntheticRun
 ) -> None:
-    run = write_run(tmp_path / "short.mcap", description, robot, digits=9)
+    run = write_run(tmp_path / "short.mcap", description, robot)  # digits=9: float32 blocks
     log = read_log(run.path)
     q = np.array([s.q for s in run.states])
-    np.testing.assert_allclose(log.joints.q, q, rtol=5e-9, atol=0)
+    np.testing.assert_array_equal(log.joints.q, q.astype(np.float32).astype(float))
     assert not np.array_equal(log.joints.q, q)
-    assert run.path.stat().st_size < 0.8 * synthetic_run.path.stat().st_size
+    tau = np.array([s.tau for s in run.states])
+    np.testing.assert_array_equal(log.joints.tau, tau.astype(np.float32).astype(float))
+    assert run.path.stat().st_size < 0.7 * synthetic_run.path.stat().st_size  # vs float64
 
 
 def test_scanner_messages_are_json_objects(synthetic_run: SyntheticRun) -> None:

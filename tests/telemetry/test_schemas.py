@@ -69,6 +69,8 @@ def test_every_logged_message_validates(synthetic_run: SyntheticRun) -> None:
     seen: set[str] = set()
     per_topic: dict[str, int] = {}
     for m in LogScanner(synthetic_run.path):
+        if m.raw is not None:  # a binary joint block: no JSON schema (tests/telemetry/test_blocks)
+            continue
         i = per_topic[m.topic] = per_topic.get(m.topic, 0) + 1
         if i > 20 and i % 10:  # high-rate channels: the first 20, then every 10th
             continue

@@ -22,7 +22,13 @@ import json
 from pathlib import Path
 from typing import Any
 
-__all__ = ["register"]
+__all__ = ["INFO_TOPICS", "register"]
+
+INFO_TOPICS = frozenset(
+    {"/run", "/events", "/faults", "/report", "/joint_states/block", "/joint_states"}
+)
+"""What ``info`` decodes (steps, faults, status, the joint-limit check); every other channel is
+only counted from its records' log times, so a whole-dish log is summarised in about a second."""
 
 
 def register(sub: Any) -> None:
@@ -63,7 +69,7 @@ def _info(args: argparse.Namespace) -> int:
     from yori.telemetry.reader import read_log
     from yori.telemetry.summary import format_summary, summarize
 
-    summary = summarize(read_log(args.log), load_description())
+    summary = summarize(read_log(args.log, topics=INFO_TOPICS), load_description())
     if args.json:
         print(json.dumps(summary, indent=2))
     else:

@@ -19,6 +19,7 @@ import numpy as np
 
 from yori._optional import require
 from yori.exceptions import InvalidInputError
+from yori.telemetry.blocks import BLOCK_ENCODING, decode_block
 from yori.telemetry.records import (
     ApplianceRecord,
     EventRecord,
@@ -51,6 +52,18 @@ class LogScanner:
         self.complete = False
         self.error: str | None = None
         self.metadata: dict[str, dict[str, str]] = {}
+        self.counts: dict[str, int] = {}
+        """Samples per topic (a joint block counts its ticks), every topic, read or not."""
+        self.times: dict[str, tuple[int, int]] = {}
+        """First and last MCAP log time (ns) per topic."""
+
+    def _count(self, topic: str, encoding: str, record: Any) -> None:
+        n = 1
+        if encoding == BLOCK_ENCODING and len(record.data) >= 10:
+            n = int.from_bytes(record.data[6:8], "little")
+        self.counts[topic] = self.counts.get(topic, 0) + n
+        lo, hi = self.times.get(topic, (record.log_time, record.log_time))
+        self.times[topic] = (min(lo, record.log_time), max(hi, record.log_time))
 
     def __iter__(self) -> Iterator[LogMessage]:
         require("mcap")
@@ -71,7 +84,7 @@ class LogScanner:
             stream: IO[bytes] = open(self.path, "rb")  # noqa: SIM115 (closed below)
         except OSError as exc:
             raise LogReadError(f"cannot read the run log {self.path}: {exc}") from exc
-        channels: dict[int, str] = {}
+        channels: dict[int, tuple[str, str]] = {}
         seen_any = footer_seen = False
         with stream:
             records = StreamReader(stream, validate_crcs=True).records
@@ -93,11 +106,19 @@ class LogScanner:
                     return
                 seen_any = True
                 if isinstance(record, rec.Channel):
-                    if record.message_encoding == "json":
-                        channels[record.id] = record.topic
+                    channels[record.id] = (record.topic, record.message_encoding)
                 elif isinstance(record, rec.Message):
-                    topic = channels.get(record.channel_id)
-                    if topic is None or (self.topics is not None and topic not in self.topics):
+                    found = channels.get(record.channel_id)
+                    if found is None:
+                        continue
+                    topic, encoding = found
+                    self._count(topic, encoding, record)
+                    if self.topics is not None and topic not in self.topics:
+                        continue
+                    if encoding == BLOCK_ENCODING:
+                        yield LogMessage(topic, record.log_time, {}, record.data)
+                        continue
+                    if encoding != "json":
                         continue
                     try:
                         data = json.loads(record.data)
@@ -185,108 +206,149 @@ class _Poses:
         return PoseSeries(self.frame_id, np.array(self.t, dtype=float), a[:, :3], a[:, 3:])
 
 
-def read_log(path: str | Path) -> LogData:
-    """Read a whole run log into typed values (see :class:`LogData`).
+def read_log(path: str | Path, topics: Iterable[str] | None = None) -> LogData:
+    """Read a run log into typed values (see :class:`LogData`).
 
-    Long because it is one pass over the file, one short branch per channel."""
-    scan = LogScanner(path)
-    counts: dict[str, int] = {}
-    spans: dict[str, tuple[float, float]] = {}
-    run: dict[str, Any] | None = None
-    plan: Any = None
-    report: Any = None
-    names: tuple[str, ...] | None = None
-    js_t: list[float] = []
-    js: dict[str, _Rows] = {}
-    cmd_t: list[float] = []
-    cmd: dict[str, _Rows] = {}
-    poses: dict[str, _Poses] = {}
-    events: list[EventRecord] = []
-    faults: list[FaultRecord] = []
-    appliances: list[ApplianceRecord] = []
-    t_lo, t_hi = np.inf, -np.inf
-
-    def width() -> int:
-        return len(names or ())
-
+    ``topics``: decode only these (``yori-cli log info`` skips the poses and appliances);
+    ``counts`` and ``spans`` still cover every topic (from the records' log times)."""
+    scan = LogScanner(path, topics)
+    out = _Collector()
     for m in scan:
+        out.add(m)
+    return out.finish(Path(path), scan)
+
+
+class _Collector:
+    """The values of one pass over a log, one small handler per channel."""
+
+    def __init__(self) -> None:
+        self.run: dict[str, Any] | None = None
+        self.plan: Any = None
+        self.report: Any = None
+        self.names: tuple[str, ...] | None = None
+        self.js_t: list[float] = []
+        self.js: dict[str, _Rows] = {}
+        self.cmd_t: list[float] = []
+        self.cmd: dict[str, _Rows] = {}
+        self.blocks: dict[int, list[Any]] = {0: [], 1: []}
+        self.poses: dict[str, _Poses] = {}
+        self.events: list[EventRecord] = []
+        self.faults: list[FaultRecord] = []
+        self.appliances: list[ApplianceRecord] = []
+
+    def add(self, m: LogMessage) -> None:
         topic, d = m.topic, m.data
-        counts[topic] = counts.get(topic, 0) + 1
-        t = d.get("t")
-        if isinstance(t, int | float):
-            t = float(t)
-            t_lo, t_hi = min(t_lo, t), max(t_hi, t)
-            lo, hi = spans.get(topic, (t, t))
-            spans[topic] = (min(lo, t), max(hi, t))
-        if topic == "/joint_states":
-            if names is None:
-                names = tuple(d["names"])
-            if not js:
-                js = {k: _Rows(width()) for k in ("q", "dq", "tau")}
-            js_t.append(float(d["t"]))
-            for k, rows in js.items():
-                rows.add(d.get(k))
+        if m.raw is not None:
+            block = decode_block(m.raw)
+            self.blocks[block.kind].append(block)
+        elif topic == "/joint_states":
+            self._joint_state(d)
         elif topic == "/joint_commands":
-            if names is None and run is not None:
-                names = tuple(run["joint_names"])
-            if not cmd:
-                n = width() or len(d["tau_ff"])
-                cmd = {k: _Rows(n) for k in ("tau_ff", "tau_applied")}
-            cmd_t.append(float(d["t"]))
-            for k, rows in cmd.items():
-                rows.add(d.get(k))
+            self._joint_command(d)
         elif topic.endswith("/tool_pose") or OBJECT_POSE_PATTERN.match(topic):
-            poses.setdefault(topic, _Poses(str(d.get("frame_id", "")))).add(d)
+            self.poses.setdefault(topic, _Poses(str(d.get("frame_id", "")))).add(d)
         elif topic == "/events":
-            events.append(_event(d))
+            self.events.append(_event(d))
         elif topic == "/faults":
-            faults.append(
+            self.faults.append(
                 FaultRecord(float(d["t"]), d.get("joint"), d["code"], d["reason"], d["details"])
             )
         elif topic == "/appliances":
-            appliances.append(
+            self.appliances.append(
                 ApplianceRecord(float(d["t"]), d["appliance"], d["type"], d["status"])
             )
         elif topic == "/run":
-            run = d
-            if names is None:
-                names = tuple(d.get("joint_names", ()))
+            self.run = d
+            if self.names is None:
+                self.names = tuple(d.get("joint_names", ()))
         elif topic == "/plan":
-            plan = d.get("plan")
+            self.plan = d.get("plan")
         elif topic == "/report":
-            report = d.get("report")
+            self.report = d.get("report")
 
-    names = names or ()
-    if js:
-        joints = JointSeries(
-            names, np.array(js_t), js["q"].array(), js["dq"].array(), js["tau"].array()
+    def _joint_state(self, d: dict[str, Any]) -> None:
+        if self.names is None:
+            self.names = tuple(d["names"])
+        if not self.js:
+            self.js = {k: _Rows(len(self.names)) for k in ("q", "dq", "tau")}
+        self.js_t.append(float(d["t"]))
+        for k, rows in self.js.items():
+            rows.add(d.get(k))
+
+    def _joint_command(self, d: dict[str, Any]) -> None:
+        if not self.cmd:
+            n = len(self.names or ()) or len(d["tau_ff"])
+            self.cmd = {k: _Rows(n) for k in ("tau_ff", "tau_applied")}
+        self.cmd_t.append(float(d["t"]))
+        for k, rows in self.cmd.items():
+            rows.add(d.get(k))
+
+    def _joints(self, names: tuple[str, ...]) -> JointSeries:
+        states = self.blocks[0]
+        if states:
+            n = len(names)
+            t = np.concatenate([b.t for b in states])
+            cols = {k: _stack(states, k, n) for k in ("q", "dq", "tau")}
+            return JointSeries(names, t, cols["q"], cols["dq"], cols["tau"])
+        if self.js:
+            js = self.js
+            return JointSeries(
+                names, np.array(self.js_t), js["q"].array(), js["dq"].array(), js["tau"].array()
+            )
+        return JointSeries.empty(names)
+
+    def _commands(self, n: int) -> dict[str, np.ndarray]:
+        commands = self.blocks[1]
+        if commands:
+            t = np.concatenate([b.t for b in commands])
+            return {"t": t, **{k: _stack(commands, k, n) for k in ("tau_ff", "tau_applied")}}
+        return {
+            "t": np.array(self.cmd_t, dtype=float),
+            **{k: r.array() for k, r in self.cmd.items()},
+        }
+
+    def finish(self, path: Path, scan: LogScanner) -> LogData:
+        names = self.names or ()
+        start_ns = None
+        if self.run is not None:
+            ts = self.run["timestamp"]
+            start_ns = int(ts["sec"]) * 1_000_000_000 + int(ts["nsec"])
+        origin = start_ns if start_ns is not None else 0
+        spans = {
+            k: ((lo - origin) * 1e-9, (hi - origin) * 1e-9) for k, (lo, hi) in scan.times.items()
+        }
+        joints = self._joints(names)
+        if len(joints) and "/joint_states/block" in spans:  # a block is stamped at its first tick
+            spans["/joint_states/block"] = (float(joints.t[0]), float(joints.t[-1]))
+        commands = self._commands(len(names))
+        if len(commands["t"]) and "/joint_commands/block" in spans:
+            spans["/joint_commands/block"] = (float(commands["t"][0]), float(commands["t"][-1]))
+        timed = [v for k, v in spans.items() if k not in ("/run", "/scene")]
+        return LogData(
+            path=path,
+            complete=scan.complete,
+            error=scan.error,
+            run=self.run,
+            plan=self.plan,
+            report=self.report,
+            joints=joints,
+            commands=commands,
+            poses={k: v.series() for k, v in self.poses.items()},
+            events=tuple(self.events),
+            faults=tuple(self.faults),
+            appliances=tuple(self.appliances),
+            steps=segment_steps(self.events),
+            counts=dict(scan.counts),
+            spans=spans,
+            start_ns=start_ns,
+            t_range=(min(v[0] for v in timed), max(v[1] for v in timed)) if timed else None,
         )
-    else:
-        joints = JointSeries.empty(names)
-    commands = {"t": np.array(cmd_t, dtype=float), **{k: r.array() for k, r in cmd.items()}}
-    start_ns = None
-    if run is not None:
-        ts = run["timestamp"]
-        start_ns = int(ts["sec"]) * 1_000_000_000 + int(ts["nsec"])
-    return LogData(
-        path=Path(path),
-        complete=scan.complete,
-        error=scan.error,
-        run=run,
-        plan=plan,
-        report=report,
-        joints=joints,
-        commands=commands,
-        poses={k: v.series() for k, v in poses.items()},
-        events=tuple(events),
-        faults=tuple(faults),
-        appliances=tuple(appliances),
-        steps=segment_steps(events),
-        counts=counts,
-        spans=spans,
-        start_ns=start_ns,
-        t_range=None if t_lo > t_hi else (float(t_lo), float(t_hi)),
-    )
+
+
+def _stack(blocks: list[Any], key: str, n: int) -> np.ndarray:
+    """One field of consecutive blocks as (N, n); NaN where a block lacks the field."""
+    parts = [b.fields.get(key, np.full((len(b.t), n), np.nan)) for b in blocks]
+    return np.concatenate(parts, axis=0) if parts else np.zeros((0, n))
 
 
 def _event(d: dict[str, Any]) -> EventRecord:

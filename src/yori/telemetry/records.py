@@ -31,11 +31,13 @@ FloatArray = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class LogMessage:
-    """One decoded message: topic, MCAP log time (ns) and the JSON object."""
+    """One decoded message: topic, MCAP log time (ns) and the JSON object (``raw``: the bytes
+    of a non-JSON message the scanner passes on, a joint block)."""
 
     topic: str
     log_time: int
     data: dict[str, Any]
+    raw: bytes | None = None
 
 
 @dataclass(frozen=True)

@@ -127,9 +127,8 @@ def render_scene(log: str | Path, t: float, out: str | Path, *, dpi: int = 110) 
                 T = F @ _matrix(p.pose.position, p.pose.orientation)
                 faces = [(T[:3, :3] @ f.T).T + T[:3, 3] for f in _faces(p, cube)]
                 rgba = (p.color.r, p.color.g, p.color.b, 0.95 if robot else 0.35)
-                ax.add_collection3d(
-                    Poly3DCollection(faces, facecolor=rgba, edgecolor=(0, 0, 0, 0.15), lw=0.3)
-                )
+                col = Poly3DCollection(faces, facecolor=rgba, edgecolor=(0, 0, 0, 0.15), lw=0.3)
+                ax.add_collection3d(col, autolim=False)  # fixed limits below
     ax.set_xlim(-1.2, 1.2)
     ax.set_ylim(-1.2, 1.2)
     ax.set_zlim(0.0, 1.8)

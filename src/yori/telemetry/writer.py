@@ -1,9 +1,5 @@
 """`RunLog`: the MCAP log every run writes (see :mod:`yori.telemetry.schemas` for channels).
 
-Usage: ``with RunLog(path, joint_names, scene=...) as log:`` then ``log.metadata(...)``, every
-tick ``log.joint_state(state)`` / ``log.joint_command(...)`` / ``log.tool_pose(...)``, and
-``log.event(...)`` on the run's life cycle (docs/telemetry.md).
-
 Decisions (docs/telemetry.md has the long version):
 
 - *Crash safety.* Leaving the ``with`` block always finishes the file, also on an exception,
@@ -19,14 +15,15 @@ Decisions (docs/telemetry.md has the long version):
   (:mod:`.ownership`). A killed run's log is its ``.part`` file.
 - *Rates.* ``joint_rate`` / ``command_rate`` (1 kHz), ``pose_rate`` (100 Hz), ``appliance_rate``
   (10 Hz, and at once on a non-numeric change), by the message's own ``t``; None: every sample.
-- *Numbers.* ``digits`` significant digits: 17 (exact float64, default) or fewer; NaN -> null.
+- *Blocks.* Joint states and commands go in binary blocks of ``block_ticks`` samples
+  (:mod:`.blocks`; float32 for ``digits`` <= 9, the default, float64 above), and as JSON at
+  ``plot_rate`` (50 Hz) for Foxglove's plots. ``scene``: ``/scene`` and ``/tf`` (:mod:`.scene`).
 - *Clock.* ``t`` is seconds since the backend connected; MCAP log times and ``timestamp`` are
   ``start_ns`` (wall clock at :meth:`open`, or given) plus ``t``.
 """
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from collections.abc import Mapping, Sequence
@@ -40,6 +37,8 @@ from yori.exceptions import InvalidInputError
 from yori.hardware.backend import BackendFault, JointCommand, JointState
 from yori.telemetry import messages as msg
 from yori.telemetry.abort import record_abort
+from yori.telemetry.blocks import BLOCK_ENCODING, BlockBuffer
+from yori.telemetry.documents import DocumentChannels
 from yori.telemetry.downsample import Downsampler
 from yori.telemetry.ownership import LogClaim
 from yori.telemetry.scene_log import SceneChannels
@@ -53,7 +52,7 @@ if TYPE_CHECKING:
 __all__ = ["RunLog", "RunLogError"]
 
 
-class RunLog:
+class RunLog(DocumentChannels):
     """A context manager writing one run's MCAP log. Construction does no I/O.
 
     Not thread-safe: call it from the control loop's thread (the executor ticks both arms on one
@@ -73,7 +72,9 @@ class RunLog:
         command_rate: float | None = 1000.0,
         pose_rate: float | None = 100.0,
         appliance_rate: float | None = 10.0,
-        digits: int = 17,
+        digits: int = 9,
+        plot_rate: float | None = 50.0,
+        block_ticks: int = 50,
         chunk_size: int = 256 * 1024,
         flush_interval: float = 1.0,
         compression: str = "zstd",
@@ -90,6 +91,7 @@ class RunLog:
             "command": command_rate,
             "pose": pose_rate,
             "appliance": appliance_rate,
+            "plot": plot_rate,
         }
         for name, rate in rates.items():
             if rate is not None and not rate > 0:
@@ -101,6 +103,13 @@ class RunLog:
         self.start_ns = start_ns
         self._down = {k: Downsampler(1.0 / r if r else 0.0) for k, r in rates.items()}
         self._enc = msg.FastEncoder(self.joint_names, digits)
+        self._plot = plot_rate is not None
+        width = 8 if digits > 9 else 4
+        n = len(self.joint_names)
+        self._blocks = (
+            BlockBuffer(0, n, block_ticks, width),
+            BlockBuffer(1, n, block_ticks, width),
+        )
         self._hold = SignalHold(defer_signals)
         self._out = McapStream(
             self.claim,
@@ -115,8 +124,6 @@ class RunLog:
         self._finished_run = False
         self._scene = SceneChannels(scene, tf_rate) if scene is not None else None
         self._interrupted = False
-
-    # ------------------------------------------------------------ life cycle
 
     @property
     def is_open(self) -> bool:
@@ -162,6 +169,8 @@ class RunLog:
         self.claim.acquire()
         self._out.open()
         self._hold.install()
+        for topic in _BLOCK_TOPICS:
+            self._out.declare(topic, ("", "", b"", BLOCK_ENCODING))
         if self._scene is not None:
             self._scene.start(self._out, self._put, self._ns(0.0))
         return self
@@ -193,6 +202,8 @@ class RunLog:
         hold = self._hold
         hold.closing = True  # hold signals while finishing
         try:
+            if not self._out.broken:
+                self._flush_blocks()
             self._out.close()
         finally:
             try:
@@ -216,19 +227,25 @@ class RunLog:
 
     def flush(self) -> None:
         """Close the current chunk and hand everything to the OS (a killed process keeps it)."""
+        self._flush_blocks()
         self._out.flush()
 
     # ------------------------------------------------------------ channels
 
     def joint_state(self, state: JointState) -> bool:
-        """Log a measured state (downsampled to ``joint_rate``); True if it was written."""
+        """Log a measured state (downsampled to ``joint_rate``) into the current block (and, at
+        ``plot_rate``, as JSON for plots); True if it was taken."""
         t = state.t
         if not self._down["joint"].due("/joint_states", t):
             return False
         ns = self._ns(t)
         if self._scene is not None:
             self._scene.joint_state(state, ns, self._put)
-        return self._put("/joint_states", t, ns, self._enc.joint_state(state, ns))
+        if self._plot and self._down["plot"].due("/joint_states", t):
+            self._put("/joint_states", t, ns, self._enc.joint_state(state, ns))
+        block = self._blocks[0]
+        row = (state.q, state.dq, state.tau, state.temperature)
+        return self._sample(block, "/joint_states/block", t, block.add(t, row, state.fresh))
 
     def joint_command(
         self, t: float, command: JointCommand, applied: ArrayLike | None = None
@@ -236,8 +253,30 @@ class RunLog:
         """Log a command and the torque it applied (downsampled to ``command_rate``)."""
         if not self._down["command"].due("/joint_commands", t):
             return False
-        ns = self._ns(t)
-        return self._put("/joint_commands", t, ns, self._enc.joint_command(t, command, applied, ns))
+        if self._plot and self._down["plot"].due("/joint_commands", t):
+            ns = self._ns(t)
+            self._put("/joint_commands", t, ns, self._enc.joint_command(t, command, applied, ns))
+        c = command
+        block = self._blocks[1]
+        full = block.add(t, (c.tau_ff, c.q, c.dq, c.kp, c.kd, applied))
+        return self._sample(block, "/joint_commands/block", t, full)
+
+    def _sample(self, block: BlockBuffer, topic: str, t: float, full: bool) -> bool:
+        if not self.is_open:
+            self._require_start()
+        if t > self._t:
+            self._t = t
+        return self._put_block(block, topic) if full else True
+
+    def _put_block(self, block: BlockBuffer, topic: str) -> bool:
+        t0 = block.t0
+        return self._put(topic, t0, self._ns(t0), block.encode())
+
+    def _flush_blocks(self) -> None:
+        """Write the partly filled blocks (before a flush, an event, the end of the log)."""
+        for block, topic in zip(self._blocks, _BLOCK_TOPICS, strict=True):
+            if block.n:
+                self._put_block(block, topic)
 
     def tool_pose(self, arm: str, t: float, T: ArrayLike, frame_id: str = "body") -> bool:
         """Log an arm's tool pose, a 4x4 homogeneous transform (downsampled to ``pose_rate``)."""
@@ -314,41 +353,6 @@ class RunLog:
         )
         return True
 
-    def plan(self, plan: Any, t: float | None = None) -> None:
-        """Log the compiled plan tree (anything :func:`messages.to_jsonable` understands)."""
-        self._document("/plan", "plan", plan, t)
-
-    def report(self, report: Any, t: float | None = None) -> None:
-        """Log the final report."""
-        self._document("/report", "report", report, t)
-
-    def _document(self, topic: str, key: str, obj: Any, t: float | None) -> None:
-        value = msg.to_jsonable(obj)
-        if not isinstance(value, dict):
-            raise InvalidInputError(
-                f"telemetry: the {key} must be a JSON object, got {value!r:.60}"
-            )
-        t = self._t if t is None else t
-        self._write(topic, t, {"timestamp": self._stamp(t), "t": t, key: value})
-        self.flush()
-
-    def metadata(
-        self,
-        *,
-        backend: str,
-        recipe: str | Path | None = None,
-        git_sha: str | None = None,
-        details: Mapping[str, Any] | None = None,
-    ) -> None:
-        """Log ``/run`` (and the same as an MCAP metadata record ``yori.run``)."""
-        from yori.telemetry.runinfo import run_info
-
-        info = run_info(self._require_start(), self.joint_names, backend, recipe, git_sha, details)
-        self._write("/run", 0.0, info)
-        flat = {k: v if isinstance(v, str) else json.dumps(v) for k, v in info.items()}
-        self._out.guarded(lambda: self._writer.add_metadata("yori.run", flat))
-        self.flush()
-
     # ------------------------------------------------------------ internals
 
     def _require_start(self) -> int:
@@ -385,7 +389,8 @@ class RunLog:
         return self._out.guarded(fn, droppable)
 
 
-_SAMPLED = frozenset({"/joint_states", "/joint_commands"})
+_BLOCK_TOPICS = ("/joint_states/block", "/joint_commands/block")
+_SAMPLED = frozenset({"/joint_states", "/joint_commands", *_BLOCK_TOPICS})
 """Topics whose messages a full writer queue may drop (and every ``.../pose``); appliance
 statuses carry discrete changes and are never dropped."""
 
