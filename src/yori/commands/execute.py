@@ -71,7 +71,10 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--realtime", action="store_true", help="pace the simulation to wall time")
     p.add_argument("--skip-check", action="store_true", help="do not plan every step before moving")
-    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--quiet", action="store_true", help="no progress display, only the summary")
+    p.add_argument(
+        "--json", action="store_true", help="events and the summary as JSON lines (for scripts)"
+    )
     p.set_defaults(func=_run)
 
 
@@ -163,7 +166,7 @@ def _run(args: argparse.Namespace) -> int:
                 return EXIT_INFEASIBLE
             # sequential sum: an upper bound (parallel branches overlap), fine for "remaining"
             estimate = sum(s.plan.duration for s in predicted if s.plan is not None)
-        if not args.quiet and estimate is not None:
+        if not (args.quiet or args.json) and estimate is not None:
             steps = sum(1 for _ in cell.plan.skill_calls())
             print(f"{shown(cell.plan.name)}: {steps} steps, about {estimate:.0f} s planned")
         return _execute(args, cell, claim, drills, estimate, predicted)
@@ -194,9 +197,10 @@ def _execute(
     report_path = log_path.with_suffix(".report.json")
     report: dict[str, Any] = {}
 
-    def progress(line: str) -> None:
-        print(shown(line), flush=True)
+    from yori.commands._progress import EventTee, Progress, choose_mode
 
+    steps = sum(1 for _ in cell.plan.skill_calls())
+    display = Progress(choose_mode(args.quiet, args.json), estimate, steps)
     try:
         hardware = args.backend == "bear" and not args.emulate  # paced by the clock
         queue = LOG_QUEUE if hardware else 0
@@ -211,11 +215,11 @@ def _execute(
                 result = cell.execute(
                     backend,
                     observers=(video,) if video else (),
-                    log=log,
+                    log=EventTee(log, display),
                     realtime=args.realtime or (args.backend == "bear" and not args.emulate),
                     fast_forward=not args.no_fast_forward,
                     estimate=estimate,
-                    progress=None if args.quiet else progress,
+                    progress=display.lines,
                     predicted=predicted,
                 )
             except KeyboardInterrupt as exc:  # SIGINT; SIGTERM/SIGHUP (Terminated)
@@ -234,6 +238,7 @@ def _execute(
                 log.report(report)
                 raise
             finally:
+                display.close()
                 if video is not None:
                     video.close()
             report = _report(cell, result, log_path)
@@ -242,7 +247,27 @@ def _execute(
     finally:
         if report:
             write_text_atomic(report_path, json.dumps(report, indent=2))
+    if display.mode == "json":
+        display.summary(
+            {
+                "status": result.status,
+                "reason": result.reason,
+                "simulated_s": result.duration,
+                "wall_s": result.wall_time,
+                "log": str(log_path),
+                "report": str(report_path),
+            }
+        )
+        return _exit_code(result, report)
     return _summary(cell, result, report, log_path, report_path)
+
+
+def _exit_code(result: Any, report: dict[str, Any]) -> int:
+    silent = [d for d in report.get("drills", ()) if not d["fired"]]
+    code = {"completed": EXIT_OK, "failed": EXIT_RUNTIME, "faulted": EXIT_FAULT}.get(
+        result.status, EXIT_RUNTIME
+    )
+    return EXIT_RUNTIME if silent and code == EXIT_OK else code
 
 
 def _summary(cell: Any, result: Any, report: dict[str, Any], log: Path, path: Path) -> int:
@@ -256,10 +281,7 @@ def _summary(cell: Any, result: Any, report: dict[str, Any], log: Path, path: Pa
     silent = [d for d in report.get("drills", ()) if not d["fired"]]
     for d in silent:
         print(f"drill {d['drill']} did not fire: {d['reason']}", file=sys.stderr)
-    code = {"completed": EXIT_OK, "failed": EXIT_RUNTIME, "faulted": EXIT_FAULT}.get(
-        result.status, EXIT_RUNTIME
-    )
-    return EXIT_RUNTIME if silent and code == EXIT_OK else code
+    return _exit_code(result, report)
 
 
 def _stop_after_startup_fault(backend: Any, reason: str) -> None:

@@ -25,7 +25,15 @@ from typing import Any
 __all__ = ["INFO_TOPICS", "register"]
 
 INFO_TOPICS = frozenset(
-    {"/run", "/events", "/faults", "/report", "/joint_states/block", "/joint_states"}
+    {
+        "/run",
+        "/events",
+        "/faults",
+        "/report",
+        "/joint_states",
+        "/joint_states/block",
+        "/joint_commands/block",
+    }
 )
 """What ``info`` decodes (steps, faults, status, the joint-limit check); every other channel is
 only counted from its records' log times, so a whole-dish log is summarised in about a second."""

@@ -20,6 +20,7 @@ import numpy as np
 from yori._optional import require
 from yori.exceptions import InvalidInputError
 from yori.telemetry.blocks import BLOCK_ENCODING, decode_block
+from yori.telemetry.indexed import IndexedScan, read_indexed
 from yori.telemetry.records import (
     ApplianceRecord,
     EventRecord,
@@ -211,11 +212,22 @@ def read_log(path: str | Path, topics: Iterable[str] | None = None) -> LogData:
 
     ``topics``: decode only these (``yori-cli log info`` skips the poses and appliances);
     ``counts`` and ``spans`` still cover every topic (from the records' log times)."""
+    path = Path(path)
+    if topics is not None:  # a finished log: through its summary and indexes
+        check_regular(path)
+        found = read_indexed(path, topics)
+        if found is not None:
+            stream, indexed = found
+            with stream:
+                out = _Collector()
+                for m in indexed:
+                    out.add(m)
+                return out.finish(path, indexed)
     scan = LogScanner(path, topics)
     out = _Collector()
     for m in scan:
         out.add(m)
-    return out.finish(Path(path), scan)
+    return out.finish(path, scan)
 
 
 class _Collector:
@@ -307,7 +319,7 @@ class _Collector:
             **{k: r.array() for k, r in self.cmd.items()},
         }
 
-    def finish(self, path: Path, scan: LogScanner) -> LogData:
+    def finish(self, path: Path, scan: LogScanner | IndexedScan) -> LogData:
         names = self.names or ()
         start_ns = None
         if self.run is not None:
