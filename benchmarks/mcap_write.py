@@ -5,11 +5,13 @@ Usage::
     python benchmarks/mcap_write.py [--seconds 60] [--repeat 3]
 
 Simulates ``--seconds`` of a run on the 11-joint robot: every 1 ms tick a joint state and a
-joint command (with targets, gains and applied torque), both tool poses at 100 Hz, then reads
-the file back with :func:`yori.telemetry.read_log`. One row per writer setting (compression,
-significant digits), best of ``--repeat`` runs: messages written, write time, messages/s, the
-logging cost per 1 ms control tick (the same loop without logging subtracted), how many times
-faster than real time the logging alone is, file size, and the read-back time.
+joint command (with targets, gains and applied torque), both tool poses at 100 Hz, and (where
+the writer has them) the cell's 3D scene and ``/tf`` at 30 Hz, as ``yori-cli execute`` logs,
+then reads the file back with :func:`yori.telemetry.read_log` and summarises it as ``yori-cli
+log info`` does. One row per writer setting (compression, significant digits), best of
+``--repeat`` runs: messages written, write time, the logging cost per 1 ms control tick (the
+same loop without logging subtracted), file size, MB per minute of run, read-back and info time.
+Run it against an older checkout (``PYTHONPATH=old/src``) for a before/after table.
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ from yori.hardware.backend import JointCommand, JointState
 from yori.robot.description import load_description
 from yori.telemetry import RunLog, read_log
 
-SETTINGS = (("zstd", 17), ("zstd", 9), ("lz4", 17), ("none", 17))
+SETTINGS = (("zstd", 17), ("zstd", 9), ("lz4", 9))
 
 
 def _loop(log: RunLog | None, ticks: int, n: int) -> None:
@@ -47,10 +49,21 @@ def _loop(log: RunLog | None, ticks: int, n: int) -> None:
             log.tool_pose("right", t, T)
 
 
+def _scene() -> dict[str, object]:
+    """``scene=`` of the writers that log the 3D cell; nothing for older ones."""
+    try:
+        from yori.kitchen.loader import load_default_layout
+        from yori.telemetry.scene import cell_scene
+    except ImportError:
+        return {}
+    return {"scene": cell_scene(load_default_layout(), load_description())}
+
+
 def _write(path: Path, ticks: int, compression: str, digits: int) -> tuple[int, float]:
     names = load_description().joint_names
+    extra = _scene()
     start = time.perf_counter()
-    with RunLog(path, names, start_ns=0, compression=compression, digits=digits) as log:
+    with RunLog(path, names, start_ns=0, compression=compression, digits=digits, **extra) as log:  # type: ignore[arg-type]
         log.metadata(backend="benchmark", git_sha="")
         log.event("run_started", 0.0)
         _loop(log, ticks, len(names))
@@ -73,7 +86,8 @@ def main() -> None:
     print(f"data generation alone: {base / ticks * 1e6:.1f} us/tick (subtracted below)")
     print(
         f"{'compression':>11s} {'digits':>6s} {'messages':>9s} {'write s':>8s} {'msg/s':>8s} "
-        f"{'log us/tick':>11s} {'x realtime':>10s} {'MB':>7s} {'B/msg':>6s} {'read s':>7s}"
+        f"{'log us/tick':>11s} {'x realtime':>10s} {'MB':>7s} {'MB/min':>7s} {'read s':>7s} "
+        f"{'info s':>7s}"
     )
     with tempfile.TemporaryDirectory() as tmp:
         for compression, digits in SETTINGS:
@@ -84,14 +98,30 @@ def main() -> None:
             t0 = time.perf_counter()
             data = read_log(path)
             read_s = time.perf_counter() - t0
+            info_s = _info(path)
             if not data.complete or len(data.joints) != ticks:
                 raise SystemExit(f"read back failed: {len(data.joints)} joint states")
             per_tick = max(wall - base, 1e-9) / ticks
             print(
                 f"{compression:>11s} {digits:6d} {count:9d} {wall:8.2f} {count / wall:8.0f} "
                 f"{per_tick * 1e6:11.1f} {1e-3 / per_tick:10.1f} {size / 1e6:7.2f} "
-                f"{size / count:6.0f} {read_s:7.2f}"
+                f"{size / 1e6 / (ticks / 60e3):7.2f} {read_s:7.2f} {info_s:7.2f}"
             )
+
+
+def _info(path: Path) -> float:
+    """Seconds of what ``yori-cli log info`` does (read, summarise, check limits)."""
+    from yori.telemetry.summary import summarize
+
+    t0 = time.perf_counter()
+    try:
+        from yori.commands.log import INFO_TOPICS
+
+        data = read_log(path, topics=INFO_TOPICS)  # type: ignore[call-arg]
+    except ImportError:
+        data = read_log(path)
+    summarize(data, load_description())
+    return time.perf_counter() - t0
 
 
 def _timed_loop(ticks: int, n: int) -> float:

@@ -1,13 +1,16 @@
 """The built wheel, installed with no extras into a fresh virtual environment outside the
 repository, validates and executes a dish: the kitchen layouts, the motion library and the
 robot/kitchen models are package data, and the core dependency set imports (pinocchio's
-native libraries included)."""
+native libraries included). The dish comes from the wheel itself (``yori-cli recipes copy``).
+
+No ``[all]`` install here: it pulls PyTorch, OMPL, OR-Tools, placo and MuJoCo's extras (several
+GB, minutes of downloads and unpacking per run), far beyond the few minutes a CI test may take;
+the development environment CI builds is that install, and the whole suite runs in it."""
 
 from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 import sys
 import venv
@@ -41,8 +44,12 @@ def test_plain_wheel_install_executes_a_dish(tmp_path: Path) -> None:
 
     work = tmp_path / "work"  # outside the repository: only the installed package is there
     work.mkdir()
-    shutil.copy(ROOT / "recipes" / "warmup.yaml", work / "warmup.yaml")
     cli = str(bin_dir / "yori-cli")
+    listed = _run([cli, "recipes", "list"], work)
+    assert listed.returncode == 0 and "steak_frites" in listed.stdout, listed.stderr
+    copied = _run([cli, "recipes", "copy", "warmup", "."], work)
+    assert copied.returncode == 0, copied.stderr
+    assert (work / "warmup.yaml").read_bytes() == (ROOT / "recipes" / "warmup.yaml").read_bytes()
     checked = _run([cli, "validate", "warmup.yaml", "--level", "dynamic"], work)
     assert checked.returncode == 0, checked.stdout + checked.stderr
     ran = _run([cli, "execute", "warmup.yaml", "--record", "warmup.mcap", "--quiet"], work)
@@ -50,3 +57,7 @@ def test_plain_wheel_install_executes_a_dish(tmp_path: Path) -> None:
     report = json.loads((work / "warmup.report.json").read_text())
     assert report["status"] == "completed"
     assert (work / "warmup.mcap").stat().st_size > 10_000
+    info = _run([cli, "log", "info", "warmup.mcap", "--json"], work)
+    assert info.returncode == 0, info.stderr
+    topics = {c["topic"] for c in json.loads(info.stdout)["channels"]}
+    assert {"/scene", "/tf", "/joint_states/block"} <= topics  # foxglove-sdk is a core dependency
