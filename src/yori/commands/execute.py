@@ -70,6 +70,12 @@ def register(sub: Any) -> None:
         "--video", type=Path, help="sim: render an MP4 of the run offscreen (MUJOCO_GL=egl)"
     )
     p.add_argument("--realtime", action="store_true", help="pace the simulation to wall time")
+    p.add_argument(
+        "--live",
+        action="store_true",
+        help="serve the log's channels over Foxglove's WebSocket protocol on localhost",
+    )
+    p.add_argument("--port", type=int, default=8765, help="--live: port (default 8765, 0: any)")
     p.add_argument("--skip-check", action="store_true", help="do not plan every step before moving")
     p.add_argument("--quiet", action="store_true", help="no progress display, only the summary")
     p.add_argument(
@@ -201,12 +207,17 @@ def _execute(
 
     steps = sum(1 for _ in cell.plan.skill_calls())
     display = Progress(choose_mode(args.quiet, args.json), estimate, steps)
+    import contextlib
+
+    stack = contextlib.ExitStack()
     try:
         hardware = args.backend == "bear" and not args.emulate  # paced by the clock
         queue = LOG_QUEUE if hardware else 0
         scene = cell_scene(cell.layout, load_description())
+        live = _live(args)
+        stack.callback(lambda: live.close() if live is not None else None)
         with RunLog(
-            log_path, cell.robot.joint_names, claim=claim, queue_size=queue, scene=scene
+            log_path, cell.robot.joint_names, claim=claim, queue_size=queue, scene=scene, live=live
         ) as log:
             log.metadata(recipe=str(args.file), backend=args.backend)
             backend = make_backend(args, cell, drills)
@@ -245,6 +256,7 @@ def _execute(
             report.update(buses=bus_report(backend), drills=drill_report(drills, result.duration))
             log.report(report)
     finally:
+        stack.close()
         if report:
             write_text_atomic(report_path, json.dumps(report, indent=2))
     if display.mode == "json":
@@ -260,6 +272,24 @@ def _execute(
         )
         return _exit_code(result, report)
     return _summary(cell, result, report, log_path, report_path)
+
+
+def _live(args: argparse.Namespace) -> Any:
+    """The Foxglove WebSocket server of ``--live`` (None without it)."""
+    if not args.live:
+        return None
+    from yori.telemetry.live import LiveView
+
+    try:
+        live = LiveView(port=args.port)
+    except Exception as exc:  # the SDK's server error (port in use, ...): say what to change
+        raise InvalidInputError(f"--live: cannot serve on port {args.port}: {exc}") from exc
+    print(
+        f"live: ws://127.0.0.1:{live.port} (Foxglove: Open connection > Foxglove WebSocket)",
+        file=sys.stderr,
+        flush=True,
+    )
+    return live
 
 
 def _exit_code(result: Any, report: dict[str, Any]) -> int:

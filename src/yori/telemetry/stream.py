@@ -70,6 +70,8 @@ class McapStream:
         self.worker: WriterThread | None = None
         self.dropped = 0
         self._last_flush = 0.0
+        self.live: Any = None
+        """A :class:`~yori.telemetry.live.LiveView` that gets a copy of every message, or None."""
 
     def declare(self, topic: str, channel: TypedChannel) -> None:
         """Give ``topic`` its own schema and encoding instead of :mod:`.schemas`' JSON."""
@@ -118,14 +120,16 @@ class McapStream:
             self.guarded(self.writer.flush)
             self._last_flush = time.monotonic()
 
-    def _register(self, topic: str) -> int:
+    def spec(self, topic: str) -> TypedChannel:
+        """(schema name, schema encoding, schema data, message encoding) of ``topic``."""
         typed = self._typed.get(topic)
         if typed is not None:
-            name, encoding, data, message_encoding = typed
-        else:
-            spec = channel_for_topic(topic)
-            name, encoding = spec.schema_name, SCHEMA_ENCODING
-            data, message_encoding = schema_bytes(spec.schema_name), MESSAGE_ENCODING
+            return typed
+        spec = channel_for_topic(topic)
+        return spec.schema_name, SCHEMA_ENCODING, schema_bytes(spec.schema_name), MESSAGE_ENCODING
+
+    def _register(self, topic: str) -> int:
+        name, encoding, data, message_encoding = self.spec(topic)
         schema_id = self._schemas.get(name, 0) if name else 0
         if name and not schema_id:
             schema_id = self.writer.register_schema(name, encoding, data)
@@ -145,6 +149,8 @@ class McapStream:
 
         if not self.guarded(add, droppable=droppable):
             return False
+        if self.live is not None:
+            self.live.publish(topic, self.spec(topic), data, ns)
         self.counts[topic] = self.counts.get(topic, 0) + 1
         if time.monotonic() - self._last_flush >= self._flush_interval:
             self.flush()

@@ -11,8 +11,7 @@ Decisions (docs/telemetry.md has the long version):
   (``yori-cli execute`` uses 8192 on real hardware); flushes reach the OS once the queue is
   written.
 - *Ownership.* A run locks its path and writes ``<log>.part``, renamed onto ``<log>`` on close
-  (the previous log kept as ``<log>.1``); a second live run on the path is refused
-  (:mod:`.ownership`). A killed run's log is its ``.part`` file.
+  (the previous ``<log>.1``); a second live run on it is refused (:mod:`.ownership`).
 - *Rates.* ``joint_rate`` / ``command_rate`` (1 kHz), ``pose_rate`` (100 Hz), ``appliance_rate``
   (10 Hz, and at once on a non-numeric change), by the message's own ``t``; None: every sample.
 - *Blocks.* Joint states and commands go in binary blocks of ``block_ticks`` samples
@@ -83,6 +82,7 @@ class RunLog(DocumentChannels):
         queue_size: int = 0,
         scene: CellScene | None = None,
         tf_rate: float = 30.0,
+        live: Any = None,
     ) -> None:
         if compression not in COMPRESSION:
             raise InvalidInputError(f"compression {compression!r}: choose one of {COMPRESSION}")
@@ -119,6 +119,7 @@ class RunLog(DocumentChannels):
             hold=self._hold,
             queue_size=int(queue_size),
         )
+        self._out.live = live  # a LiveView (execute --live): a copy of every message
         self._discrete: dict[str, tuple[tuple[str, Any], ...]] = {}
         self._t = 0.0
         self._finished_run = False
