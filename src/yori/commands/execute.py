@@ -70,8 +70,17 @@ def register(sub: Any) -> None:
         "--video", type=Path, help="sim: render an MP4 of the run offscreen (MUJOCO_GL=egl)"
     )
     p.add_argument("--realtime", action="store_true", help="pace the simulation to wall time")
+    p.add_argument(
+        "--live",
+        action="store_true",
+        help="serve the log's channels over Foxglove's WebSocket protocol on localhost",
+    )
+    p.add_argument("--port", type=int, default=8765, help="--live: port (default 8765, 0: any)")
     p.add_argument("--skip-check", action="store_true", help="do not plan every step before moving")
-    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--quiet", action="store_true", help="no progress display, only the summary")
+    p.add_argument(
+        "--json", action="store_true", help="events and the summary as JSON lines (for scripts)"
+    )
     p.set_defaults(func=_run)
 
 
@@ -163,7 +172,7 @@ def _run(args: argparse.Namespace) -> int:
                 return EXIT_INFEASIBLE
             # sequential sum: an upper bound (parallel branches overlap), fine for "remaining"
             estimate = sum(s.plan.duration for s in predicted if s.plan is not None)
-        if not args.quiet and estimate is not None:
+        if not (args.quiet or args.json) and estimate is not None:
             steps = sum(1 for _ in cell.plan.skill_calls())
             print(f"{shown(cell.plan.name)}: {steps} steps, about {estimate:.0f} s planned")
         return _execute(args, cell, claim, drills, estimate, predicted)
@@ -184,7 +193,9 @@ def _execute(
     Long because every way a run can end (completed, interrupted, terminated, a start-up
     fault) writes its report in the same place, around one log."""
     from yori.commands._execute_backends import bus_report, drill_report, make_backend
+    from yori.robot.description import load_description
     from yori.telemetry.ownership import write_text_atomic
+    from yori.telemetry.scene import cell_scene
     from yori.telemetry.video import VideoRecorder
     from yori.telemetry.writer import RunLog
 
@@ -192,13 +203,22 @@ def _execute(
     report_path = log_path.with_suffix(".report.json")
     report: dict[str, Any] = {}
 
-    def progress(line: str) -> None:
-        print(shown(line), flush=True)
+    from yori.commands._progress import EventTee, Progress, choose_mode
 
+    steps = sum(1 for _ in cell.plan.skill_calls())
+    display = Progress(choose_mode(args.quiet, args.json), estimate, steps)
+    import contextlib
+
+    stack = contextlib.ExitStack()
     try:
         hardware = args.backend == "bear" and not args.emulate  # paced by the clock
         queue = LOG_QUEUE if hardware else 0
-        with RunLog(log_path, cell.robot.joint_names, claim=claim, queue_size=queue) as log:
+        scene = cell_scene(cell.layout, load_description())
+        live = _live(args)
+        stack.callback(lambda: live.close() if live is not None else None)
+        with RunLog(
+            log_path, cell.robot.joint_names, claim=claim, queue_size=queue, scene=scene, live=live
+        ) as log:
             log.metadata(recipe=str(args.file), backend=args.backend)
             backend = make_backend(args, cell, drills)
             video = VideoRecorder(args.video) if args.video else None
@@ -206,11 +226,11 @@ def _execute(
                 result = cell.execute(
                     backend,
                     observers=(video,) if video else (),
-                    log=log,
+                    log=EventTee(log, display),
                     realtime=args.realtime or (args.backend == "bear" and not args.emulate),
                     fast_forward=not args.no_fast_forward,
                     estimate=estimate,
-                    progress=None if args.quiet else progress,
+                    progress=display.lines,
                     predicted=predicted,
                 )
             except KeyboardInterrupt as exc:  # SIGINT; SIGTERM/SIGHUP (Terminated)
@@ -229,15 +249,55 @@ def _execute(
                 log.report(report)
                 raise
             finally:
+                display.close()
                 if video is not None:
                     video.close()
             report = _report(cell, result, log_path)
             report.update(buses=bus_report(backend), drills=drill_report(drills, result.duration))
             log.report(report)
     finally:
+        stack.close()
         if report:
             write_text_atomic(report_path, json.dumps(report, indent=2))
+    if display.mode == "json":
+        display.summary(
+            {
+                "status": result.status,
+                "reason": result.reason,
+                "simulated_s": result.duration,
+                "wall_s": result.wall_time,
+                "log": str(log_path),
+                "report": str(report_path),
+            }
+        )
+        return _exit_code(result, report)
     return _summary(cell, result, report, log_path, report_path)
+
+
+def _live(args: argparse.Namespace) -> Any:
+    """The Foxglove WebSocket server of ``--live`` (None without it)."""
+    if not args.live:
+        return None
+    from yori.telemetry.live import LiveView
+
+    try:
+        live = LiveView(port=args.port)
+    except Exception as exc:  # the SDK's server error (port in use, ...): say what to change
+        raise InvalidInputError(f"--live: cannot serve on port {args.port}: {exc}") from exc
+    print(
+        f"live: ws://127.0.0.1:{live.port} (Foxglove: Open connection > Foxglove WebSocket)",
+        file=sys.stderr,
+        flush=True,
+    )
+    return live
+
+
+def _exit_code(result: Any, report: dict[str, Any]) -> int:
+    silent = [d for d in report.get("drills", ()) if not d["fired"]]
+    code = {"completed": EXIT_OK, "failed": EXIT_RUNTIME, "faulted": EXIT_FAULT}.get(
+        result.status, EXIT_RUNTIME
+    )
+    return EXIT_RUNTIME if silent and code == EXIT_OK else code
 
 
 def _summary(cell: Any, result: Any, report: dict[str, Any], log: Path, path: Path) -> int:
@@ -251,10 +311,7 @@ def _summary(cell: Any, result: Any, report: dict[str, Any], log: Path, path: Pa
     silent = [d for d in report.get("drills", ()) if not d["fired"]]
     for d in silent:
         print(f"drill {d['drill']} did not fire: {d['reason']}", file=sys.stderr)
-    code = {"completed": EXIT_OK, "failed": EXIT_RUNTIME, "faulted": EXIT_FAULT}.get(
-        result.status, EXIT_RUNTIME
-    )
-    return EXIT_RUNTIME if silent and code == EXIT_OK else code
+    return _exit_code(result, report)
 
 
 def _stop_after_startup_fault(backend: Any, reason: str) -> None:

@@ -1,16 +1,5 @@
 """`RunLog`: the MCAP log every run writes (see :mod:`yori.telemetry.schemas` for channels).
 
-Usage::
-
-    with RunLog("runs/steak.mcap", backend.joint_names) as log:
-        log.metadata(recipe="recipes/steak_frites.yaml", backend="sim")
-        log.plan(plan)
-        log.event("run_started", t=0.0)
-        ...                                  # every control tick:
-        log.joint_state(state)
-        log.joint_command(state.t, command, applied=command.effort(state.q, state.dq))
-        log.tool_pose("left", state.t, T_left)
-
 Decisions (docs/telemetry.md has the long version):
 
 - *Crash safety.* Leaving the ``with`` block always finishes the file, also on an exception,
@@ -22,56 +11,47 @@ Decisions (docs/telemetry.md has the long version):
   (``yori-cli execute`` uses 8192 on real hardware); flushes reach the OS once the queue is
   written.
 - *Ownership.* A run locks its path and writes ``<log>.part``, renamed onto ``<log>`` on close
-  (the previous log kept as ``<log>.1``); a second live run on the path is refused
-  (:mod:`.ownership`). A killed run's log is its ``.part`` file.
+  (the previous ``<log>.1``); a second live run on it is refused (:mod:`.ownership`).
 - *Rates.* ``joint_rate`` / ``command_rate`` (1 kHz), ``pose_rate`` (100 Hz), ``appliance_rate``
   (10 Hz, and at once on a non-numeric change), by the message's own ``t``; None: every sample.
-- *Numbers.* ``digits`` significant digits: 17 (exact float64, default) or fewer; NaN -> null.
+- *Blocks.* Joint states and commands go in binary blocks of ``block_ticks`` samples
+  (:mod:`.blocks`; float32 for ``digits`` <= 9, the default, float64 above), and as JSON at
+  ``plot_rate`` (50 Hz) for Foxglove's plots. ``scene``: ``/scene`` and ``/tf`` (:mod:`.scene`).
 - *Clock.* ``t`` is seconds since the backend connected; MCAP log times and ``timestamp`` are
   ``start_ns`` (wall clock at :meth:`open`, or given) plus ``t``.
 """
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from types import TracebackType
-from typing import IO, Any
+from typing import TYPE_CHECKING, Any
 
 from numpy.typing import ArrayLike
 
-import yori
-from yori._optional import require
-from yori.exceptions import EXIT_TERMINATED, InvalidInputError, Terminated, YoriError
+from yori.exceptions import InvalidInputError
 from yori.hardware.backend import BackendFault, JointCommand, JointState
 from yori.telemetry import messages as msg
+from yori.telemetry.abort import record_abort
+from yori.telemetry.blocks import BLOCK_ENCODING, BlockBuffer
+from yori.telemetry.documents import DocumentChannels
 from yori.telemetry.downsample import Downsampler
 from yori.telemetry.ownership import LogClaim
-from yori.telemetry.schemas import (
-    MESSAGE_ENCODING,
-    SCHEMA_ENCODING,
-    EventKind,
-    channel_for_topic,
-    object_pose_topic,
-    schema_bytes,
-    tool_pose_topic,
-)
+from yori.telemetry.scene_log import SceneChannels
+from yori.telemetry.schemas import EventKind, object_pose_topic, tool_pose_topic
 from yori.telemetry.signals import SignalHold
-from yori.telemetry.writer_thread import WriterThread
+from yori.telemetry.stream import COMPRESSION, McapStream, RunLogError
+
+if TYPE_CHECKING:
+    from yori.telemetry.scene import CellScene
 
 __all__ = ["RunLog", "RunLogError"]
 
-_COMPRESSION = ("zstd", "lz4", "none")
 
-
-class RunLogError(YoriError):
-    """The log file cannot be written (closed, or the disk refused)."""
-
-
-class RunLog:
+class RunLog(DocumentChannels):
     """A context manager writing one run's MCAP log. Construction does no I/O.
 
     Not thread-safe: call it from the control loop's thread (the executor ticks both arms on one
@@ -91,21 +71,27 @@ class RunLog:
         command_rate: float | None = 1000.0,
         pose_rate: float | None = 100.0,
         appliance_rate: float | None = 10.0,
-        digits: int = 17,
+        digits: int = 9,
+        plot_rate: float | None = 50.0,
+        block_ticks: int = 50,
         chunk_size: int = 256 * 1024,
         flush_interval: float = 1.0,
         compression: str = "zstd",
         defer_signals: bool = True,
         claim: LogClaim | None = None,
         queue_size: int = 0,
+        scene: CellScene | None = None,
+        tf_rate: float = 30.0,
+        live: Any = None,
     ) -> None:
-        if compression not in _COMPRESSION:
-            raise InvalidInputError(f"compression {compression!r}: choose one of {_COMPRESSION}")
+        if compression not in COMPRESSION:
+            raise InvalidInputError(f"compression {compression!r}: choose one of {COMPRESSION}")
         rates = {
             "joint": joint_rate,
             "command": command_rate,
             "pose": pose_rate,
             "appliance": appliance_rate,
+            "plot": plot_rate,
         }
         for name, rate in rates.items():
             if rate is not None and not rate > 0:
@@ -117,40 +103,53 @@ class RunLog:
         self.start_ns = start_ns
         self._down = {k: Downsampler(1.0 / r if r else 0.0) for k, r in rates.items()}
         self._enc = msg.FastEncoder(self.joint_names, digits)
-        self._chunk_size = chunk_size
-        self._flush_interval = flush_interval
-        self._compression = compression
-        self._writer: Any = None
-        self._stream: IO[bytes] | None = None
-        self._schemas: dict[str, int] = {}
-        self._channels: dict[str, int] = {}
-        self._discrete: dict[str, tuple[tuple[str, Any], ...]] = {}
-        self._counts: dict[str, int] = {}
-        self._t = 0.0
-        self._last_flush = 0.0
+        self._plot = plot_rate is not None
+        width = 8 if digits > 9 else 4
+        n = len(self.joint_names)
+        self._blocks = (
+            BlockBuffer(0, n, block_ticks, width),
+            BlockBuffer(1, n, block_ticks, width),
+        )
         self._hold = SignalHold(defer_signals)
-        self._broken = False
-        self._queue_size = int(queue_size)
-        self._worker: WriterThread | None = None
-        self._dropped = 0
+        self._out = McapStream(
+            self.claim,
+            chunk_size=chunk_size,
+            flush_interval=flush_interval,
+            compression=compression,
+            hold=self._hold,
+            queue_size=int(queue_size),
+        )
+        self._out.live = live  # a LiveView (execute --live): a copy of every message
+        self._discrete: dict[str, tuple[tuple[str, Any], ...]] = {}
+        self._t = 0.0
         self._finished_run = False
+        self._scene = SceneChannels(scene, tf_rate) if scene is not None else None
         self._interrupted = False
-
-    # ------------------------------------------------------------ life cycle
 
     @property
     def is_open(self) -> bool:
-        return self._writer is not None
+        return self._out.writer is not None
+
+    @property
+    def _writer(self) -> Any:
+        """The ``mcap`` writer (None when closed)."""
+        return self._out.writer
 
     @property
     def dropped(self) -> int:
         """Samples not logged because the writer thread's queue was full (``queue_size``)."""
-        return self._worker.dropped if self._worker is not None else self._dropped
+        worker = self._out.worker
+        return worker.dropped if worker is not None else self._out.dropped
 
     @property
     def t(self) -> float:
         """The latest ``t`` written (s)."""
         return self._t
+
+    @property
+    def interrupted(self) -> bool:
+        """Whether an ``interrupted`` event was written."""
+        return self._interrupted
 
     @property
     def finished_run(self) -> bool:
@@ -160,34 +159,21 @@ class RunLog:
     @property
     def counts(self) -> Mapping[str, int]:
         """Messages written so far per topic."""
-        return dict(self._counts)
+        return dict(self._out.counts)
 
     def open(self) -> RunLog:
         """Create the file and start the MCAP stream."""
-        if self._writer is not None:
+        if self.is_open:
             return self
-        mcap_writer = require("mcap.writer")
         if self.start_ns is None:
             self.start_ns = time.time_ns()
         self.claim.acquire()
-        compression = {
-            "zstd": mcap_writer.CompressionType.ZSTD,
-            "lz4": mcap_writer.CompressionType.LZ4,
-            "none": mcap_writer.CompressionType.NONE,
-        }[self._compression]
-        try:
-            self._stream = open(self.claim.part_path, "wb")  # noqa: SIM115 (closed in close())
-        except OSError as exc:
-            self.claim.release()
-            raise RunLogError(f"cannot write the run log {self.path}: {exc}") from exc
-        self._writer = mcap_writer.Writer(
-            self._stream, chunk_size=self._chunk_size, compression=compression
-        )
-        self._writer.start(profile="", library=f"yori/{yori.__version__}")
-        self._last_flush = time.monotonic()
-        if self._queue_size > 0:
-            self._worker = WriterThread(self._queue_size)
+        self._out.open()
         self._hold.install()
+        for topic in _BLOCK_TOPICS:
+            self._out.declare(topic, ("", "", b"", BLOCK_ENCODING))
+        if self._scene is not None:
+            self._scene.start(self._out, self._put, self._ns(0.0))
         return self
 
     def __enter__(self) -> RunLog:
@@ -201,30 +187,10 @@ class RunLog:
     ) -> None:
         self._hold.closing = True  # hold signals until the file is finished
         try:
-            if exc is not None and self.is_open and not self._broken:
-                self._record_abort(exc)
+            if exc is not None and self.is_open and not self._out.broken:
+                record_abort(self, exc)
         finally:
             self.close()
-
-    def _record_abort(self, exc: BaseException) -> None:
-        terminated = isinstance(exc, Terminated) or (
-            isinstance(exc, SystemExit) and exc.code == EXIT_TERMINATED
-        )
-        interrupt = (
-            terminated
-            or isinstance(exc, KeyboardInterrupt)
-            or (isinstance(exc, SystemExit) and exc.code not in (0, None))
-        )
-        text = f"{type(exc).__name__}: {exc}".rstrip(": ")
-        if interrupt and not self._interrupted:
-            self.event(EventKind.INTERRUPTED, message=text)
-        if not self._finished_run:
-            status = "terminated" if terminated else "interrupted" if interrupt else "error"
-            self.event(
-                EventKind.RUN_FINISHED,
-                message=f"run aborted: {text}",
-                details={"status": status, "reason": f"run aborted: {text}"},
-            )
 
     def close(self) -> None:
         """Finish the MCAP (summary, indexes, footer) and close the file. Idempotent.
@@ -232,25 +198,16 @@ class RunLog:
         If a write itself failed half-way the writer's state cannot be trusted; then the file is
         closed without a summary and stays readable up to the last flushed chunk.
         """
-        writer, stream = self._writer, self._stream
-        if writer is None:
+        if not self.is_open:
             return
         hold = self._hold
         hold.closing = True  # hold signals while finishing
         try:
-            worker, self._worker = self._worker, None
-            if worker is not None:  # write what is queued, then finish here
-                worker.stop()
-                self._dropped = worker.dropped
-                self._broken = self._broken or worker.error is not None
-            if not self._broken:
-                writer.finish()
+            if not self._out.broken:
+                self._flush_blocks()
+            self._out.close()
         finally:
-            self._writer = None
-            self._stream = None
             try:
-                if stream is not None:
-                    stream.close()
                 self._commit()
             finally:
                 previous = hold.restore()
@@ -271,19 +228,25 @@ class RunLog:
 
     def flush(self) -> None:
         """Close the current chunk and hand everything to the OS (a killed process keeps it)."""
-        if self._writer is not None and not self._broken:
-            self._guarded(self._writer.flush)
-            self._last_flush = time.monotonic()
+        self._flush_blocks()
+        self._out.flush()
 
     # ------------------------------------------------------------ channels
 
     def joint_state(self, state: JointState) -> bool:
-        """Log a measured state (downsampled to ``joint_rate``); True if it was written."""
+        """Log a measured state (downsampled to ``joint_rate``) into the current block (and, at
+        ``plot_rate``, as JSON for plots); True if it was taken."""
         t = state.t
         if not self._down["joint"].due("/joint_states", t):
             return False
         ns = self._ns(t)
-        return self._put("/joint_states", t, ns, self._enc.joint_state(state, ns))
+        if self._scene is not None:
+            self._scene.joint_state(state, ns, self._put)
+        if self._plot and self._down["plot"].due("/joint_states", t):
+            self._put("/joint_states", t, ns, self._enc.joint_state(state, ns))
+        block = self._blocks[0]
+        row = (state.q, state.dq, state.tau, state.temperature)
+        return self._sample(block, "/joint_states/block", t, block.add(t, row, state.fresh))
 
     def joint_command(
         self, t: float, command: JointCommand, applied: ArrayLike | None = None
@@ -291,8 +254,30 @@ class RunLog:
         """Log a command and the torque it applied (downsampled to ``command_rate``)."""
         if not self._down["command"].due("/joint_commands", t):
             return False
-        ns = self._ns(t)
-        return self._put("/joint_commands", t, ns, self._enc.joint_command(t, command, applied, ns))
+        if self._plot and self._down["plot"].due("/joint_commands", t):
+            ns = self._ns(t)
+            self._put("/joint_commands", t, ns, self._enc.joint_command(t, command, applied, ns))
+        c = command
+        block = self._blocks[1]
+        full = block.add(t, (c.tau_ff, c.q, c.dq, c.kp, c.kd, applied))
+        return self._sample(block, "/joint_commands/block", t, full)
+
+    def _sample(self, block: BlockBuffer, topic: str, t: float, full: bool) -> bool:
+        if not self.is_open:
+            self._require_start()
+        if t > self._t:
+            self._t = t
+        return self._put_block(block, topic) if full else True
+
+    def _put_block(self, block: BlockBuffer, topic: str) -> bool:
+        t0 = block.t0
+        return self._put(topic, t0, self._ns(t0), block.encode())
+
+    def _flush_blocks(self) -> None:
+        """Write the partly filled blocks (before a flush, an event, the end of the log)."""
+        for block, topic in zip(self._blocks, _BLOCK_TOPICS, strict=True):
+            if block.n:
+                self._put_block(block, topic)
 
     def tool_pose(self, arm: str, t: float, T: ArrayLike, frame_id: str = "body") -> bool:
         """Log an arm's tool pose, a 4x4 homogeneous transform (downsampled to ``pose_rate``)."""
@@ -306,7 +291,10 @@ class RunLog:
         topic = object_pose_topic(name)
         if not self._down["pose"].due(topic, t):
             return False
-        return self._write(topic, t, msg.pose_message(t, T, frame_id, self._stamp(t)))
+        m = msg.pose_message(t, T, frame_id, self._stamp(t))
+        if self._scene is not None:
+            self._scene.object_pose(name, m)
+        return self._write(topic, t, m)
 
     def event(
         self,
@@ -366,45 +354,10 @@ class RunLog:
         )
         return True
 
-    def plan(self, plan: Any, t: float | None = None) -> None:
-        """Log the compiled plan tree (anything :func:`messages.to_jsonable` understands)."""
-        self._document("/plan", "plan", plan, t)
-
-    def report(self, report: Any, t: float | None = None) -> None:
-        """Log the final report."""
-        self._document("/report", "report", report, t)
-
-    def _document(self, topic: str, key: str, obj: Any, t: float | None) -> None:
-        value = msg.to_jsonable(obj)
-        if not isinstance(value, dict):
-            raise InvalidInputError(
-                f"telemetry: the {key} must be a JSON object, got {value!r:.60}"
-            )
-        t = self._t if t is None else t
-        self._write(topic, t, {"timestamp": self._stamp(t), "t": t, key: value})
-        self.flush()
-
-    def metadata(
-        self,
-        *,
-        backend: str,
-        recipe: str | Path | None = None,
-        git_sha: str | None = None,
-        details: Mapping[str, Any] | None = None,
-    ) -> None:
-        """Log ``/run`` (and the same as an MCAP metadata record ``yori.run``)."""
-        from yori.telemetry.runinfo import run_info
-
-        info = run_info(self._require_start(), self.joint_names, backend, recipe, git_sha, details)
-        self._write("/run", 0.0, info)
-        flat = {k: v if isinstance(v, str) else json.dumps(v) for k, v in info.items()}
-        self._guarded(lambda: self._writer.add_metadata("yori.run", flat))
-        self.flush()
-
     # ------------------------------------------------------------ internals
 
     def _require_start(self) -> int:
-        if self._writer is None or self.start_ns is None:
+        if not self.is_open or self.start_ns is None:
             raise RunLogError(f"the run log {self.path} is not open (use it as a context manager)")
         return self.start_ns
 
@@ -417,71 +370,28 @@ class RunLog:
     def _stamp(self, t: float) -> dict[str, int]:
         return msg.stamp(self._ns(t))
 
-    def _channel(self, topic: str) -> int:
-        spec = channel_for_topic(topic)
-        schema_id = self._schemas.get(spec.schema_name)
-        if schema_id is None:
-            schema_id = self._writer.register_schema(
-                spec.schema_name, SCHEMA_ENCODING, schema_bytes(spec.schema_name)
-            )
-            self._schemas[spec.schema_name] = schema_id
-        cid: int = self._writer.register_channel(topic, MESSAGE_ENCODING, schema_id)
-        self._channels[topic] = cid
-        return cid
-
     def _write(self, topic: str, t: float, message: Mapping[str, Any]) -> bool:
         ns = self._ns(t)
         return self._put(topic, t, ns, msg.dumps(message))
 
     def _put(self, topic: str, t: float, ns: int, data: bytes) -> bool:
         """Add one encoded message (the hot path: keep it lean)."""
-        if self._writer is None:
+        if not self.is_open:
             self._require_start()
-
-        def add() -> None:
-            cid = self._channels.get(topic)
-            if cid is None:
-                cid = self._channel(topic)
-            self._writer.add_message(cid, ns, data, ns)
-
-        if not self._guarded(add, droppable=topic in _SAMPLED or topic.endswith("/pose")):
+        droppable = topic in _SAMPLED or topic.endswith("/pose")
+        if not self._out.put(topic, ns, data, droppable):
             return False
-        self._counts[topic] = self._counts.get(topic, 0) + 1
         if t > self._t:
             self._t = t
-        if time.monotonic() - self._last_flush >= self._flush_interval:
-            self.flush()
         return True
 
     def _guarded(self, fn: Any, droppable: bool = False) -> bool:
-        """Run one writer mutation with signals held (or queue it for the writer thread, where
-        a full queue drops a ``droppable`` sample); a failure marks the writer broken. Returns
-        whether the mutation was taken."""
-        if self._broken:
-            raise RunLogError(f"the run log {self.path} failed earlier; it is closed as it is")
-        worker = self._worker
-        if worker is not None:
-            if worker.error is not None:
-                self._broken = True
-                raise RunLogError(f"cannot write the run log {self.path}: {worker.error}")
-            return worker.submit(fn, droppable)
-        hold = self._hold
-        hold.busy = True
-        try:
-            fn()
-        except BaseException as exc:
-            self._broken = True
-            if isinstance(exc, OSError):
-                raise RunLogError(f"cannot write the run log {self.path}: {exc}") from exc
-            raise
-        finally:
-            hold.busy = False
-        if hold.pending and not hold.closing:
-            hold.release()
-        return True
+        """One writer mutation through the stream (signals held, or the writer thread)."""
+        return self._out.guarded(fn, droppable)
 
 
-_SAMPLED = frozenset({"/joint_states", "/joint_commands"})
+_BLOCK_TOPICS = ("/joint_states/block", "/joint_commands/block")
+_SAMPLED = frozenset({"/joint_states", "/joint_commands", *_BLOCK_TOPICS})
 """Topics whose messages a full writer queue may drop (and every ``.../pose``); appliance
 statuses carry discrete changes and are never dropped."""
 
