@@ -21,9 +21,7 @@ OVERSIZED_MODULES: dict[str, str] = {
     # Modules still over the limit whose split is under way (issue 14, "No module over ~400
     # lines"). Each entry must still be over the limit: once its split lands, the test asks
     # for it to be taken off this list.
-    "telemetry/writer.py": "issue 14: split of the MCAP writer",
     "engine/runtime/executor.py": "issue 14: split of the executor",
-    "engine/validation/physics.py": "issue 14: split of the physics level",
 }
 """Path (under ``src/yori``) -> why it is still allowed to be over :data:`MAX_MODULE_LINES`."""
 

@@ -20,9 +20,16 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from yori.exceptions import InvalidInputError
+from yori.exceptions import InvalidInputError, YoriError
 
-__all__ = ["BACKENDS", "Drill", "check_backend_options", "drill_report", "make_backend"]
+__all__ = [
+    "BACKENDS",
+    "Drill",
+    "check_backend_options",
+    "drill_report",
+    "make_backend",
+    "stop_after_startup_fault",
+]
 
 SILENT_SPAN = 0.05
 """Seconds a ``silent`` node stays quiet."""
@@ -246,3 +253,34 @@ def bus_report(backend: Any) -> dict[str, Any]:
             }
         out[bus.name] = entry
     return out
+
+
+def stop_after_startup_fault(backend: Any, reason: str) -> None:
+    """A bus that failed to start leaves the others enabled: damp and disable those too."""
+    drivers = getattr(backend, "drivers", None)
+    if not drivers:
+        return
+    import logging
+
+    import numpy as np
+
+    from yori.hardware.bear.driver import BusStatus
+
+    why = f"start-up fault: {reason}"
+    try:
+        for d in drivers:
+            d.safe_stop(why)
+        for _ in range(2 * backend.limits.damping_ticks + 10):  # tick each bus until torque off
+            live = [d for d in drivers if d.status is not BusStatus.DISABLED]
+            if not live:
+                break
+            for d in live:
+                try:
+                    d.send(np.zeros(len(d.nodes)))
+                    d.collect()
+                except YoriError as exc:  # the faulted bus may refuse frames; tick the others
+                    logging.getLogger(__name__).warning("%s: %s", d.name, exc)
+            if hasattr(backend, "note"):
+                backend.note()
+    finally:
+        backend.close()

@@ -192,7 +192,12 @@ def _execute(
 
     Long because every way a run can end (completed, interrupted, terminated, a start-up
     fault) writes its report in the same place, around one log."""
-    from yori.commands._execute_backends import bus_report, drill_report, make_backend
+    from yori.commands._execute_backends import (
+        bus_report,
+        drill_report,
+        make_backend,
+        stop_after_startup_fault,
+    )
     from yori.robot.description import load_description
     from yori.telemetry.ownership import write_text_atomic
     from yori.telemetry.scene import cell_scene
@@ -243,7 +248,7 @@ def _execute(
             except YoriError as exc:  # a start-up fault (bus missing, enable refused), ...
                 if getattr(backend, "drivers", None):
                     log.event("safe_stop", message=f"start-up fault: {exc}")
-                    _stop_after_startup_fault(backend, str(exc))
+                    stop_after_startup_fault(backend, str(exc))
                 report = _error_report(cell, log, exc)
                 report.update(buses=bus_report(backend), drills=drill_report(drills, log.t))
                 log.report(report)
@@ -312,37 +317,6 @@ def _summary(cell: Any, result: Any, report: dict[str, Any], log: Path, path: Pa
     for d in silent:
         print(f"drill {d['drill']} did not fire: {d['reason']}", file=sys.stderr)
     return _exit_code(result, report)
-
-
-def _stop_after_startup_fault(backend: Any, reason: str) -> None:
-    """A bus that failed to start leaves the others enabled: damp and disable those too."""
-    drivers = getattr(backend, "drivers", None)
-    if not drivers:
-        return
-    import logging
-
-    import numpy as np
-
-    from yori.hardware.bear.driver import BusStatus
-
-    why = f"start-up fault: {reason}"
-    try:
-        for d in drivers:
-            d.safe_stop(why)
-        for _ in range(2 * backend.limits.damping_ticks + 10):  # tick each bus until torque off
-            live = [d for d in drivers if d.status is not BusStatus.DISABLED]
-            if not live:
-                break
-            for d in live:
-                try:
-                    d.send(np.zeros(len(d.nodes)))
-                    d.collect()
-                except YoriError as exc:  # the faulted bus may refuse frames; tick the others
-                    logging.getLogger(__name__).warning("%s: %s", d.name, exc)
-            if hasattr(backend, "note"):
-                backend.note()
-    finally:
-        backend.close()
 
 
 def _abort_report(cell: Any, log: Any, status: str, reason: str) -> dict[str, Any]:

@@ -9,7 +9,19 @@ known). A step back in time restarts the key. ``period`` 0 keeps everything.
 
 from __future__ import annotations
 
-__all__ = ["Downsampler"]
+__all__ = ["Downsampler", "downsamplers"]
+
+
+def downsamplers(**rates: float | None) -> dict[str, Downsampler]:
+    """One :class:`Downsampler` per named rate (Hz; None keeps every sample).
+
+    Raises :class:`~yori.exceptions.InvalidInputError` for a rate that is not positive."""
+    from yori.exceptions import InvalidInputError
+
+    for name, rate in rates.items():
+        if rate is not None and not rate > 0:
+            raise InvalidInputError(f"{name}_rate must be positive or None, got {rate}")
+    return {k: Downsampler(1.0 / r if r else 0.0) for k, r in rates.items()}
 
 
 class Downsampler:

@@ -66,6 +66,26 @@ class LogScanner:
         lo, hi = self.times.get(topic, (record.log_time, record.log_time))
         self.times[topic] = (min(lo, record.log_time), max(hi, record.log_time))
 
+    def _message(self, channels: dict[int, tuple[str, str]], record: Any) -> LogMessage | None:
+        """The message of one MCAP message record (counted), or None when it is on an unknown
+        channel, a topic not asked for, or not JSON/blocks (e.g. the protobuf 3D channels)."""
+        found = channels.get(record.channel_id)
+        if found is None:
+            return None
+        topic, encoding = found
+        self._count(topic, encoding, record)
+        if self.topics is not None and topic not in self.topics:
+            return None
+        if encoding == BLOCK_ENCODING:
+            return LogMessage(topic, record.log_time, {}, record.data)
+        if encoding != "json":
+            return None
+        try:
+            data = json.loads(record.data)
+        except ValueError:
+            return None
+        return LogMessage(topic, record.log_time, data)
+
     def __iter__(self) -> Iterator[LogMessage]:
         require("mcap")
         from mcap import records as rec
@@ -109,23 +129,9 @@ class LogScanner:
                 if isinstance(record, rec.Channel):
                     channels[record.id] = (record.topic, record.message_encoding)
                 elif isinstance(record, rec.Message):
-                    found = channels.get(record.channel_id)
-                    if found is None:
-                        continue
-                    topic, encoding = found
-                    self._count(topic, encoding, record)
-                    if self.topics is not None and topic not in self.topics:
-                        continue
-                    if encoding == BLOCK_ENCODING:
-                        yield LogMessage(topic, record.log_time, {}, record.data)
-                        continue
-                    if encoding != "json":
-                        continue
-                    try:
-                        data = json.loads(record.data)
-                    except ValueError:
-                        continue
-                    yield LogMessage(topic, record.log_time, data)
+                    message = self._message(channels, record)
+                    if message is not None:
+                        yield message
                 elif isinstance(record, rec.Metadata):
                     self.metadata[record.name] = dict(record.metadata)
                 elif isinstance(record, rec.Footer):

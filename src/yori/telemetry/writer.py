@@ -38,7 +38,7 @@ from yori.telemetry import messages as msg
 from yori.telemetry.abort import record_abort
 from yori.telemetry.blocks import BLOCK_ENCODING, BlockBuffer
 from yori.telemetry.documents import DocumentChannels
-from yori.telemetry.downsample import Downsampler
+from yori.telemetry.downsample import downsamplers
 from yori.telemetry.ownership import LogClaim
 from yori.telemetry.scene_log import SceneChannels
 from yori.telemetry.schemas import EventKind, object_pose_topic, tool_pose_topic
@@ -86,22 +86,18 @@ class RunLog(DocumentChannels):
     ) -> None:
         if compression not in COMPRESSION:
             raise InvalidInputError(f"compression {compression!r}: choose one of {COMPRESSION}")
-        rates = {
-            "joint": joint_rate,
-            "command": command_rate,
-            "pose": pose_rate,
-            "appliance": appliance_rate,
-            "plot": plot_rate,
-        }
-        for name, rate in rates.items():
-            if rate is not None and not rate > 0:
-                raise InvalidInputError(f"{name}_rate must be positive or None, got {rate}")
         self.path = Path(path)
         self.claim = claim if claim is not None else LogClaim(self.path)
         """The lock and ``.part`` file of this path (:mod:`.ownership`); may be taken early."""
         self.joint_names = tuple(joint_names)
         self.start_ns = start_ns
-        self._down = {k: Downsampler(1.0 / r if r else 0.0) for k, r in rates.items()}
+        self._down = downsamplers(
+            joint=joint_rate,
+            command=command_rate,
+            pose=pose_rate,
+            appliance=appliance_rate,
+            plot=plot_rate,
+        )
         self._enc = msg.FastEncoder(self.joint_names, digits)
         self._plot = plot_rate is not None
         width = 8 if digits > 9 else 4

@@ -21,7 +21,6 @@ Safe stop latches like a BEAR in damping mode (``torque_enable = 3``): once
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -40,6 +39,7 @@ from yori.hardware.backend import (
 from yori.hardware.sim.grip import SLIP_DEBOUNCE_S, GripWatch, Slip, body_friction, watch
 from yori.hardware.sim.options import SimOptions
 from yori.hardware.sim.scene import CompiledScene, compile_scene
+from yori.hardware.sim.wrenches import Wrench, apply_wrenches, tick_wrenches
 from yori.robot.description import ARMS, RobotDescription, load_description
 
 __all__ = ["MujocoBackend", "SimError"]
@@ -49,15 +49,6 @@ FloatArray = NDArray[np.float64]
 
 class SimError(HardwareError):
     """The simulation cannot do what was asked (not connected, unknown object, ...)."""
-
-
-@dataclass
-class _Wrench:
-    body: int
-    site: int | None
-    force: FloatArray
-    torque: FloatArray
-    ticks_left: int | None
 
 
 class MujocoBackend(Backend, SimulatedCell):
@@ -88,7 +79,7 @@ class MujocoBackend(Backend, SimulatedCell):
         self._applied = np.zeros(self.n)
         self._stopped: str | None = None
         self._stale_ticks = 0
-        self._wrenches: list[_Wrench] = []
+        self._wrenches: list[Wrench] = []
         self._held: dict[str, str] = {}
         self._sleep_policy: dict[int, int] = {}
         """Sleep policy of each held body's kinematic tree before it was welded."""
@@ -379,7 +370,7 @@ class MujocoBackend(Backend, SimulatedCell):
         body = int(scene.model.site_bodyid[site]) if site >= 0 else self.body_id(target)
         ticks = None if duration is None else max(1, round(duration / self.dt))
         self._wrenches.append(
-            _Wrench(
+            Wrench(
                 body=body,
                 site=site if site >= 0 else None,
                 force=np.asarray(force, dtype=float).copy(),
@@ -394,19 +385,7 @@ class MujocoBackend(Backend, SimulatedCell):
             self._data.xfrc_applied[:] = 0.0
 
     def _apply_wrenches(self) -> None:
-        data = self._data
-        data.xfrc_applied[:] = 0.0
-        for w in self._wrenches:
-            torque = w.torque
-            if w.site is not None:  # xfrc_applied acts at the body's centre of mass
-                torque = torque + np.cross(data.site_xpos[w.site] - data.xipos[w.body], w.force)
-            data.xfrc_applied[w.body, :3] += w.force
-            data.xfrc_applied[w.body, 3:] += torque
+        apply_wrenches(self._data, self._wrenches)
 
     def _tick_wrenches(self) -> None:
-        for w in self._wrenches:
-            if w.ticks_left is not None:
-                w.ticks_left -= 1
-        self._wrenches = [w for w in self._wrenches if w.ticks_left is None or w.ticks_left > 0]
-        if not self._wrenches:
-            self._data.xfrc_applied[:] = 0.0
+        self._wrenches = tick_wrenches(self._data, self._wrenches)
