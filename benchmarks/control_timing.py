@@ -4,7 +4,7 @@ Usage::
 
     python benchmarks/control_timing.py [--ticks 2000]
 
-Prints median and p99 in microseconds. States come from a recorded inverse-dynamics run of the
+Prints median and p99 in microseconds (MPC: median, p95, p99 in ms per solve). States come from a recorded inverse-dynamics run of the
 tracking sequence, so every controller sees realistic, changing inputs.
 """
 
@@ -22,7 +22,6 @@ from yori.control import (
     InverseDynamicsController,
     JerkMPCController,
     PDController,
-    Reference,
     SafetyGuard,
     TaskSpaceInverseDynamicsController,
     full_sampler,
@@ -49,7 +48,7 @@ def _time(fn: Callable[[int], object], n: int) -> tuple[float, float]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--ticks", type=int, default=2000)
-    ap.add_argument("--solves", type=int, default=50)
+    ap.add_argument("--solves", type=int, default=200)
     args = ap.parse_args()
     model = RobotModel.load(payloads={"left": 2.0}, armature=True)
     traj = sequence_trajectory(TRACKING_SEQUENCE, 3.0)
@@ -104,17 +103,22 @@ def main() -> None:
     for name, med, p99 in rows:
         print(f"{name:40s} {med:9.1f} {p99:9.1f}")
 
-    print(f"\nMPC solve (linearise + QP update + OSQP), {args.solves} warm-started solves (ms)")
-    print(f"{'horizon':>8s} {'median':>9s} {'p99':>9s} {'vars':>6s}")
-    for horizon in (10, 20, 50):
+    print(
+        f"\nMPC solve (linearise + QP), {args.solves} closed-loop solves 10 ms apart (ms);"
+        " 'condensed': the controller's path, 'bounded QP': OSQP forced"
+    )
+    print(f"{'horizon':>8s} {'path':>11s} {'median':>9s} {'p95':>9s} {'p99':>9s} {'vars':>6s}")
+    for horizon, condensed in ((10, True), (20, True), (50, True), (20, False)):
         mpc = JerkMPCController(model, traj, horizon=horizon, step=0.01)
-        mpc.solve(1.0, refs[0].q, refs[0].dq)  # setup
+        mpc.solve(0.0, refs[0].q, refs[0].dq, condensed=condensed)  # setup
         mpc.solve_times.clear()
         for k in range(args.solves):
-            r: Reference = refs[(10 * k) % len(refs)]
-            mpc.solve(r.t, states[(10 * k) % len(refs)].q, r.dq)
-        med, p99 = _stats(mpc.solve_times)
-        print(f"{horizon:8d} {med / 1e3:9.2f} {p99 / 1e3:9.2f} {mpc.layout.nz:6d}")
+            i = (10 * k) % len(refs)
+            mpc.solve(refs[i].t, states[i].q, states[i].dq, condensed=condensed)
+        ms = np.array(mpc.solve_times) * 1e3
+        med, p95, p99 = (float(np.percentile(ms, p)) for p in (50, 95, 99))
+        path = "condensed" if condensed else "bounded QP"
+        print(f"{horizon:8d} {path:>11s} {med:9.2f} {p95:9.2f} {p99:9.2f} {mpc.layout.nz:6d}")
 
 
 if __name__ == "__main__":

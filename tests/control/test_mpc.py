@@ -9,7 +9,7 @@ from tests.control.helpers import run, start_q
 from yori.control.experiments import TRACKING_SEQUENCE, sequence_trajectory
 from yori.control.loop import LoopStatus
 from yori.control.mpc import JerkMPCController, MPCBounds
-from yori.control.reference import Reference
+from yori.control.reference import Reference, full_sampler
 from yori.robot.model import RobotModel
 
 N = 11
@@ -74,3 +74,26 @@ def test_mpc_tracks_the_quintic_reference() -> None:
     assert result.recording is not None
     err = np.abs(result.recording.q - result.recording.q_ref)
     assert err.max() < 5e-3
+
+
+def test_condensed_minimiser_equals_the_bounded_qp_when_no_bound_is_active() -> None:
+    """Same linearisation, two solvers: the condensed CG minimiser and OSQP on the sparse QP."""
+    model = RobotModel.load(payloads={"left": 2.0})
+    traj = sequence_trajectory(TRACKING_SEQUENCE[:2], 1.0)
+    rng = np.random.default_rng(3)
+    fast = JerkMPCController(model, traj)
+    exact = JerkMPCController(model, traj, eps=1e-7, max_iter=20000)
+    sample = full_sampler(traj, model.joint_names)
+    for t0 in (0.3, 0.31, 0.32, 1.1):
+        q0 = sample(t0).q + rng.normal(0.0, 2e-3, N)
+        dq0 = sample(t0).dq + rng.normal(0.0, 2e-2, N)
+        a = fast.solve(t0, q0, dq0)
+        assert fast.last_status == "solved (no bound active)"
+        assert 0 < fast.last_iterations < 30  # preconditioned CG: a handful of steps
+        b = exact.solve(t0, q0, dq0, condensed=False)
+        assert a is not None and b is not None, exact.last_status
+        assert exact.last_status.startswith("solved")
+        np.testing.assert_allclose(a.a, b.a, atol=2e-3 * max(1.0, np.abs(b.a).max()))
+        np.testing.assert_allclose(a.q, b.q, atol=2e-5)
+        np.testing.assert_allclose(a.tau, b.tau, atol=1e-2)
+        np.testing.assert_allclose(a.q[0], q0, atol=1e-12)  # the initial state, exactly

@@ -26,6 +26,7 @@ from yori._optional import require
 from yori.control.controller import Controller
 from yori.control.gains import per_joint
 from yori.control.inverse_dynamics import TorsoSplit, rnea_split
+from yori.control.mpc_condensed import CondensedMPC
 from yori.control.mpc_qp import MPCBounds, MPCWeights, QPLayout, build_pattern, values
 from yori.control.reference import Reference, ReferenceSource, full_sampler
 from yori.hardware.backend import JointCommand, JointState
@@ -77,6 +78,8 @@ class JerkMPCController(Controller):
         kp: float = 100.0,
         kd: float = 20.0,
         control_dt: float = 0.001,
+        eps: float = 1e-4,
+        max_iter: int = 5000,
     ) -> None:
         self.model = model
         d = model.description
@@ -100,6 +103,8 @@ class JerkMPCController(Controller):
         self.kd = per_joint(kd, model.nq, "kd")
         self.control_dt = control_dt
         self.split = TorsoSplit(model)
+        self.eps, self.max_iter = eps, max_iter
+        self._condensed = CondensedMPC(self.layout, self.weights)
         self._solver: Any = None
         self._pattern: Any = None
         self.reset()
@@ -107,39 +112,91 @@ class JerkMPCController(Controller):
     def reset(self) -> None:
         self.plan: MPCPlan | None = None
         self.last_status = "not solved"
+        self.last_iterations = 0
         self.solve_times: list[float] = []
         self._tick = 0
         self._a_prev = np.zeros(self.model.nq)
-        self._x_prev: FloatArray | None = None
+        self._cache: dict[int, tuple[Reference, FloatArray]] = {}
 
     # the QP ------------------------------------------------------------------------------
-    def _linearise(self, t0: float) -> tuple[list[Reference], FloatArray, FloatArray, FloatArray]:
-        L, m = self.layout, self.model
-        refs = [self.sample(t0 + k * L.dt) for k in range(L.N + 1)]
-        jac = np.array([np.vstack([m.jacobian(r.q, f)[:3] for f in self.frames]) for r in refs[1:]])
-        mass = np.array([m.mass_matrix(r.q) for r in refs[:-1]])
-        bias = np.array([m.nonlinear(r.q, r.dq) for r in refs[:-1]])
-        return refs, jac, mass, bias
+    def _knots(self, t0: float) -> tuple[list[Reference], FloatArray]:
+        """The reference at the N+1 knots from ``t0`` and the bias ``h`` at the first N.
 
-    def solve(self, t0: float, q: FloatArray, dq: FloatArray) -> MPCPlan | None:
-        """Solve the horizon from (q, dq) at time ``t0``; the plan, or None if it failed."""
+        Knots are kept by time: a controller that solves once per step (``solve_every`` ticks
+        of ``control_dt`` = ``step``) samples and evaluates one new knot per solve.
+        """
+        L = self.layout
+        keys = [round((t0 + k * L.dt) * 1e6) for k in range(L.N + 1)]
+        for key in [k for k in self._cache if k < keys[0]]:
+            del self._cache[key]
+        out = []
+        for k, key in enumerate(keys):
+            if key not in self._cache:
+                r = self.sample(t0 + k * L.dt)
+                self._cache[key] = (r, self.model.nonlinear(r.q, r.dq))
+            out.append(self._cache[key])
+        return [r for r, _ in out], np.array([h for _, h in out[:-1]])
+
+    def solve(
+        self, t0: float, q: FloatArray, dq: FloatArray, *, condensed: bool = True
+    ) -> MPCPlan | None:
+        """Solve the horizon from (q, dq) at time ``t0``; the plan, or None if it failed.
+
+        Linearisation: the task Jacobian and the mass matrix at the first knot, held over the
+        horizon (:mod:`yori.control.mpc_condensed`); the bias at every knot. The condensed
+        minimiser is the answer when it keeps every bound; otherwise OSQP solves the bounded
+        QP, warm-started from it, within ``max_iter`` iterations at ``eps`` (abs and rel).
+        ``condensed=False`` always solves the bounded QP (the same optimum when no bound is
+        active: tests and benchmarks compare the two).
+        """
+        start = time.perf_counter()
+        refs, bias = self._knots(t0)
+        m = self.model
+        jac = np.vstack([m.jacobian(refs[0].q, f)[:3] for f in self.frames])
+        mass = m.mass_matrix(refs[0].q)
+        ref = (
+            np.array([r.q for r in refs[1:]]),
+            np.array([r.dq for r in refs[1:]]),
+            np.array([r.ddq for r in refs[:-1]]),
+        )
+        free = self._condensed.minimise(jac, mass, (q, dq), self._a_prev, ref)
+        tau = free.a @ mass.T + bias
+        if condensed and free.within(self.bounds, tau):
+            self.solve_times.append(time.perf_counter() - start)
+            self.last_status = "solved (no bound active)"
+            self.last_iterations = self._condensed.iterations
+            return MPCPlan(t0, self.layout.dt, free.q, free.dq, free.a, tau)
+        plan = self._solve_bounded(t0, refs, jac, mass, bias, free.stacked(), (q, dq))
+        self.solve_times.append(time.perf_counter() - start)
+        return plan
+
+    def _solve_bounded(
+        self,
+        t0: float,
+        refs: list[Reference],
+        jac: FloatArray,
+        mass: FloatArray,
+        bias: FloatArray,
+        guess: FloatArray,
+        x0: tuple[FloatArray, FloatArray],
+    ) -> MPCPlan | None:
+        """The bounded QP on OSQP (one sparsity pattern: set up once, then values only)."""
         osqp = require("osqp")
         L, w, n, N = self.layout, self.weights, self.layout.n, self.layout.N
-        start = time.perf_counter()
-        refs, jac, mass, bias = self._linearise(t0)
-        p_vals, a_vals = values(L, w, jac, mass)
+        jacs = np.broadcast_to(jac, (N, *jac.shape))
+        masses = np.broadcast_to(mass, (N, n, n))
+        p_vals, a_vals = values(L, w, jacs, masses)
         c = np.zeros(L.nz)
+        hq = w.task * jac.T @ jac + w.joint * np.eye(n)
         for k in range(1, N + 1):
-            s = w.terminal if k == N else 1.0
-            hq = 2.0 * s * (w.task * jac[k - 1].T @ jac[k - 1] + w.joint * np.eye(n))
-            c[L.q(k)] = -hq @ refs[k].q
-            c[L.v(k)] = -2.0 * s * w.velocity * refs[k].dq
-        wj = w.jerk / L.dt**2
+            s = 2.0 * (w.terminal if k == N else 1.0)
+            c[L.q(k)] = -s * hq @ refs[k].q
+            c[L.v(k)] = -s * w.velocity * refs[k].dq
+        ha = 2.0 * w.torque * mass.T @ mass
         for k in range(N):
-            ha = 2.0 * w.torque * mass[k].T @ mass[k]
             c[L.a(k)] = -ha @ refs[k].ddq
-        c[L.a(0)] += -2.0 * wj * self._a_prev
-        lo, hi = self._bounds(q, dq, bias)
+        c[L.a(0)] += -2.0 * (w.jerk / L.dt**2) * self._a_prev
+        lo, hi = self._bounds(*x0, bias)
         if self._solver is None:
             p_pat, a_pat, _ = build_pattern(L)
             self._pattern = (p_pat, a_pat)
@@ -152,27 +209,24 @@ class JerkMPCController(Controller):
                 hi,
                 warm_starting=True,
                 verbose=False,
-                eps_abs=1e-4,
-                eps_rel=1e-4,
-                max_iter=20000,
+                eps_abs=self.eps,
+                eps_rel=self.eps,
+                max_iter=self.max_iter,
                 polishing=True,
             )
         else:
             p_pat, a_pat = self._pattern
             self._solver.update(q=c, l=lo, u=hi, Px=p_vals[p_pat.perm], Ax=a_vals[a_pat.perm])
-            if self._x_prev is not None:
-                self._solver.warm_start(x=self._x_prev)
+        self._solver.warm_start(x=guess)
         res = self._solver.solve(raise_error=False)
-        self.solve_times.append(time.perf_counter() - start)
         self.last_status = str(res.info.status)
-        if res.x is None or not str(res.info.status).startswith("solved"):
+        self.last_iterations = int(res.info.iter)
+        if res.x is None or not self.last_status.startswith("solved"):
             return None
         z = np.asarray(res.x, dtype=float)
-        self._x_prev = z
         xs = z[: L.n_state].reshape(N + 1, 2 * n)
         acc = z[L.n_state :].reshape(N, n)
-        tau = np.einsum("kij,kj->ki", mass, acc) + bias
-        return MPCPlan(t0, L.dt, xs[:, :n], xs[:, n:], acc, tau)
+        return MPCPlan(t0, L.dt, xs[:, :n], xs[:, n:], acc, acc @ mass.T + bias)
 
     def _bounds(
         self, q: FloatArray, dq: FloatArray, bias: FloatArray
