@@ -18,6 +18,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from enum import StrEnum
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -28,7 +29,7 @@ from yori.control.reference import Reference, ReferenceSource, full_sampler
 from yori.control.safety import SafetyGuard
 from yori.hardware.backend import Backend, JointCommand, JointState
 
-__all__ = ["ControlLoop", "LoopResult", "LoopStatus", "Recording"]
+__all__ = ["ControlLoop", "LoopResult", "LoopStatus", "Recording", "TickStrategy"]
 
 FloatArray = NDArray[np.float64]
 TickHook = Callable[[int, JointState], None]
@@ -37,6 +38,8 @@ TickHook = Callable[[int, JointState], None]
 class LoopStatus(StrEnum):
     COMPLETED = "completed"
     FAULTED = "faulted"
+    STOPPED = "stopped"
+    """The run's strategy stopped it before a write, with no guard finding (it winds down)."""
 
 
 @dataclass(frozen=True)
@@ -60,6 +63,39 @@ class LoopResult:
     max_tick_s: float
     """Longest compute time of one tick (read + compute + guard + write), seconds."""
     recording: Recording | None = None
+
+
+class TickStrategy(Protocol):
+    """What a run does around the loop's read -> compute -> guard -> write (one per run).
+
+    :meth:`ControlLoop.run` drives a controller along a reference with one; the engine's
+    executor drives its runner tree (step events, segment actions, appliances, fast-forward)
+    with another, so both share one loop, one guard and one damping stop.
+    """
+
+    name: str
+    """The controller (or law) that computes the commands, for the loop's events."""
+
+    def reference(self, k: int, t: float, state: JointState) -> Reference:
+        """This tick's reference, after the state was read (the run's own per-tick work)."""
+        ...
+
+    def command(self, state: JointState, reference: Reference) -> JointCommand:
+        """The command the guard checks and the backend receives."""
+        ...
+
+    def vet(self, t: float, fault: FaultEvent | None, backend_faults: list[Any]) -> bool:
+        """Told the guard's finding and the backend's faults; True stops the run before the
+        write (with no finding: a stop the run itself asks for)."""
+        ...
+
+    def written(self, k: int, t: float, state: JointState, command: JointCommand) -> bool:
+        """After the write; True when the run is over."""
+        ...
+
+    def next_tick(self, k: int) -> int:
+        """The tick index to continue from (``k``; later where a run skips idle time)."""
+        ...
 
 
 class ControlLoop:
@@ -98,90 +134,127 @@ class ControlLoop:
         duration: float | None = None,
         on_tick: TickHook | None = None,
     ) -> LoopResult:
-        """Run until ``duration`` (default: the reference's) or the first fault.
-
-        Long because pacing, guard, logging and the fault path share the loop's per-tick state."""
-        backend, dt = self.backend, self.backend.dt
-        sample = _sampler(reference, backend.joint_names)
+        """Run until ``duration`` (default: the reference's) or the first fault."""
+        sample = _sampler(reference, self.backend.joint_names)
         if duration is None:
             duration = float(getattr(reference, "duration", 0.0))
-        n_ticks = round(duration / dt)
         controller.reset()
+        return self.drive(
+            _Follow(controller, sample, round(duration / self.backend.dt), on_tick),
+            ticks=round(duration / self.backend.dt),
+        )
+
+    def drive(
+        self,
+        strategy: TickStrategy,
+        *,
+        ticks: int | None = None,
+        stop_on_fault: bool = True,
+        stop_on_exception: bool = True,
+    ) -> LoopResult:
+        """Tick ``strategy`` until it is over, ``ticks`` ticks ran, or the first fault.
+
+        On a fault the loop emits it and, with ``stop_on_fault``, runs :meth:`damping_stop`;
+        a run that first winds down on its own (the executor cancels its steps) passes False
+        and calls :meth:`damping_stop` itself. An exception safe-stops the backend (unless the
+        run stops it itself: ``stop_on_exception=False``) and propagates. Long because pacing, guard, recording and the fault path share the loop's
+        per-tick state."""
+        backend, dt = self.backend, self.backend.dt
         self.guard.reset()
         log: list[tuple[float, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]] = []
-        misses, worst, fault = 0, 0.0, None
-        self._emit(LoopEvent(0.0, LoopEventKind.STARTED, controller.name))
+        misses, worst, fault, k, stopped = 0, 0.0, None, 0, False
+        self._emit(LoopEvent(0.0, LoopEventKind.STARTED, strategy.name))
         start = self.clock()
-        k = 0
         try:
-            for k in range(n_ticks):
+            while ticks is None or k < ticks:
                 tick_start = self.clock()
                 state = backend.read_state()
-                if on_tick is not None:
-                    on_tick(k, state)
-                ref = sample(k * dt)
-                command = controller.compute(state, ref)
-                fault = self.guard.check(state, command, ref, backend.faults())
-                if fault is not None:
+                ref = strategy.reference(k, k * dt, state)
+                command = strategy.command(state, ref)
+                backend_faults = backend.faults()
+                fault = self.guard.check(state, command, ref, backend_faults)
+                if strategy.vet(k * dt, fault, backend_faults) or fault is not None:
+                    stopped = True
                     break
                 backend.write_command(command)
                 if self.record:
-                    log.append(
-                        (
-                            k * dt,
-                            state.q,
-                            state.dq,
-                            command.effort(state.q, state.dq),
-                            ref.q,
-                            ref.dq,
-                        )
-                    )
+                    applied = command.effort(state.q, state.dq)
+                    log.append((k * dt, state.q, state.dq, applied, ref.q, ref.dq))
                 now = self.clock()
                 worst = max(worst, now - tick_start)
+                if strategy.written(k, k * dt, state, command):
+                    break
                 if self.paced:
                     deadline = start + (k + 1) * dt
                     if now > deadline:
                         misses += 1
                     else:
                         self.sleep(deadline - now)
-            else:
-                k = n_ticks
+                k = strategy.next_tick(k) + 1
         except BaseException:
-            backend.safe_stop("control loop interrupted by an exception")
+            if stop_on_exception:
+                backend.safe_stop("control loop interrupted by an exception")
             raise
         recording = _stack(log) if self.record else None
+        if fault is None and stopped:
+            return LoopResult(LoopStatus.STOPPED, k, None, misses, worst, recording)
         if fault is None:
-            self._emit(LoopEvent(k * dt, LoopEventKind.COMPLETED, controller.name, k, misses))
-            return LoopResult(LoopStatus.COMPLETED, k, None, misses, worst, recording)
+            ends = k if ticks is not None and k >= ticks else k + 1
+            self._emit(LoopEvent(ends * dt, LoopEventKind.COMPLETED, strategy.name, ends, misses))
+            return LoopResult(LoopStatus.COMPLETED, ends, None, misses, worst, recording)
         self._emit(fault)
-        self._emit(
-            LoopEvent(k * dt, LoopEventKind.FAULTED, controller.name, k, misses, fault.reason)
-        )
-        self._damping_stop(fault)
-        self._emit(
-            LoopEvent(
-                (k + self.stop_ticks) * dt,
-                LoopEventKind.STOPPED,
-                controller.name,
-                k,
-                misses,
-                fault.reason,
-            )
-        )
+        name = strategy.name
+        self._emit(LoopEvent(k * dt, LoopEventKind.FAULTED, name, k, misses, fault.reason))
+        if stop_on_fault:
+            self.damping_stop(f"{fault.code}: {fault.reason}")
+            stop_t = (k + self.stop_ticks) * dt
+            self._emit(LoopEvent(stop_t, LoopEventKind.STOPPED, name, k, misses, fault.reason))
         return LoopResult(LoopStatus.FAULTED, k, fault, misses, worst, recording)
 
-    def _damping_stop(self, fault: FaultEvent) -> None:
-        """Damping command for ``stop_duration``, then the backend's own safe stop."""
+    def damping_stop(self, reason: str, ticks: int | None = None) -> None:
+        """The damping command for ``ticks`` (default ``stop_duration``), then the backend's
+        own safe stop with ``reason``."""
         backend = self.backend
         command = JointCommand.damping(backend.n, self.guard.limits.damping_gain)
         try:
-            for _ in range(self.stop_ticks):
+            for _ in range(self.stop_ticks if ticks is None else ticks):
                 backend.read_state()
                 backend.write_command(command)
                 if self.paced:
                     self.sleep(backend.dt)
         finally:
-            backend.safe_stop(f"{fault.code}: {fault.reason}")
+            backend.safe_stop(reason)
+
+
+class _Follow:
+    """:meth:`ControlLoop.run`'s strategy: a controller along a sampled reference."""
+
+    def __init__(
+        self,
+        controller: Controller,
+        sample: Callable[[float], Reference],
+        ticks: int,
+        on_tick: TickHook | None,
+    ) -> None:
+        self.controller, self.sample, self.ticks, self.on_tick = controller, sample, ticks, on_tick
+        self.name = controller.name
+
+    def reference(self, k: int, t: float, state: JointState) -> Reference:
+        if self.on_tick is not None:
+            self.on_tick(k, state)
+        return self.sample(t)
+
+    def command(self, state: JointState, reference: Reference) -> JointCommand:
+        return self.controller.compute(state, reference)
+
+    def vet(self, t: float, fault: FaultEvent | None, backend_faults: list[Any]) -> bool:
+        return False
+
+    def written(self, k: int, t: float, state: JointState, command: JointCommand) -> bool:
+        return False
+
+    def next_tick(self, k: int) -> int:
+        return k
 
 
 def _sampler(

@@ -60,7 +60,12 @@ class ControlKind(enum.StrEnum):
     """How a segment controls an arm's joints."""
 
     STIFF = "stiff"
+    """Inverse dynamics (computed torque), the waist torque split between the arms."""
     COMPLIANT = "compliant"
+    """Task-space impedance with the synchronisation force (a press force fed forward)."""
+    MPC = "mpc"
+    """The jerk-optimised MPC (``yori.control.mpc``) over the segment's own trajectory, for
+    dynamic skills (``controller: mpc`` in a step's params)."""
 
 
 class ActionKind(enum.StrEnum):
@@ -80,13 +85,17 @@ class ControlMode:
     """How an arm is controlled during a segment (seed 3.2: stiff transport, compliant grasp).
 
     ``stiff``: inverse dynamics (computed torque) with high joint gains. ``compliant``:
-    impedance with the given Cartesian stiffness (N/m) at the tool point.
+    impedance with the given Cartesian stiffness (N/m) at the tool point. ``mpc``: the
+    jerk-optimised MPC, which looks ahead along ``preview`` (the segment's trajectory, time
+    from the segment's start).
     """
 
     kind: ControlKind = ControlKind.STIFF
     stiffness: float = 3000.0
     press_force: float = 0.0
     """Constant downward force (N) at the tool point, e.g. the squeegee pressing on the pan."""
+    preview: Trajectory | None = field(default=None, compare=False, repr=False)
+    """``mpc``: the reference the MPC's horizon looks ahead along (not part of equality)."""
 
     @classmethod
     def stiff(cls) -> ControlMode:
@@ -95,6 +104,10 @@ class ControlMode:
     @classmethod
     def compliant(cls, stiffness: float = 400.0, press_force: float = 0.0) -> ControlMode:
         return cls(ControlKind.COMPLIANT, float(stiffness), float(press_force))
+
+    @classmethod
+    def mpc(cls, preview: Trajectory) -> ControlMode:
+        return cls(ControlKind.MPC, preview=preview)
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,8 @@
 
 :class:`CommandLaw` turns the runtime's reference into joint torques: inverse dynamics on every
 joint with the model of what each arm carries, and the task-space impedance law on the joints
-of a compliant arm (a known press force fed forward as ``J^T F``). Gains, the compliant arm and
+of a compliant arm (a known press force fed forward as ``J^T F``), and the jerk-optimised MPC
+on the joints of an arm whose segment asks for it (:mod:`yori.engine.runtime.mpc_arms`). Gains, the compliant arm and
 the guard's limits come from one :class:`~yori.control.profile.ControlProfile`, the same for
 every backend and for validation. Controllers are built once per (payload, compliance)
 combination and reused: cheap, but not free at 1 kHz.
@@ -17,6 +18,7 @@ import numpy as np
 from yori.control.inverse_dynamics import InverseDynamicsController
 from yori.control.profile import ControlProfile
 from yori.engine.runtime.handover import Handover
+from yori.engine.runtime.mpc_arms import MPCArms
 from yori.hardware.backend import JointCommand
 from yori.robot.model import RobotModel
 from yori.skills.context import PlanContext, Runtime
@@ -37,6 +39,9 @@ class CommandLaw:
         self._models: dict[tuple[Any, ...], RobotModel] = {}
         self._controllers: dict[Any, Any] = {}
         self._load_keys: dict[str, tuple[str, float]] = {}
+        self.mpc = MPCArms(self.arm_joints)
+        self.ticks: dict[str, dict[str, int]] = {"left": {}, "right": {}}
+        """Ticks per arm and controller kind (the run's report)."""
 
     def command(self, rt: Runtime) -> JointCommand:
         """This tick's torques (see the module docstring). Impedance gains: the rotational
@@ -53,6 +58,10 @@ class CommandLaw:
                 model, kp=self.profile.kp, kd=self.profile.kd
             )
         tau = stiff.compute(rt.state, ref).tau_ff
+        for arm, mode in rt.modes.items():
+            counts = self.ticks.setdefault(arm, {})
+            counts[str(mode.kind)] = counts.get(str(mode.kind), 0) + 1
+        self.mpc.apply(rt, model, ref, tau)
         compliant = {arm: m for arm, m in rt.modes.items() if m.kind == "compliant"}
         if not compliant:
             return JointCommand.torque(tau)
@@ -69,6 +78,13 @@ class CommandLaw:
             idx = self.arm_joints[arm]
             tau[idx] = tau_c[idx]
         return JointCommand.torque(tau)
+
+    def report(self) -> dict[str, object]:
+        """Which controller ran each arm, for how many ticks, and what the MPC did."""
+        return {
+            "ticks": {arm: dict(c) for arm, c in self.ticks.items()},
+            "mpc": {arm: use.summary() for arm, use in self.mpc.use.items()},
+        }
 
     def stiff_error(self, rt: Runtime) -> float:
         """Largest |q_ref - q| over the joints under stiff control (a compliant arm gives way

@@ -1,9 +1,12 @@
-"""The executor: runs a compiled plan on a backend in one 1 kHz control loop.
+"""The executor: runs a compiled plan on a backend in the 1 kHz :class:`ControlLoop`.
 
-Each tick: read the state, tick the runner tree (which writes the joint reference and each
-arm's control mode), compute the torque command -- inverse dynamics for stiff arms, task-space
-impedance for compliant ones, both with the payload each arm carries -- run the safety guard,
-write the command. Appliances advance at 50 Hz. Any fault (guard, backend, appliance) or an
+Each tick (the loop's read -> compute -> guard -> write, with the recipe's work as the loop's
+:class:`~yori.engine.runtime.recipe_ticks.RecipeTicks` strategy): read the state, tick the
+runner tree (which writes the joint reference and each arm's control mode), compute the torque
+command -- each arm's controller chosen by its segment's ``ControlMode``: inverse dynamics for
+stiff arms, task-space impedance for compliant ones, the jerk-optimised MPC for ``mpc`` ones,
+all with the payload each arm carries -- run the safety guard, write the command. Appliances
+advance at 50 Hz. Any fault (guard, backend, appliance) or an
 interrupt ends in a damping stop; every run writes its events (and, with a log, the MCAP
 channels) to the end.
 """
@@ -12,17 +15,18 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
+from yori.control.loop import ControlLoop
 from yori.control.profile import ControlProfile
-from yori.control.reference import Reference
-from yori.control.safety import SafetyGuard, SafetyLimits
+from yori.control.safety import SafetyGuard
 from yori.engine.runtime.command import CommandLaw
 from yori.engine.runtime.composites import make_runner
 from yori.engine.runtime.log_sink import LogSink
+from yori.engine.runtime.recipe_ticks import End, RecipeTicks
 from yori.engine.runtime.run import ExecutionOptions, ExecutionResult, RunStatus
 from yori.engine.runtime.runners import Runner, hold_all
 from yori.engine.runtime.stop_signals import (
@@ -31,41 +35,19 @@ from yori.engine.runtime.stop_signals import (
     restore_signals,
 )
 from yori.hardware.backend import Backend, BackendFault, JointCommand
-from yori.skills.base import Action, ControlMode, Status
+from yori.skills.base import Action, ControlMode
 from yori.skills.context import PlanContext, Runtime
 
 __all__ = ["ExecutionOptions", "ExecutionResult", "Executor", "RunStatus"]
 
-APPLIANCE_PERIOD = 0.02
-FAST_FORWARD_MIN = 0.5
-"""Shortest idle hold (s) worth fast-forwarding."""
 REST_VELOCITY = 2e-3
 """Largest |qvel| (rad/s, m/s) of any simulated dof for the cell to count as at rest."""
 STOP_TICKS = 300
-STEADY_STRIDES = 50
-"""Fast-forward strides (1 s) with every appliance status unchanged after which a wait jumps
-to its end: no heater, timer or dose is running, so no condition can come true meanwhile
-(O(1) wall time for a wait that only runs into its timeout)."""
 OBJECT_LOG_MOVE = 1e-3
 """An object's pose is logged again once any entry of it moved this much (m; rotation entries
 ~0.06 deg) since it was last logged ..."""
 OBJECT_LOG_KEEP = 1.0
 """... or this long (s) after: a resting object costs the log one message a second."""
-
-
-@dataclass
-class _End:
-    """How the run is ending, filled in by the tick that ends it."""
-
-    status: RunStatus = RunStatus.COMPLETED
-    reason: str = ""
-    fault: Any = None
-    done: bool = False
-    max_err: float = 0.0
-    next_appliance: float = 0.0
-
-    def finish(self, status: RunStatus, reason: str, fault: Any = None) -> None:
-        self.status, self.reason, self.fault, self.done = status, reason, fault, True
 
 
 class Executor:
@@ -99,6 +81,9 @@ class Executor:
         self._profile = ControlProfile.for_robot(ctx.planner.robot.description)
         self._law = CommandLaw(ctx, self._profile)
         self._objects_logged: dict[str, tuple[float, np.ndarray]] = {}
+        self._loop: ControlLoop | None = None
+        self._misses = 0
+        """Ticks that ended after their deadline (paced runs: ``realtime``)."""
 
     def _log_objects(self, backend: Backend, t: float) -> None:
         """Object poses of a simulated cell (a backend with ``objects``: hardware has no such
@@ -186,20 +171,19 @@ class Executor:
 
     # ---------------------------------------------------------------------------------------
     def run(self) -> ExecutionResult:
-        """Tick the plan until it ends, fails, faults or is interrupted; always a safe end."""
+        """Tick the plan on the :class:`ControlLoop` until it ends, fails, faults or is
+        interrupted; always a safe end."""
         wall0 = time.perf_counter()
         rt = self._runtime()
         tree: Runner = make_runner(self.root, self.factory)
-        guard = SafetyGuard(self._profile.limits, self.backend.joint_names)
-        end = _End()
-        k = 0
+        self._loop = loop = self._make_loop()
+        end = End()
         self._emit("run_started", 0.0, name=self.root.label)
         try:
-            while not end.done:
-                self._tick(rt, tree, guard, k, end)
-                if end.done:
-                    break
-                k = self._pace(rt, tree, k, wall0) + 1
+            result = loop.drive(
+                RecipeTicks(self, rt, tree, end), stop_on_fault=False, stop_on_exception=False
+            )
+            self._misses = result.deadline_misses
         except KeyboardInterrupt as exc:  # SIGINT, and SIGTERM/SIGHUP as yori.exceptions.Terminated
             terminated, end.reason = interrupt_reason(exc)
             end.status = RunStatus.TERMINATED if terminated else RunStatus.INTERRUPTED
@@ -219,6 +203,11 @@ class Executor:
             self.skipped,
         )
 
+    def _make_loop(self) -> ControlLoop:
+        """The run's loop: the profile's guard, paced by the clock only with ``realtime``."""
+        guard = SafetyGuard(self._profile.limits, self.backend.joint_names)
+        return ControlLoop(self.backend, guard, realtime=bool(self.options.realtime))
+
     def _runtime(self) -> Runtime:
         backend = self.backend
         state = backend.read_state()
@@ -237,44 +226,6 @@ class Executor:
         rt.validated = self.validated
         return rt
 
-    def _tick(self, rt: Runtime, tree: Runner, guard: SafetyGuard, k: int, end: _End) -> None:
-        """One control tick (module docstring); sets ``end`` when the run is over."""
-        backend = self.backend
-        rt.t = k * backend.dt
-        rt.state = backend.read_state()
-        if self.appliances is not None and rt.t >= end.next_appliance:
-            self._poll_appliances(rt)
-            end.next_appliance = rt.t + APPLIANCE_PERIOD
-        tree_status = tree.tick(rt)
-        command = self._law.command(rt)
-        ref = Reference(rt.t, rt.q_ref, rt.dq_ref, rt.ddq_ref)
-        backend_faults = backend.faults()
-        for bf in backend_faults:
-            self._fault(rt.t, bf)
-        f = guard.check(rt.state, command, ref, backend_faults)
-        if f is None and rt.stop is not None:
-            end.finish(RunStatus.FAULTED, rt.stop)
-            rt.stop = None
-            self._fault(rt.t, BackendFault(None, end.reason, "appliance"))
-            return
-        if f is not None:
-            end.finish(RunStatus.FAULTED, f.reason, f)
-            if not backend_faults:  # the guard's own finding (limits, tracking, stale)
-                self._fault(rt.t, BackendFault(f.joint, f.reason, str(f.code)))
-            return
-        end.max_err = max(end.max_err, self._law.stiff_error(rt))
-        backend.write_command(command)
-        self._record(rt, command, k)
-        for observe in self.options.observers:
-            observe(rt)
-        if tree_status is not Status.RUNNING:
-            if tree_status is Status.FAILURE:
-                end.finish(RunStatus.FAILED, tree.outcome.reason if tree.outcome else "failed")
-            else:
-                end.done = True
-        elif rt.t > self.options.max_duration:
-            end.finish(RunStatus.FAILED, f"run exceeded {self.options.max_duration:g} s")
-
     def _record(self, rt: Runtime, command: JointCommand, k: int) -> None:
         """This tick's records: joint state and command, tool and object poses at 100 Hz."""
         if self.log is None:
@@ -286,17 +237,7 @@ class Executor:
                 self.log.tool_pose(arm, rt.t, self.ctx.planner.robot.fk(rt.state.q, f"{arm}_tcp"))
             self._log_objects(self.backend, rt.t)
 
-    def _pace(self, rt: Runtime, tree: Runner, k: int, wall0: float) -> int:
-        """Wait for the wall clock (``realtime``) or skip an idle wait (``fast_forward``)."""
-        if self.options.realtime:
-            lag = wall0 + (k + 1) * self.backend.dt - time.perf_counter()
-            if lag > 0:
-                time.sleep(lag)
-        elif self.options.fast_forward:
-            k = self._fast_forward(rt, tree, k)
-        return k
-
-    def _close(self, rt: Runtime, tree: Runner, end: _End) -> None:
+    def _close(self, rt: Runtime, tree: Runner, end: End) -> None:
         """The end of every run: cancel what runs and stop safely, or hold on success."""
         if end.status is not RunStatus.COMPLETED:
             if end.status is RunStatus.FAULTED:
@@ -307,48 +248,6 @@ class Executor:
         else:
             hold_all(rt)
         self._finished(rt.t, end.status, end.reason)
-
-    def _fast_forward(self, rt: Runtime, tree: Runner, k: int) -> int:
-        """Skip ahead through a wait in simulation while nothing can move.
-
-        When every running step is an idle hold (a ``wait``, a dispense) for more than
-        :data:`FAST_FORWARD_MIN` seconds and every body of the simulation is at rest, the robot
-        under a stable hold stays where it is, so stepping the physics would only reproduce the
-        same state. The executor then advances time in 20 ms strides (appliances keep their own
-        physics and the wait conditions are checked at 50 Hz) and resumes 1 kHz simulation as
-        soon as a step ends or something else starts. Off with ``--realtime`` or
-        ``fast_forward=False``; hardware backends never fast-forward.
-        """
-        if not self.backend.simulated:
-            return k
-        idle = tree.idle_for(rt)
-        if idle < FAST_FORWARD_MIN or not self._at_rest(rt):
-            return k
-        dt = self.backend.dt
-        stride = round(APPLIANCE_PERIOD / dt)
-        start = k
-        steady = _Steady()
-        while tree.idle_for(rt) > APPLIANCE_PERIOD * 2:
-            k += stride
-            if steady.count >= STEADY_STRIDES:  # nothing changes any more: straight to the end
-                jump = stride * max(
-                    int((tree.idle_for(rt) - APPLIANCE_PERIOD * 2) / (stride * dt)), 0
-                )
-                self._log_resting((k + jump) * dt)
-                k += jump
-                steady.count = 0
-            rt.t = k * dt
-            if self.appliances is not None:
-                self._poll_appliances(rt)
-                steady.see(self.appliances)
-            if self.log is not None:  # resting objects: their 1 Hz poses through the skip
-                self._log_objects(self.backend, rt.t)
-            if tree.tick(rt) is not Status.RUNNING:
-                break
-        if k > start and self.log is not None:
-            self.log.joint_state(replace(rt.state, t=rt.t))
-        self.skipped += (k - start) * dt
-        return k
 
     def _fault(self, t: float, fault: BackendFault) -> None:
         """Record a fault: in memory, and on the log's /faults channel plus a fault event."""
@@ -389,48 +288,32 @@ class Executor:
         message = f"{status}: {reason}".rstrip(": ")
         self.events.append({"kind": "run_finished", "t": t, "message": message})
         if self.log is not None:
-            details = {"status": status, "reason": reason}
+            details = {
+                "status": status,
+                "reason": reason,
+                "controllers": self._law.report(),
+                "deadline_misses": self._misses,
+            }
             self.log.event("run_finished", t, message=message, details=details)
 
     def _safe_stop(self, rt: Runtime, reason: str) -> None:
-        """Damping for ``STOP_TICKS`` ticks, then the backend's own safe stop."""
+        """The loop's damping stop for ``STOP_TICKS`` ticks, then the backend's own safe stop;
+        a second Ctrl-C (or SIGTERM, SIGHUP) must not cut it short."""
         self._emit("safe_stop", rt.t, message=reason)
-        # light wrists need little damping to stay stable at 1 kHz (see yori.control.gains)
-        description = self.ctx.planner.robot.description
-        kd = SafetyLimits.from_description(description).damping_gain  # the guard's own gains
-        command = JointCommand.damping(self.backend.n, kd)
         previous = ignore_stop_signals()
-        try:  # a second Ctrl-C (or SIGTERM, SIGHUP) must not cut the damping stop short
-            for _ in range(STOP_TICKS):
-                self.backend.read_state()
-                self.backend.write_command(command)
-        finally:
+        try:
             try:
-                self.backend.safe_stop(reason)
-                self._late_faults(rt.t)
+                loop = self._loop if self._loop is not None else self._make_loop()
+                loop.damping_stop(reason, STOP_TICKS)
             finally:
-                restore_signals(previous)
+                self._late_faults(rt.t)
+        finally:
+            restore_signals(previous)
 
     def _late_faults(self, t: float) -> None:
         """Faults a bus found while the stop ran (another bus, missing replies): logged too."""
         for bf in self.backend.faults():
             self._fault(t, bf)
-
-
-class _Steady:
-    """Counts consecutive fast-forward strides in which no appliance status changed."""
-
-    def __init__(self) -> None:
-        self.count = 0
-        self._last: Any = None
-
-    def see(self, appliances: Any) -> None:
-        snap = tuple(
-            (name, None if st is None else tuple(sorted(st.values.items())))
-            for name, st in sorted(appliances.statuses().items())
-        )
-        self.count = self.count + 1 if snap == self._last else 0
-        self._last = snap
 
 
 def _during(tree: Runner, reason: str) -> str:

@@ -75,7 +75,11 @@ class Toss(Skill):
             label=f"toss {p.object} {p.cycles}x at {p.frequency:g} Hz",
             duration=float(t[-1]),
             trajectory=traj,
-            modes={p.arm: ControlMode.compliant(stiffness)},
+            modes={
+                p.arm: ControlMode.mpc(traj)
+                if p.controller == "mpc"
+                else ControlMode.compliant(stiffness)
+            },
             payloads=payloads(ctx),
         )
         settle = replace(

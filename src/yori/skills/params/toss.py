@@ -27,7 +27,14 @@ class TossParams(SkillParams):
     cycles: int = Field(default=5, ge=1, le=100, description="Number of periods.")
     axis: Literal["x", "y", "z"] = Field(default="z", description="Toss direction (tool frame).")
     stiffness: Stiffness | Literal["soft", "medium"] = Field(
-        default="soft", description="Arm impedance while tossing."
+        default="soft", description="Arm impedance while tossing (controller: impedance)."
+    )
+    controller: Literal["impedance", "mpc"] = Field(
+        default="impedance",
+        description=(
+            "impedance: the compliant arm follows the stroke at `stiffness`; mpc: the "
+            "jerk-optimised MPC tracks it (horizon 0.2 s, re-solved every 10 ms)."
+        ),
     )
 
     def apply(self, hands: Hands, world: WorldIndex) -> Hands:

@@ -1,0 +1,9 @@
+yori: 1
+kind: recipe
+name: mpc_toss
+description: A toss tracked by the jerk-optimised MPC (controller mpc) instead of impedance.
+kitchen: kitchens/yori_cell.yaml
+steps:
+  - tool_change: {arm: left, tool: fry_basket}
+  - toss: {arm: left, object: fry_basket, amplitude: 3 cm, frequency: 2 Hz, cycles: 3, controller: mpc}
+    name: toss under MPC
