@@ -26,14 +26,15 @@ def test_a_toss_under_mpc_tracks_and_the_log_names_the_controller(
     assert not [e for e in data.events if e.kind in ("step_failed", "fault", "safe_stop")]
     (finished,) = [e for e in data.events if e.kind == "run_finished"]
     controllers = finished.details["controllers"]
-    # the toss (3 cycles + 2 ramp periods at 2 Hz = 2.5 s) ran under the MPC on the left arm
+    # the toss (3 cycles + 2 ramp periods at 1.5 Hz: 3.335 s on its 5 ms grid) ran under the
+    # MPC on the left arm
     ticks = controllers["ticks"]
-    assert ticks["left"]["mpc"] == pytest.approx(2500, abs=2)
+    assert ticks["left"]["mpc"] == pytest.approx(3335, abs=2)
     assert "mpc" not in ticks["right"]
     mpc = controllers["mpc"]["left"]
     assert mpc["segments"] == 1
     assert mpc["solves"] == pytest.approx(mpc["ticks"] / 10, abs=1)  # re-solved every 10 ms
     assert mpc["failed_solves"] == 0
-    # it tracks: the arm starts the toss a little off the plan (its grasp was compliant) and
-    # the MPC stays within 30 mrad of the 3 cm, 2 Hz stroke on every left-arm joint
-    assert mpc["max_joint_error_rad"] < 0.03
+    # it tracks: within 10 mrad of the 2 cm, 1.5 Hz stroke on every left-arm joint (5.2 mrad
+    # measured), from a start a little off the plan (the grasp before it was compliant)
+    assert mpc["max_joint_error_rad"] < 0.01

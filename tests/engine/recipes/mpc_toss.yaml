@@ -5,5 +5,5 @@ description: A toss tracked by the jerk-optimised MPC (controller mpc) instead o
 kitchen: kitchens/yori_cell.yaml
 steps:
   - tool_change: {arm: left, tool: fry_basket}
-  - toss: {arm: left, object: fry_basket, amplitude: 3 cm, frequency: 2 Hz, cycles: 3, controller: mpc}
+  - toss: {arm: left, object: fry_basket, amplitude: 2 cm, frequency: 1.5 Hz, cycles: 3, controller: mpc}
     name: toss under MPC
