@@ -21,7 +21,6 @@ OVERSIZED_MODULES: dict[str, str] = {
     # Modules still over the limit whose split is under way (issue 14, "No module over ~400
     # lines"). Each entry must still be over the limit: once its split lands, the test asks
     # for it to be taken off this list.
-    "engine/runtime/executor.py": "issue 14: split of the executor",
 }
 """Path (under ``src/yori``) -> why it is still allowed to be over :data:`MAX_MODULE_LINES`."""
 
