@@ -38,3 +38,51 @@ def test_a_toss_under_mpc_tracks_and_the_log_names_the_controller(
     # it tracks: within 10 mrad of the 2 cm, 1.5 Hz stroke on every left-arm joint (5.2 mrad
     # measured), from a start a little off the plan (the grasp before it was compliant)
     assert mpc["max_joint_error_rad"] < 0.01
+
+
+@pytest.mark.slow
+def test_a_move_under_mpc_runs_every_tick_of_the_arm_on_the_mpc(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``move`` takes ``controller: mpc`` too: both of its motions run under the MPC on the
+    moving arm only, the other arm stays on inverse dynamics, and the MPC keeps the arm on
+    its plan (15 mrad measured, inside the guard's 20 mrad)."""
+    from yori.telemetry.reader import read_log
+
+    log = tmp_path / "mpc_move.mcap"
+    code = main(
+        [
+            "execute",
+            str(ROOT / "tests/engine/recipes/mpc_move.yaml"),
+            "--record",
+            str(log),
+            "--quiet",
+        ]
+    )
+    assert code == 0, capsys.readouterr().out
+    data = read_log(log)
+    assert not [e for e in data.events if e.kind in ("step_failed", "fault", "safe_stop")]
+    (finished,) = [e for e in data.events if e.kind == "run_finished"]
+    ticks = finished.details["controllers"]["ticks"]
+    assert set(ticks["right"]) == {"mpc"} and set(ticks["left"]) == {"stiff"}
+    assert ticks["right"]["mpc"] == ticks["left"]["stiff"] > 1000
+    mpc = finished.details["controllers"]["mpc"]["right"]
+    assert mpc["failed_solves"] == 0 and mpc["solves"] >= mpc["ticks"] // 10
+    assert mpc["max_joint_error_rad"] < 0.02
+
+
+def test_move_refuses_a_controller_it_does_not_have(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``controller: pd`` was once accepted and silently run as inverse dynamics: now it is
+    refused with the valid choices."""
+    recipe = tmp_path / "pd.yaml"
+    recipe.write_text(
+        "yori: 1\nkind: recipe\nname: pd\nkitchen: kitchens/yori_cell.yaml\nsteps:\n"
+        "  - move: {arm: right, pose: ready, controller: pd}\n"
+    )
+    from yori.exceptions import EXIT_INVALID
+
+    assert main(["validate", str(recipe), "--level", "static"]) == EXIT_INVALID
+    out = capsys.readouterr().out
+    assert f"{recipe}:6:" in out and "mpc" in out and "impedance" in out

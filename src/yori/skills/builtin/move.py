@@ -60,7 +60,7 @@ class Move(Skill):
                 and ctx.state.holder_of(name) is None
             )
             seg = move_tcp(ctx, p.arm, T, f"move to {p.to}", mode, p.duration, ignore=near)
-            return SkillPlan((seg,), ctx.state.q.copy())
+            return SkillPlan(self._controlled((seg,)), ctx.state.q.copy())
         start = ctx.state.q.copy()
         low = ctx.tcp(p.arm)[2, 3] < LOW_TCP  # down among the modules: rise before swinging
         # when the swing hits (e.g. a basket just emptied over a plate): up first, or back in
@@ -72,7 +72,18 @@ class Move(Skill):
                 break
         segments.append(require_clear(ctx, seg, f"{p.arm} arm"))
         ctx.state = ctx.state.with_q(q1)
-        return SkillPlan(tuple(segments), ctx.state.q.copy())
+        return SkillPlan(self._controlled(tuple(segments)), ctx.state.q.copy())
+
+    def _controlled(self, segments: tuple[Segment, ...]) -> tuple[Segment, ...]:
+        """``controller: mpc``: each segment's arm under the MPC over that segment's own
+        trajectory (planned and checked as a stiff motion)."""
+        if self.params.controller != "mpc":
+            return segments
+        arm = self.params.arm
+        return tuple(
+            replace(s, modes={**s.modes, arm: ControlMode.mpc(s.trajectory)})  # type: ignore[arg-type]
+            for s in segments
+        )
 
     def _swing(self, ctx: PlanContext, mode: ControlMode) -> tuple[Segment, np.ndarray]:
         """The joint motion to the named pose from the believed configuration (via the ready

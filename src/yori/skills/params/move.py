@@ -27,8 +27,12 @@ class MoveParams(TimedParams):
         default=None, description="Named joint-space pose."
     )
     duration: Duration | None = Field(default=None, gt=0.0, le=60.0, description="Motion time.")
-    controller: Literal["inverse_dynamics", "impedance", "pd"] = Field(
-        default="inverse_dynamics", description="Controller during the motion."
+    controller: Literal["inverse_dynamics", "impedance", "mpc"] = Field(
+        default="inverse_dynamics",
+        description=(
+            "Controller during the motion: inverse dynamics (stiff), task-space impedance "
+            "(compliant), or the jerk-optimised MPC over the motion's own trajectory."
+        ),
     )
 
     @model_validator(mode="after")

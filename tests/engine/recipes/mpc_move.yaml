@@ -1,0 +1,10 @@
+yori: 1
+kind: recipe
+name: mpc_move
+description: Free-space arm motions tracked by the jerk-optimised MPC (controller mpc).
+kitchen: kitchens/yori_cell.yaml
+steps:
+  - move: {arm: right, pose: ready, controller: mpc}
+    name: right arm up under MPC
+  - move: {arm: right, pose: home, controller: mpc}
+    name: right arm back under MPC
