@@ -86,3 +86,27 @@ def test_move_refuses_a_controller_it_does_not_have(
     assert main(["validate", str(recipe), "--level", "static"]) == EXIT_INVALID
     out = capsys.readouterr().out
     assert f"{recipe}:6:" in out and "mpc" in out and "impedance" in out
+
+
+@pytest.mark.slow
+def test_a_receive_intercepts_under_mpc_and_catches(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``receive`` with ``controller: mpc``: the intercept approach (and only it) runs under the
+    MPC, the compliant catch and hold follow, and the box is caught and held."""
+    from yori.telemetry.reader import read_log
+
+    log = tmp_path / "mpc_receive.mcap"
+    recipe = ROOT / "tests/engine/recipes/mpc_receive.yaml"
+    assert main(["execute", str(recipe), "--record", str(log), "--quiet"]) == 0, (
+        capsys.readouterr().out
+    )
+    data = read_log(log)
+    assert not [e for e in data.events if e.kind in ("step_failed", "fault", "safe_stop")]
+    assert {e.step_id for e in data.events if e.kind == "step_succeeded"} >= {"1"}
+    (finished,) = [e for e in data.events if e.kind == "run_finished"]
+    ticks = finished.details["controllers"]["ticks"]["right"]
+    assert ticks["mpc"] > 100 and ticks["compliant"] > ticks["mpc"]  # approach, then the catch
+    mpc = finished.details["controllers"]["mpc"]["right"]
+    assert mpc["segments"] == 1 and mpc["failed_solves"] == 0
+    assert mpc["max_joint_error_rad"] < 0.02  # 14 mrad measured, inside the guard's 20 mrad

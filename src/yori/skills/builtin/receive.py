@@ -176,11 +176,16 @@ class Receive(Skill):
         stiffness = p.stiffness if isinstance(p.stiffness, float) else _STIFFNESS[p.stiffness]
         soft = ControlMode.compliant(stiffness)
         carried = payloads(ctx)
+        to_intercept = ctx.planner.segment(q_start, icpt.q, icpt.approach_time)
         approach = Segment(
             label=f"intercept at {np.round(icpt.tcp, 2).tolist()} (lead {icpt.lead:.2f} s)",
             duration=icpt.approach_time,
-            trajectory=ctx.planner.segment(q_start, icpt.q, icpt.approach_time),
-            modes={p.arm: ControlMode.stiff()},
+            trajectory=to_intercept,
+            modes={
+                p.arm: ControlMode.mpc(to_intercept)
+                if p.controller == "mpc"
+                else ControlMode.stiff()
+            },
             start=(
                 Action(
                     ActionKind.THROW,

@@ -30,6 +30,13 @@ class ReceiveParams(SkillParams):
     stiffness: Stiffness | Literal["soft", "medium"] = Field(
         default="soft", description="Impedance at impact."
     )
+    controller: Literal["inverse_dynamics", "mpc"] = Field(
+        default="inverse_dynamics",
+        description=(
+            "Controller of the intercept approach (model-based intercept): inverse dynamics, or "
+            "the jerk-optimised MPC over the approach's own trajectory; the catch is compliant."
+        ),
+    )
     hold: Duration = Field(default=1.0, ge=0.0, le=30.0, description="Hold time for success.")
     timeout: Duration = Field(default=10.0, gt=0.0, le=600.0, description="Wait for the throw.")
 
