@@ -119,3 +119,29 @@ def test_the_physics_level_passes_a_grip_that_holds_and_fails_one_that_slips() -
     force = 3.0 * 0.25 * G / (2 * 1.4)
     assert f"x {force:.2f} N" in p007.message
     assert p007.position is not None and p007.position.line in (8, 9)  # grasp or transport
+
+
+@pytest.mark.slow
+def test_a_fresh_estimate_renders_in_a_headless_process(tmp_path: Path) -> None:
+    """`validate` of a grasp whose material has no cached estimate, in a fresh process with no
+    display and no ``MUJOCO_GL`` (as on a server or in CI): the view renders (EGL, chosen by
+    ``import yori``) and the estimate is cached; MuJoCo's default GLFW would abort the process."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY")}
+    env["YORI_CACHE"] = str(tmp_path)
+    cmd = [sys.executable, "-m", "yori.cli", "validate", str(RECIPES / "grip_holds.yaml")]
+    run = subprocess.run(
+        [*cmd, "--level", "kinematic", "--jobs", "1"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=600,
+    )
+    assert run.returncode == EXIT_OK, run.stdout + run.stderr
+    cached = json.loads((tmp_path / "friction_estimates.json").read_text())
+    (key,) = cached
+    assert key.startswith("rubber|") and 0.05 < cached[key] < 1.0

@@ -155,7 +155,7 @@ objects:
   - {name: fries, type: food, mass: 0.15, size: [0.10, 0.10, 0.05], at: shelf.slot_1, material: {name: paper_tray, smdra: cardboard}}
   - {name: steak, type: food, mass: 0.25, size: [0.12, 0.08, 0.025], at: shelf.slot_2, material: {name: raw_beef, smdra: rubber}}
   - {name: chicken, type: food, mass: 0.2, size: [0.10, 0.08, 0.05], at: shelf.slot_3, material: {name: breaded_chicken, friction: 0.7}}
-  - {name: penne, type: food, mass: 0.12, size: [0.10, 0.10, 0.05], at: shelf.slot_4, material: {name: paper_cup, smdra: cardboard}}
+  - {name: penne, type: food, mass: 0.12, size: [0.10, 0.10, 0.05], at: shelf.slot_4, material: {name: paper_cup, friction: 0.45}}
   - {name: plate_1, type: plate, shape: cylinder, mass: 0.35, size: [0.18, 0.18, 0.02], at: trolley.plate_1, material: {name: ceramic, friction: 0.5}}
   - {name: plate_2, type: plate, shape: cylinder, mass: 0.35, size: [0.18, 0.18, 0.02], at: trolley.plate_2, material: {name: ceramic, friction: 0.5}}
   - {name: brownie_tray, type: tray, mass: 0.4, size: [0.20, 0.15, 0.03], at: trolley.tray, material: {name: aluminium, smdra: stainless_steel}}

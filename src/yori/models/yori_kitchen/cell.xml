@@ -33,7 +33,7 @@
     <material name="fries_mat" rgba="0.704 0.466 0.261 1" />
     <material name="steak_mat" rgba="0.043 0.049 0.045 1" />
     <material name="chicken_mat" rgba="0.78 0.52 0.25 1" />
-    <material name="penne_mat" rgba="0.704 0.466 0.261 1" />
+    <material name="penne_mat" rgba="0.78 0.52 0.25 1" />
     <material name="plate_1_mat" rgba="0.96 0.96 0.94 1" />
     <material name="plate_2_mat" rgba="0.96 0.96 0.94 1" />
     <material name="brownie_tray_mat" rgba="0.883 0.869 0.826 1" />
@@ -247,7 +247,7 @@
     </body>
     <body name="penne" pos="-0.218547 0.996224 1.062" quat="0.5877852523 0 0 0.8090169944" childclass="kitchen_movable">
       <freejoint name="penne__joint" />
-      <geom name="penne/body" class="kitchen_movable" type="box" pos="0 0 0.025" size="0.05 0.05 0.025" material="penne_mat" mass="0.12" friction="0.2631 0.005 0.0001" />
+      <geom name="penne/body" class="kitchen_movable" type="box" pos="0 0 0.025" size="0.05 0.05 0.025" material="penne_mat" mass="0.12" friction="0.45 0.005 0.0001" />
       <site name="penne__grasp" pos="0 0 0.05" quat="0.0245414451 0.8649815908 -0.0425070298 0.4993973543" />
     </body>
     <body name="plate_1" pos="-0.79 -0.1 0.862" quat="0 0 0 1" childclass="kitchen_movable">
