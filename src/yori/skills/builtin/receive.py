@@ -161,23 +161,18 @@ class Receive(Skill):
         }
         return SkillPlan(tuple(segments), icpt.q.copy(), margins)
 
-    def _catch(
+    def _approach(
         self,
         ctx: PlanContext,
         flight: Flight,
         icpt: Intercept,
         q_start: FloatArray,
-        box_half: float,
-        mass: float,
-    ) -> list[Segment]:
-        """The intercept approach (stiff, starts the throw), the compliant catch that waits for
-        the box, and the hold; the belief after it has the box held upright at the tool point."""
+        carried: Mapping[str, float],
+    ) -> Segment:
+        """The stiff (or ``controller: mpc``) move to the intercept; it starts the throw."""
         p = self.params
-        stiffness = p.stiffness if isinstance(p.stiffness, float) else _STIFFNESS[p.stiffness]
-        soft = ControlMode.compliant(stiffness)
-        carried = payloads(ctx)
         to_intercept = ctx.planner.segment(q_start, icpt.q, icpt.approach_time)
-        approach = Segment(
+        return Segment(
             label=f"intercept at {np.round(icpt.tcp, 2).tolist()} (lead {icpt.lead:.2f} s)",
             duration=icpt.approach_time,
             trajectory=to_intercept,
@@ -195,6 +190,23 @@ class Receive(Skill):
             ),
             payloads=carried,
         )
+
+    def _catch(
+        self,
+        ctx: PlanContext,
+        flight: Flight,
+        icpt: Intercept,
+        q_start: FloatArray,
+        box_half: float,
+        mass: float,
+    ) -> list[Segment]:
+        """The intercept approach (stiff, starts the throw), the compliant catch that waits for
+        the box, and the hold; the belief after it has the box held upright at the tool point."""
+        p = self.params
+        stiffness = p.stiffness if isinstance(p.stiffness, float) else _STIFFNESS[p.stiffness]
+        soft = ControlMode.compliant(stiffness)
+        carried = payloads(ctx)
+        approach = self._approach(ctx, flight, icpt, q_start, carried)
         ctx.state = ctx.state.with_q(icpt.q.copy())
         near, missed, still_held = _conditions(p.arm, p.object, box_half)
         wait = icpt.lead + CATCH_SLACK
