@@ -162,13 +162,21 @@ def timings(policy: str) -> tuple[float, float]:
         t0 = time.perf_counter()
         runner.act(obs)
         one.append(time.perf_counter() - t0)
-    # diffusion replans once per EXEC_STEPS actions: its "replan + 1 action" is the slow call
-    replan = float(np.max(one)) if policy == "diffusion" else float(np.mean(one))
     runner.reset()
+    each = []
     t0 = time.perf_counter()
     for _ in range(300):
+        t1 = time.perf_counter()
         runner.act(obs)
-    return replan, time.perf_counter() - t0
+        each.append(time.perf_counter() - t1)
+    many = time.perf_counter() - t0
+    if policy == "diffusion":  # replans once per EXEC_STEPS actions: the slow call
+        return float(np.max(one)), many
+    # LPT replans every action; its cost grows with the context, so the figure is the median
+    # once the context window is full (the 96 actions before it are cheaper)
+    from yori.learning.receive.lpt import CONTEXT
+
+    return float(np.median(each[CONTEXT:])), many
 
 
 def main() -> None:
@@ -178,7 +186,19 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--throws", type=int, default=10)
     ap.add_argument("--policies", default="mpc,diffusion,lpt")
+    ap.add_argument(
+        "--timings-only", action="store_true", help="only the Table 5.1 timings (no throws)"
+    )
     args = ap.parse_args()
+    if args.timings_only:
+        print("| policy | replan + 1 action s (Hz) | 300 actions s | seed (Table 5.1) |")
+        print("|---|---|---|---|")
+        for policy in args.policies.split(","):
+            one, many = timings(policy)
+            seed = SEED_TIMES.get(policy, (None, None))
+            seed_txt = ", ".join(f"{x} s" for x in seed if x is not None) or "-"
+            print(f"| {policy} | {one:.4f} ({1 / one:.0f}) | {many:.2f} | {seed_txt} |")
+        return
     cases = throws(args.throws)
     print(
         "| policy | caught | peak torque N m | RMS torque N m | impact force N | replan + 1 action s (Hz) | 300 actions s | seed (Table 5.1) |"
