@@ -41,14 +41,15 @@ import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from yori.exceptions import InvalidInputError, NoSolutionFound
+from yori.planning.ik.analytic_branches import Raw, left_dh_branches
 from yori.planning.ik.limits import JOINT_NAMES, chain_indices, check_arm, default_limits
-from yori.robot.dh import A1, A3, A4, D3, D5, MODEL_TO_DH, THETA_OFFSET, mirror_pose
+from yori.robot.dh import MODEL_TO_DH
 
 __all__ = [
     "AnalyticSolution",
@@ -61,7 +62,15 @@ __all__ = [
 
 Convention = Literal["model", "dh"]
 _CONVENTIONS = ("model", "dh")
+_PI = math.pi
 _TWO_PI = 2.0 * math.pi
+_OFFSET: tuple[float, ...] = tuple(float(x) for x in MODEL_TO_DH)
+_O2, _O3 = _OFFSET[2], _OFFSET[3]  # the others are 0.0 (x - 0.0 is x, bit for bit)
+_F = TypeVar("_F")
+_new, _set = object.__new__, object.__setattr__
+
+#: A raw branch as :func:`build_solution` takes it: theta may be any 6 numbers.
+_Raw = tuple[Sequence[float] | NDArray[np.float64], int, int, int, bool]
 
 
 class UnreachablePose(NoSolutionFound):
@@ -146,120 +155,13 @@ def _wrap(x: NDArray[np.float64]) -> NDArray[np.float64]:
     return (x + math.pi) % _TWO_PI - math.pi
 
 
-def _phi_from_t6(R: list[list[float]], t6: float) -> float:
-    s6, c6 = math.sin(t6), math.cos(t6)
-    b0 = s6 * R[0][0] + c6 * R[0][1]  # R Rz(-t6) e_y = (s_phi, -c_phi, 0)
-    b1 = s6 * R[1][0] + c6 * R[1][1]
-    return math.atan2(b0, -b1)
-
-
-def _clip_unit(x: float, tol: float) -> float | None:
-    if abs(x) > 1.0 + tol:
-        return None
-    return max(-1.0, min(1.0, x))
-
-
-#: (left-arm DH theta, wrist sign, shoulder sign, elbow sign, singular)
-_Raw = tuple[tuple[float, ...] | NDArray[np.float64], int, int, int, bool]
-
-
-def _position_branches(
-    p: list[float],
-    sigma: int,
-    psi: float,
-    t6: float,
-    phi: float,
-    singular: bool,
-    reach_tol: float,
-    reasons: list[str],
-) -> list[_Raw]:
-    """Shoulder x elbow branches for a known wrist (psi, t6, phi)."""
-    cphi, sphi = math.cos(phi), math.sin(phi)
-    pv = -sphi * p[0] + cphi * p[1]
-    pu = cphi * p[0] + sphi * p[1]
-    k = _clip_unit((D3 + D5 - pv) / A1, reach_tol)
-    if k is None:
-        reasons.append(
-            f"wrist sign {sigma:+d}: lateral offset needs |sin(~t2)| <= 1, "
-            f"got {(D3 + D5 - pv) / A1:.4f}"
-        )
-        return []
-    a = math.asin(k)
-    sols: list[_Raw] = []
-    for tt2 in (a, math.pi - a):
-        X = pu - A1 * math.cos(tt2)
-        Z = -p[2]
-        c4 = _clip_unit((X * X + Z * Z - A3 * A3 - A4 * A4) / (2.0 * A3 * A4), reach_tol)
-        if c4 is None:
-            reasons.append(
-                f"wrist sign {sigma:+d}: shoulder-wrist distance {math.hypot(X, Z):.4f} m "
-                f"outside [{abs(A3 - A4):.4f}, {A3 + A4:.4f}] m"
-            )
-            continue
-        shoulder = 1 if math.cos(tt2) >= 0 else -1
-        for elbow in (1, -1):
-            t4 = elbow * math.acos(c4)
-            t3 = math.atan2(Z, X) - math.atan2(A4 * math.sin(t4), A3 + A4 * c4)
-            t2 = tt2 + THETA_OFFSET
-            th = (phi - t2, t2, t3, t4, psi - t3 - t4, t6)
-            sols.append((th, sigma, shoulder, elbow, singular))
-    return sols
-
-
-#: t6 offsets tried at a wrist singularity when ``singular_t6`` leaves the position unreachable.
-_SINGULAR_SCAN = np.radians(np.concatenate([[0.0], np.repeat(np.arange(1, 181), 2)]))
-_SINGULAR_SCAN[2::2] *= -1.0
-
-
-def _left_dh_branches(
-    T: NDArray[np.float64], reach_tol: float, singular_tol: float, singular_t6: float
-) -> tuple[list[_Raw], str]:
-    """Left-arm DH solutions of ``0T6 = T`` and, if none, why."""
-    R = T[:3, :3].tolist()
-    p = T[:3, 3].tolist()
-    r31, r32, r33 = R[2]
-    rho = math.hypot(r31, r32)
-    reasons: list[str] = []
-    if rho < singular_tol:
-        # Tool axis vertical: only phi -+ t6 is fixed. Take t6 = singular_t6, or the nearest
-        # t6 (1 degree steps) for which the wrist centre is reachable.
-        psi = math.atan2(-r33, rho)
-        for delta in _SINGULAR_SCAN:
-            t6 = singular_t6 + float(delta)
-            phi = _phi_from_t6(R, t6)
-            sols = _position_branches(p, 1, psi, t6, phi, True, reach_tol, reasons)
-            if sols:
-                return sols, ""
-        return [], "; ".join(dict.fromkeys(reasons))
-    sols = []
-    for sigma in (1, -1):
-        psi = math.atan2(-r33, sigma * rho)
-        t6 = math.atan2(-sigma * r32, sigma * r31)
-        phi = _phi_from_t6(R, t6)
-        sols += _position_branches(p, sigma, psi, t6, phi, False, reach_tol, reasons)
-    return sols, "; ".join(dict.fromkeys(reasons))
-
-
-def _same(a: list[float], b: list[float], tol: float) -> bool:
-    """Whether two joint vectors are equal to ``tol`` (angle-wrapped)."""
-    for x, y in zip(a, b, strict=True):  # noqa: SIM110 - a plain loop: no generator overhead
-        if abs((x - y + math.pi) % _TWO_PI - math.pi) >= tol:
-            return False
-    return True
-
-
-def _into_limits(q: list[float], lo: list[float], hi: list[float]) -> list[float]:
-    """Wrap each angle to (-pi, pi], then by +-2 pi into [lo, hi] where that is possible.
-    (Plain floats: for six numbers Python's math beats numpy's per-call overhead ~10x.)"""
-    out = []
-    for x, a, b in zip(q, lo, hi, strict=True):
-        x = (x + math.pi) % _TWO_PI - math.pi
-        for shift in (0.0, _TWO_PI, -_TWO_PI):
-            if a - 1e-12 <= x + shift <= b + 1e-12:
-                x += shift
-                break
-        out.append(x)
-    return out
+def _frozen(cls: type[_F], fields: dict[str, object]) -> _F:
+    """An instance of the frozen dataclass ``cls`` with ``fields``, without running its
+    ``__init__`` (one ``object.__setattr__`` per field, half of a branch's cost). Only for
+    classes with no ``__post_init__``; equality, hashing and repr read the same fields."""
+    obj = _new(cls)
+    _set(obj, "__dict__", fields)
+    return obj
 
 
 def solve_analytic(
@@ -285,12 +187,28 @@ def solve_analytic(
     check_arm(arm)
     check_convention(convention)
     TT = np.asarray(T, dtype=float)
-    if TT.shape != (4, 4) or not np.all(np.isfinite(TT)):
+    if TT.shape != (4, 4):
         raise InvalidInputError(f"IK target must be a finite 4x4 pose, got shape {TT.shape}")
-    lo, hi = chain_limits(arm, lower, upper)
-    left_T = mirror_pose(TT) if arm == "right" else TT
-    raw, reason = _left_dh_branches(left_T, reach_tol, singular_tol, singular_t6)
-    return build_solution(arm, raw, reason, convention, lo, hi, dedupe_tol)
+    r0, r1, r2, r3 = TT.tolist()
+    if not math.isfinite(sum(r0) + sum(r1) + sum(r2) + sum(r3)) and not np.isfinite(TT).all():
+        raise InvalidInputError(f"IK target must be a finite 4x4 pose, got shape {TT.shape}")
+    if arm == "right":
+        # mirror_pose(T) = S T S, S = diag(1, -1, 1, 1), entry by entry; "+ 0.0" turns a -0.0
+        # into the +0.0 the matrix product gives (atan2 tells the two apart)
+        R = [
+            [r0[0] + 0.0, -r0[1] + 0.0, r0[2] + 0.0],
+            [-r1[0] + 0.0, r1[1] + 0.0, -r1[2] + 0.0],
+            [r2[0] + 0.0, -r2[1] + 0.0, r2[2] + 0.0],
+        ]
+        p = [r0[3] + 0.0, -r1[3] + 0.0, r2[3] + 0.0]
+    else:
+        R, p = [r0, r1, r2], [r0[3], r1[3], r2[3]]
+    raw, reason = left_dh_branches(R, p, reach_tol, singular_tol, float(singular_t6))
+    if lower is None and upper is None:
+        le, he = _default_edges(arm)
+    else:
+        le, he = _edges(*chain_limits(arm, lower, upper))
+    return _finish(arm, raw, reason, convention, le, he, dedupe_tol)
 
 
 def chain_limits(
@@ -311,6 +229,21 @@ def _default_chain(arm: str) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     return lo, hi
 
 
+def _edges(lo: NDArray[np.float64], hi: NDArray[np.float64]) -> tuple[list[float], list[float]]:
+    """The limits widened by 1e-12 rad (the in-limit test's slack), as plain floats."""
+    return [float(a) - 1e-12 for a in lo], [float(b) + 1e-12 for b in hi]
+
+
+@functools.lru_cache(maxsize=2)
+def _default_edges(arm: str) -> tuple[list[float], list[float]]:
+    return _edges(*_default_chain(arm))
+
+
+@functools.lru_cache(maxsize=2)
+def _chain_names(arm: str) -> tuple[str, ...]:
+    return tuple(JOINT_NAMES[i] for i in chain_indices(arm))
+
+
 def build_solution(
     arm: str,
     raw: Sequence[_Raw],
@@ -321,33 +254,99 @@ def build_solution(
     dedupe_tol: float = 1e-9,
 ) -> AnalyticSolution:
     """Left-arm DH solutions -> ``arm``'s branches in ``convention``, flagged against limits."""
-    names = tuple(JOINT_NAMES[i] for i in chain_indices(arm))
-    lo_l, hi_l = [float(x) for x in lo], [float(x) for x in hi]
-    offset = [float(x) for x in MODEL_TO_DH]
+    rows: list[Raw] = [
+        (tuple(float(x) for x in th), sigma, shoulder, elbow, singular)
+        for th, sigma, shoulder, elbow, singular in raw
+    ]
+    le, he = _edges(lo, hi)
+    return _finish(arm, rows, reason, convention, le, he, dedupe_tol)
+
+
+def _finish(
+    arm: str,
+    raw: Sequence[Raw],
+    reason: str,
+    convention: str,
+    le: list[float],
+    he: list[float],
+    dedupe_tol: float,
+) -> AnalyticSolution:
+    """Each raw branch: to the model convention (right arm: waist negated), every angle wrapped
+    to (-pi, pi] then by +-2 pi into the limits ``[le, he]`` where that is possible, dropped if
+    it equals an earlier one to ``dedupe_tol`` (angle-wrapped), flagged against the limits.
+
+    Long because the six joints are written out: for six numbers a branch, plain float
+    statements beat numpy's per-call overhead, and a loop over the joints costs a third more."""
+    names = _chain_names(arm)
+    right = arm == "right"
+    model = convention == "model"
+    conv = "model" if model else "dh"
+    a0, a1, a2, a3, a4, a5 = le
+    b0, b1, b2, b3, b4, b5 = he
     branches: list[IKBranch] = []
     seen: list[list[float]] = []
-    for th, sigma, shoulder, elbow, singular in raw:
-        t = [float(x) for x in th]
-        if arm == "right":
-            t[0] = -t[0]
-        qm = _into_limits([x - o for x, o in zip(t, offset, strict=True)], lo_l, hi_l)
-        if any(_same(qm, s, dedupe_tol) for s in seen):
+    for (t0, t1, t2, t3, t4, t5), sigma, shoulder, elbow, singular in raw:
+        x0 = ((-t0 if right else t0) + _PI) % _TWO_PI - _PI
+        x1 = (t1 + _PI) % _TWO_PI - _PI
+        x2 = (t2 - _O2 + _PI) % _TWO_PI - _PI
+        x3 = (t3 - _O3 + _PI) % _TWO_PI - _PI
+        x4 = (t4 + _PI) % _TWO_PI - _PI
+        x5 = (t5 + _PI) % _TWO_PI - _PI
+        inside = True
+        if x0 < a0 or x0 > b0:
+            x0, inside = _shift(x0, a0, b0, inside)
+        if x1 < a1 or x1 > b1:
+            x1, inside = _shift(x1, a1, b1, inside)
+        if x2 < a2 or x2 > b2:
+            x2, inside = _shift(x2, a2, b2, inside)
+        if x3 < a3 or x3 > b3:
+            x3, inside = _shift(x3, a3, b3, inside)
+        if x4 < a4 or x4 > b4:
+            x4, inside = _shift(x4, a4, b4, inside)
+        if x5 < a5 or x5 > b5:
+            x5, inside = _shift(x5, a5, b5, inside)
+        qm = [x0, x1, x2, x3, x4, x5]
+        if seen and _seen_before(qm, seen, dedupe_tol):
             continue
         seen.append(qm)
-        bad = [i for i, x in enumerate(qm) if x < lo_l[i] - 1e-12 or x > hi_l[i] + 1e-12]
-        q_out = np.array(
-            qm if convention == "model" else [x + o for x, o in zip(qm, offset, strict=True)]
-        )
-        branches.append(
-            IKBranch(
-                q=q_out,
-                convention="model" if convention == "model" else "dh",
-                within_limits=not bad,
-                violations=tuple(names[i] for i in bad),
-                wrist=sigma,
-                shoulder=shoulder,
-                elbow=elbow,
-                singular=singular,
-            )
-        )
-    return AnalyticSolution(arm=arm, branches=tuple(branches), reason="" if branches else reason)
+        bad: tuple[str, ...] = ()
+        if not inside:
+            bad = tuple(n for n, x, a, b in zip(names, qm, le, he, strict=True) if x < a or x > b)
+        fields = {
+            "q": np.array(qm if model else [x + o for x, o in zip(qm, _OFFSET, strict=True)]),
+            "convention": conv,
+            "within_limits": inside,
+            "violations": bad,
+            "wrist": sigma,
+            "shoulder": shoulder,
+            "elbow": elbow,
+            "singular": singular,
+        }
+        branches.append(_frozen(IKBranch, fields))
+    found = tuple(branches)
+    return _frozen(
+        AnalyticSolution, {"arm": arm, "branches": found, "reason": "" if found else reason}
+    )
+
+
+def _shift(x: float, a: float, b: float, inside: bool) -> tuple[float, bool]:
+    """``x`` (outside ``[a, b]``) moved by +2 pi or else -2 pi into it, else kept (and flagged)."""
+    if a <= x + _TWO_PI <= b:
+        return x + _TWO_PI, inside
+    if a <= x - _TWO_PI <= b:
+        return x - _TWO_PI, inside
+    return x, False
+
+
+def _seen_before(q: list[float], seen: list[list[float]], tol: float) -> bool:
+    """Whether ``q`` equals one of ``seen`` to ``tol`` (angle-wrapped), the elbow compared first
+    (the elbow pair of a shoulder branch differs there, the other pairs mostly everywhere)."""
+    for s in seen:
+        if abs((q[3] - s[3] + _PI) % _TWO_PI - _PI) >= tol:
+            continue
+        for x, y in zip(q, s, strict=True):  # a plain loop: no generator overhead
+            if abs((x - y + _PI) % _TWO_PI - _PI) >= tol:
+                break
+        else:
+            return True
+    return False
