@@ -15,8 +15,8 @@ import math
 import numpy as np
 import pytest
 
-from yori.planning.ik.analytic import AnalyticSolution, IKBranch, solve_analytic
-from yori.planning.ik.analytic_branches import SINGULAR_SCAN
+from yori.planning.ik.analytic import AnalyticSolution, Convention, IKBranch, solve_analytic
+from yori.planning.ik.analytic_branches import SINGULAR_SCAN, Raw
 from yori.planning.ik.limits import JOINT_NAMES, chain_indices, default_limits
 from yori.robot.dh import A1, A3, A4, D3, D5, MODEL_TO_DH, THETA_OFFSET, fk_dh, mirror_pose
 
@@ -29,13 +29,15 @@ def _clip(x: float, tol: float) -> float | None:
     return None if abs(x) > 1.0 + tol else max(-1.0, min(1.0, x))
 
 
-def _position(p, sigma, psi, t6, phi, singular, tol):  # type: ignore[no-untyped-def]
+def _position(
+    p: list[float], sigma: int, psi: float, t6: float, phi: float, singular: bool, tol: float
+) -> list[Raw]:
     cphi, sphi = math.cos(phi), math.sin(phi)
     pv, pu = -sphi * p[0] + cphi * p[1], cphi * p[0] + sphi * p[1]
     k = _clip((D3 + D5 - pv) / A1, tol)
     if k is None:
         return []
-    a, sols = math.asin(k), []
+    a, sols = math.asin(k), list[Raw]()
     for tt2 in (a, math.pi - a):
         X, Z = pu - A1 * math.cos(tt2), -p[2]
         c4 = _clip((X * X + Z * Z - A3 * A3 - A4 * A4) / (2.0 * A3 * A4), tol)
@@ -50,12 +52,12 @@ def _position(p, sigma, psi, t6, phi, singular, tol):  # type: ignore[no-untyped
     return sols
 
 
-def _phi(R, t6):  # type: ignore[no-untyped-def]
+def _phi(R: list[list[float]], t6: float) -> float:
     s6, c6 = math.sin(t6), math.cos(t6)
     return math.atan2(s6 * R[0][0] + c6 * R[0][1], -(s6 * R[1][0] + c6 * R[1][1]))
 
 
-def _raw(T, tol, singular_t6):  # type: ignore[no-untyped-def]
+def _raw(T: np.ndarray, tol: float, singular_t6: float) -> list[Raw]:
     R, p = T[:3, :3].tolist(), T[:3, 3].tolist()
     r31, r32, r33 = R[2]
     rho = math.hypot(r31, r32)
@@ -82,7 +84,14 @@ def _into(x: float, a: float, b: float) -> float:
     return x
 
 
-def _reference(arm, T, convention="model", lower=None, upper=None, singular_t6=0.0):  # type: ignore[no-untyped-def]
+def _reference(
+    arm: str,
+    T: np.ndarray,
+    convention: Convention = "model",
+    lower: np.ndarray | None = None,
+    upper: np.ndarray | None = None,
+    singular_t6: float = 0.0,
+) -> list[IKBranch]:
     """The solver as first written: a list of ``IKBranch``."""
     dlo, dhi = default_limits().chain(arm)
     lo = (dlo if lower is None else np.asarray(lower, dtype=float)).tolist()

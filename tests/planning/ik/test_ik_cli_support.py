@@ -42,3 +42,37 @@ def test_position_only_and_errors() -> None:
         ik_command("left", p.tolist(), [1, 0, 0, 0, 1, 0, 0, 0, 2], True, "model")
     with pytest.raises(InvalidInputError, match="3 numbers"):
         ik_command("left", [0.1, 0.2], None, True, "model")
+
+
+def test_cli_gives_the_engines_answer_for_a_single_arm_pose() -> None:
+    """``yori-cli robot ik`` and the engine's closed-form reach (``JointPlanner``, what
+    ``execute`` and the benchmarks plan with) run one solver on one pose: the same limits, the
+    same branches, and the engine's pick from the home pose is the CLI's first branch, bit for
+    bit."""
+    from yori.planning.ik.analytic import solve_analytic
+    from yori.planning.ik.limits import default_limits
+    from yori.planning.joint_planner import JointPlanner, ToolTarget
+    from yori.planning.limits import JointLimits
+    from yori.robot.model import RobotModel
+
+    planner = JointPlanner(RobotModel.load(), JointLimits.from_description())
+    rng = np.random.default_rng(8)
+    for arm in ("left", "right"):
+        chain = list(planner.robot.description.chain_indices(arm))
+        lo, hi = planner.limits.lower[chain], planner.limits.upper[chain]
+        np.testing.assert_array_equal(np.stack(default_limits().chain(arm)), np.stack([lo, hi]))
+        for k in range(8):
+            q = np.zeros(11)
+            q[chain] = rng.uniform(0.8 * lo, 0.8 * hi)
+            T = planner.robot.fk(q, f"{arm}_tcp")
+            R, goal = T[:3, :3].copy(), T[:3, 3].copy()
+            ee = goal - planner.robot.description.tcp_offset * R[:, 2]  # as the engine does
+            out = ik_command(arm, ee.tolist(), R.tolist(), True)
+            T_ee = np.eye(4)
+            T_ee[:3, :3], T_ee[:3, 3] = R, ee
+            engine = solve_analytic(arm, T_ee, "model", lower=lo, upper=hi)
+            assert sorted(tuple(b["q"]) for b in out) == sorted(tuple(b.q) for b in engine)
+            target = ToolTarget(goal, R[:, 2].copy(), f"cli {arm} {k}", rotation=R)
+            reach = planner.reach(arm, target, np.zeros(11))
+            assert reach.q[chain].tolist() == out[0]["q"]
+            assert min(np.max(np.abs(np.array(b["q"]) - q[chain])) for b in out) < 1e-9

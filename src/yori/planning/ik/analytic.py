@@ -33,6 +33,11 @@ reaches it is used. Such branches carry ``singular=True``; there are at most 4 o
 
 Right arm: ``T_right(qw, q) = S T_left(-qw, q) S`` (:func:`yori.robot.dh.fk_dh`), so the right
 arm is solved as the left arm at the mirrored pose and the waist is negated.
+
+Speed (docs/performance.md, "IK"): one pose with every branch is a few dozen plain-float
+statements a branch (:mod:`.analytic_branches` for the angles, :func:`_finish` for limits, dedupe
+and flags) and one small numpy array a branch; numpy calls cost ~1 us each here, so the joint
+arithmetic stays in Python floats, which also keeps every bit of the first derivation's results.
 """
 
 from __future__ import annotations
@@ -283,15 +288,16 @@ def _finish(
     conv = "model" if model else "dh"
     a0, a1, a2, a3, a4, a5 = le
     b0, b1, b2, b3, b4, b5 = he
+    pi, tau, o2, o3 = _PI, _TWO_PI, _O2, _O3  # locals: the loop reads them 20 times a branch
     branches: list[IKBranch] = []
     seen: list[list[float]] = []
     for (t0, t1, t2, t3, t4, t5), sigma, shoulder, elbow, singular in raw:
-        x0 = ((-t0 if right else t0) + _PI) % _TWO_PI - _PI
-        x1 = (t1 + _PI) % _TWO_PI - _PI
-        x2 = (t2 - _O2 + _PI) % _TWO_PI - _PI
-        x3 = (t3 - _O3 + _PI) % _TWO_PI - _PI
-        x4 = (t4 + _PI) % _TWO_PI - _PI
-        x5 = (t5 + _PI) % _TWO_PI - _PI
+        x0 = ((-t0 if right else t0) + pi) % tau - pi
+        x1 = (t1 + pi) % tau - pi
+        x2 = (t2 - o2 + pi) % tau - pi
+        x3 = (t3 - o3 + pi) % tau - pi
+        x4 = (t4 + pi) % tau - pi
+        x5 = (t5 + pi) % tau - pi
         inside = True
         if x0 < a0 or x0 > b0:
             x0, inside = _shift(x0, a0, b0, inside)
