@@ -11,7 +11,10 @@ Levels (``--level``, default ``all``): static (schema, references, resources, to
 kinematic, dynamic, physics; every registered level up to the requested one runs, a level only
 when the ones below passed. Several files are validated side by side, one worker process per
 CPU core (``--jobs``). ``--backend bear`` runs the physics level over the emulated BEAR buses
-(firmware models, frames, driver checks; MuJoCo behind them). Exit codes: 0 valid, 2 invalid input, 3 infeasible plan.
+(firmware models, frames, driver checks; MuJoCo behind them). On a terminal a progress bar
+shows the file, level and step being checked and the time left; piped (or ``--quiet``) only
+the report is printed; ``--json`` prints the progress as JSON lines and the JSON report last.
+Exit codes: 0 valid, 2 invalid input, 3 infeasible plan.
 """
 
 from __future__ import annotations
@@ -53,6 +56,14 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="files validated side by side in N worker processes (default 0: one per CPU core; "
         "1: one after another in this process)",
     )
+    p.add_argument(
+        "--quiet", action="store_true", help="no progress display, only the report (as piped)"
+    )
+    p.add_argument(
+        "--json",
+        action="store_true",
+        help="progress (file, level, step) as JSON lines, then the JSON report as the last line",
+    )
     p.set_defaults(func=_run)
 
 
@@ -60,18 +71,32 @@ def _run(args: argparse.Namespace) -> int:
     import os
     from pathlib import Path
 
-    from yori.engine.validation.checks import validate_files
+    from yori.commands._progress import choose_mode
+    from yori.commands._validate_progress import ValidateProgress
+    from yori.engine.validation.checks import levels_up_to, validate_files
+    from yori.engine.validation.progress import watching
     from yori.engine.validation.report_format import render
     from yori.exceptions import EXIT_INVALID
 
     if args.jobs < 0:
         print(f"yori-cli validate: --jobs must be 0 or more, got {args.jobs}", file=sys.stderr)
         return EXIT_INVALID
+    if args.json and args.format != "text":
+        print(f"yori-cli validate: --json prints the JSON report; drop --format {args.format}",
+              file=sys.stderr)  # fmt: skip
+        return EXIT_INVALID
     jobs = args.jobs or os.cpu_count() or 1
     files = [Path(f) for f in args.files]
-    report = validate_files(files, level=args.level, jobs=jobs, backend=args.backend)
-    text = render(report, args.format)
+    display = ValidateProgress(choose_mode(args.quiet, args.json), files, levels_up_to(args.level))
+    try:
+        with watching(display.listener):
+            report = validate_files(files, level=args.level, jobs=jobs, backend=args.backend)
+    finally:
+        display.close()
+    if args.json:
+        display.summary(render(report, "json"))
+        return report.exit_code
     from yori.telemetry.text import shown
 
-    print(shown(text), file=sys.stdout)
+    print(shown(render(report, args.format)), file=sys.stdout)
     return report.exit_code

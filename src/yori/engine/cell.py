@@ -120,7 +120,9 @@ class Cell:
         return self._collisions
 
     # prediction ------------------------------------------------------------------------------
-    def predict(self) -> list[PredictedStep]:
+    def predict(
+        self, on_step: Callable[[int, int, str], None] | None = None
+    ) -> list[PredictedStep]:
         """Plan every skill in order (parallel branches one after the other: their joints are
         disjoint, so the result is the same as planning them together).
 
@@ -128,12 +130,16 @@ class Cell:
         the failed one would have done (it shares an arm, tool or object with it) is not planned
         but reported as :class:`SkippedStep` naming the failed step -- its own failure would be a
         knock-on effect, not a new problem. An exception that is not a :class:`YoriError` is a
-        bug: it becomes an :class:`~yori.exceptions.InternalError` (exit 1), never "infeasible"."""
+        bug: it becomes an :class:`~yori.exceptions.InternalError` (exit 1), never "infeasible".
+        ``on_step(index, count, label)``: called before each step is planned (progress)."""
         ctx = self.context()
         out: list[PredictedStep] = []
         blocked: dict[str, SkillCall] = {}
         """Resource (``kind:name``) -> the failed call whose result it was waiting for."""
-        for call, in_parallel, given in _calls(self.plan.root, False):
+        calls = list(_calls(self.plan.root, False))
+        for index, (call, in_parallel, given) in enumerate(calls):
+            if on_step is not None:
+                on_step(index, len(calls), call.label)
             needs = _resources(call)
             cause = next((blocked[r] for r in needs if r in blocked), None)
             if cause is not None:

@@ -54,30 +54,82 @@ class IndexedScan:
         return int(first.min()), int(last.max())
 
     def _log_times(self, offset: int) -> np.ndarray:
-        self._stream.seek(offset)
-        head = self._stream.read(_INDEX.size)
-        _, _, _, size = _INDEX.unpack(head)
-        pairs = np.frombuffer(self._stream.read(size), dtype="<u8").reshape(-1, 2)
-        return pairs[:, 0]
+        return _index_pairs(self._stream, offset)[:, 0]
 
     def __iter__(self) -> Iterator[LogMessage]:
         import json
 
-        from mcap.reader import make_reader
-
-        self._stream.seek(0)
-        reader = make_reader(self._stream)
+        channels = self._summary.channels
+        present = {ch.topic for ch in channels.values()}
+        # the JSON joint topics of a block log are its 2 Hz plot copies: the blocks hold every
+        # sample (the reader prefers them), so the copies are not decoded
+        skip = {t for t in ("/joint_states", "/joint_commands") if f"{t}/block" in present}
+        wanted = {cid for cid, ch in channels.items() if ch.topic in self.topics - skip}
         blocks: dict[str, int] = {}
-        for _, channel, message in reader.iter_messages(
-            topics=sorted(self.topics), log_time_order=False
-        ):
+        for cid, log_time, data in self._messages(wanted):
+            channel = channels[cid]
             if channel.message_encoding == BLOCK_ENCODING:
-                n = int.from_bytes(message.data[6:8], "little")
+                n = int.from_bytes(data[6:8], "little")
                 blocks[channel.topic] = blocks.get(channel.topic, 0) + n
-                yield LogMessage(channel.topic, message.log_time, {}, message.data)
+                yield LogMessage(channel.topic, log_time, {}, bytes(data))
             elif channel.message_encoding == "json":
-                yield LogMessage(channel.topic, message.log_time, json.loads(message.data))
+                yield LogMessage(channel.topic, log_time, json.loads(bytes(data)))
         self.counts.update(blocks)  # a block topic counts its samples, as the scanner does
+
+    def _messages(self, wanted: set[int]) -> Iterator[tuple[int, int, memoryview]]:
+        """``(channel id, log time, data)`` of the ``wanted`` channels' messages, in file
+        order: each chunk that holds one is decompressed and only the messages its message
+        indexes point at are parsed (the mcap reader parses every record of the chunk)."""
+        for chunk in self._summary.chunk_indexes:
+            cids = sorted(wanted & chunk.message_index_offsets.keys())
+            if not cids:
+                continue
+            records = _chunk_records(self._stream, chunk)
+            offsets = np.concatenate(
+                [_index_pairs(self._stream, chunk.message_index_offsets[c])[:, 1] for c in cids]
+            )
+            for offset in np.sort(offsets).tolist():
+                _, length, cid, _, log_time, _ = _MESSAGE.unpack_from(records, offset)
+                start = offset + _MESSAGE.size
+                yield cid, log_time, records[start : offset + 9 + length]
+
+
+_MESSAGE = struct.Struct("<BQHIQQ")  # opcode, record length, channel, sequence, log/publish time
+_CHUNK = struct.Struct("<BQQQQI")  # opcode, record length, start/end time, size, crc
+
+
+def _index_pairs(stream: IO[bytes], offset: int) -> np.ndarray:
+    """The ``(log time, offset in the chunk's records)`` rows of the message index at
+    ``offset``."""
+    stream.seek(offset)
+    _, _, _, size = _INDEX.unpack(stream.read(_INDEX.size))
+    return np.frombuffer(stream.read(size), dtype="<u8").reshape(-1, 2)
+
+
+def _chunk_records(stream: IO[bytes], chunk: Any) -> memoryview:
+    """The decompressed records of the chunk that ``chunk`` (a chunk index) points at."""
+    stream.seek(chunk.chunk_start_offset)
+    raw = memoryview(stream.read(chunk.chunk_length))
+    _, _, _, _, size, _ = _CHUNK.unpack_from(raw)
+    at = _CHUNK.size
+    (name_len,) = struct.unpack_from("<I", raw, at)
+    compression = bytes(raw[at + 4 : at + 4 + name_len]).decode()
+    at += 4 + name_len
+    (data_len,) = struct.unpack_from("<Q", raw, at)
+    data = raw[at + 8 : at + 8 + data_len]
+    if compression == "zstd":
+        import zstandard
+
+        return memoryview(zstandard.decompress(data, max_output_size=size))
+    if compression == "lz4":
+        import lz4.frame
+
+        return memoryview(lz4.frame.decompress(data))
+    if compression:
+        from yori.exceptions import InvalidInputError
+
+        raise InvalidInputError(f"run log chunk compressed with {compression!r}: not readable")
+    return data
 
 
 def read_indexed(path: Path, topics: Iterable[str]) -> tuple[IO[bytes], IndexedScan] | None:

@@ -17,12 +17,15 @@ that nobody registered yet are reported as *unavailable* (not silently passed).
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from yori.engine.compiler.compile import CompileResult, compile_file
 from yori.engine.compiler.plan import Plan
+from yori.engine.validation import progress
 from yori.engine.validation.static_checks import static_checks
 from yori.exceptions import EXIT_OK, EXIT_RUNTIME, InvalidInputError, UnknownNameError
 from yori.schemas.diagnostics import Diagnostic, Severity
@@ -197,9 +200,10 @@ def validate_file(
             continue
         if plan is None or any(d.severity is Severity.ERROR for d in found):
             break
+        progress.report(progress.Stage(compiled.path, "level", name))
         found += list(check(CheckContext(compiled.path, plan, compiled, backend)))
         ran.append(name)
-    return FileReport(
+    done = FileReport(
         compiled.path,
         compiled.kind,
         tuple(ran),
@@ -207,6 +211,8 @@ def validate_file(
         tuple(found),
         time.perf_counter() - start,
     )
+    progress.report(progress.Stage(done.path, "file", done=1.0, ok=done.ok))
+    return done
 
 
 def validate_files(
@@ -236,11 +242,41 @@ def validate_files(
     # fork: the workers start with this process's imports (the parent has loaded little yet)
     context = multiprocessing.get_context("fork" if "fork" in methods else None)
     run = partial(validate_file, level=level, world=world, backend=backend)
-    with ProcessPoolExecutor(workers, mp_context=context) as pool:
+    with (
+        _forwarded(context) as forward,
+        ProcessPoolExecutor(
+            workers, mp_context=context, initializer=forward and progress.forward_to,
+            initargs=(forward,) if forward else (),
+        ) as pool,
+    ):  # fmt: skip
         # the biggest files first (planning time grows with a recipe's length): the workers
         # then end about together
         futures = {p: pool.submit(run, p) for p in sorted(set(paths), key=_size, reverse=True)}
         return Report(level, tuple(futures[p].result() for p in paths))
+
+
+@contextmanager
+def _forwarded(context: Any) -> Iterator[Any]:
+    """The queue the workers report their progress to, shown here by a thread (None when
+    nobody listens)."""
+    if not progress.listening():
+        yield None
+        return
+    import threading
+
+    queue = context.Queue()
+
+    def drain() -> None:
+        while (stage := queue.get()) is not None:
+            progress.report(stage)
+
+    thread = threading.Thread(target=drain, daemon=True)
+    thread.start()
+    try:
+        yield queue
+    finally:
+        queue.put(None)
+        thread.join()
 
 
 def _size(path: Path) -> int:

@@ -13,7 +13,7 @@ named by step, arm, joint and time. Both exit 3 (infeasible).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -44,9 +44,15 @@ class _Predictions:
         self.size = size
         self._cache: dict[tuple[str, float], tuple[Any, tuple[Any, ...]]] = {}
 
-    def __call__(self, path: str, mtime: float, plan: Plan | None = None) -> tuple:  # type: ignore[type-arg]
+    def __call__(
+        self,
+        path: str,
+        mtime: float,
+        plan: Plan | None = None,
+        on_step: Callable[[int, int, str], None] | None = None,
+    ) -> tuple:  # type: ignore[type-arg]
         """``(cell, steps)`` of ``path``; ``plan``: the recipe as the ladder compiled it
-        (default: compile it again)."""
+        (default: compile it again); ``on_step``: :meth:`Cell.predict`'s progress callback."""
         key = (path, mtime)
         if key not in self._cache:
             from yori.engine.cell import Cell
@@ -54,7 +60,8 @@ class _Predictions:
             cell = Cell.from_recipe(path) if plan is None else Cell.from_plan(plan, path)
             if len(self._cache) >= self.size:
                 self._cache.pop(next(iter(self._cache)))
-            self._cache[key] = (cell, tuple(cell.predict()))
+            steps = cell.predict() if on_step is None else cell.predict(on_step)
+            self._cache[key] = (cell, tuple(steps))
         return self._cache[key]
 
     def cache_clear(self) -> None:
@@ -68,7 +75,19 @@ def _steps(ctx: CheckContext) -> tuple:  # type: ignore[type-arg]
     if ctx.plan.kind != "recipe":
         return None, ()
     p = Path(ctx.path)
-    return _predicted(str(p), p.stat().st_mtime, ctx.plan)
+    return _predicted(str(p), p.stat().st_mtime, ctx.plan, _progress(ctx.path, "kinematic"))
+
+
+def _progress(path: str, level: str) -> Callable[[int, int, str], None] | None:
+    from yori.engine.validation import progress
+
+    if not progress.listening():
+        return None
+
+    def on_step(index: int, count: int, label: str) -> None:
+        progress.report(progress.Stage(path, "step", level, label, index / max(count, 1)))
+
+    return on_step
 
 
 def kinematic(ctx: CheckContext) -> Iterable[Diagnostic]:

@@ -99,6 +99,7 @@ def _physics(path: str, mtime: float, over: str = "sim") -> tuple[Diagnostic, ..
     cell = Cell.from_recipe(path)
     predicted = cell.predict()
     recorder = Recorder()
+    recorder.on_step = _progress(path, sum(s.plan.duration for s in predicted if s.plan))
     backend = probe_backend(cell.scene(), recorder)
     try:
         try:
@@ -132,6 +133,21 @@ def _physics(path: str, mtime: float, over: str = "sim") -> tuple[Diagnostic, ..
         backend.shutdown()
     run = _Run(cell, predicted, recorder, result, final, bodies, slips)
     return tuple(run.diagnostics())
+
+
+def _progress(path: str, planned: float) -> Any:
+    """The recorder's step callback that reports the run's progress (simulated time against
+    the ``planned`` duration, a sequential sum: an upper bound); None without a listener."""
+    from yori.engine.validation import progress
+
+    if not progress.listening():
+        return None
+
+    def on_step(name: str, t: float) -> None:
+        done = min(t / planned, 1.0) if planned > 0 else 0.0
+        progress.report(progress.Stage(path, "step", "physics", name, done))
+
+    return on_step
 
 
 def _over_bear(probe: Any) -> Any:

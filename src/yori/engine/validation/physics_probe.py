@@ -57,6 +57,8 @@ class Recorder:
         self.contacts: list[tuple[float, str, str]] = []
         """(t, arm or '' for the torso, 'robot geom / other geom') per touching tick."""
         self.runtime: Any = None
+        self.on_step: Any = None
+        """``on_step(step name, t)`` at each step start (the validation's progress), or None."""
 
     def observe(self, rt: Any) -> None:
         """Executor observer: keeps the running cell, to read the reference at step ends."""
@@ -66,6 +68,8 @@ class Recorder:
         kind, t, sid = str(getattr(kind, "value", kind)), float(t or 0.0), f.get("step_id")
         if kind == "step_started" and sid is not None:
             self.steps[sid] = ProbeStep(sid, f.get("step_name") or "", f.get("source") or "", t)
+            if self.on_step is not None:
+                self.on_step(f"{sid} {f.get('step_name') or ''}".strip(), t)
             self.order.append(sid)
             self.active.append(sid)
         elif kind in ("step_succeeded", "step_failed", "step_cancelled") and sid in self.steps:
