@@ -199,3 +199,30 @@ def test_scanner_messages_are_json_objects(synthetic_run: SyntheticRun) -> None:
     assert m.log_time == START_NS + round((TICKS - 1) * DT * 1e9)
     assert json.loads(json.dumps(m.data))["report"] == synthetic_run.report
     assert scan.complete
+
+
+def test_the_indexed_read_of_the_info_topics_matches_a_full_scan(
+    synthetic_run: SyntheticRun,
+) -> None:
+    """``log info``'s read (the message indexes' offsets into each chunk) decodes the same
+    events, faults, report and joint samples as the record-by-record scan, and skips the JSON
+    plot copies of the joints in a block log."""
+    from yori.commands.log import INFO_TOPICS
+    from yori.telemetry.indexed import read_indexed
+
+    fast = read_log(synthetic_run.path, topics=INFO_TOPICS)
+    full = read_log(synthetic_run.path)
+    assert len(fast.joints) == len(full.joints) == TICKS
+    for field in ("t", "q", "dq", "tau"):
+        np.testing.assert_array_equal(getattr(fast.joints, field), getattr(full.joints, field))
+    assert fast.events == full.events and fast.faults == full.faults
+    assert fast.report == full.report and fast.counts == full.counts
+    assert fast.spans == full.spans and fast.status == full.status
+    found = read_indexed(synthetic_run.path, INFO_TOPICS)
+    assert found is not None
+    stream, scan = found
+    with stream:
+        topics = [m.topic for m in scan]
+    assert "/joint_states/block" in topics and "/joint_states" not in topics
+    assert full.counts["/joint_states"] > 0  # the log has the JSON copies
+    assert topics.count("/report") == 1

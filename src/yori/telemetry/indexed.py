@@ -61,7 +61,7 @@ class IndexedScan:
 
         channels = self._summary.channels
         present = {ch.topic for ch in channels.values()}
-        # the JSON joint topics of a block log are its 2 Hz plot copies: the blocks hold every
+        # the JSON joint topics of a block log are its 50 Hz plot copies: the blocks hold every
         # sample (the reader prefers them), so the copies are not decoded
         skip = {t for t in ("/joint_states", "/joint_commands") if f"{t}/block" in present}
         wanted = {cid for cid, ch in channels.items() if ch.topic in self.topics - skip}
@@ -142,7 +142,16 @@ def read_indexed(path: Path, topics: Iterable[str]) -> tuple[IO[bytes], IndexedS
         summary = make_reader(stream).get_summary()
     except Exception:  # no or a broken summary: the caller scans the records instead
         summary = None
-    if summary is None or summary.statistics is None:
+    if summary is None or summary.statistics is None or not _indexed(summary):
         stream.close()
         return None
     return stream, IndexedScan(stream, summary, frozenset(topics))
+
+
+def _indexed(summary: Any) -> bool:
+    """Whether every message is in a chunk with message indexes (what :class:`IndexedScan`
+    reads; an unchunked or unindexed file is scanned instead)."""
+    chunks = summary.chunk_indexes
+    if summary.statistics.message_count and not chunks:
+        return False
+    return all(c.message_index_offsets for c in chunks)  # a chunk holds at least one message
