@@ -245,8 +245,8 @@ def validate_files(
     with (
         _forwarded(context) as forward,
         ProcessPoolExecutor(
-            workers, mp_context=context, initializer=forward and progress.forward_to,
-            initargs=(forward,) if forward else (),
+            workers, mp_context=context,
+            initializer=None if forward is None else partial(progress.forward_to, forward),
         ) as pool,
     ):  # fmt: skip
         # the biggest files first (planning time grows with a recipe's length): the workers

@@ -89,7 +89,7 @@ def physics(ctx: CheckContext) -> Iterable[Diagnostic]:
     if ctx.plan.kind != "recipe":
         return ()
     p = Path(ctx.path)
-    return _physics(str(p), p.stat().st_mtime, ctx.backend)
+    return _physics(ctx.path, p.stat().st_mtime, ctx.backend)  # ctx.path: as progress names it
 
 
 @lru_cache(maxsize=8)
