@@ -17,22 +17,24 @@ from __future__ import annotations
 import copy
 import zlib
 from collections.abc import Callable
-from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, cast
+from dataclasses import replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from yori.exceptions import NoSolutionFound
-from yori.planning.ik.wdls import WDLSParams, WDLSResult, wdls_solve
+from yori.planning.ik.wdls import WDLSParams
 from yori.planning.limits import JointLimits
-from yori.planning.reach_kinematics import cross3, refine_axis, rotvec
-from yori.planning.reach_kinematics import kinematics as frame_kinematics
+from yori.planning.reach_kinematics import rotvec
+from yori.planning.reach_solve import Reach, ReachSolve, ToolTarget, Unreachable
 from yori.planning.timing_law import DEFAULT_LAW, Timer, check_law
 from yori.planning.trajectory import Trajectory
 from yori.robot.model import RobotModel
 
 if TYPE_CHECKING:
+    from yori.planning.clear_goal import GoalCheck
+    from yori.planning.ik.analytic import AnalyticSolution
     from yori.planning.paths.result import PathResult
 
 __all__ = ["JointPlanner", "Reach", "ToolTarget", "Unreachable"]
@@ -44,8 +46,6 @@ LIMIT_MARGIN = 0.0
 range; the safety guard allows 0.02 rad of tracking overshoot)."""
 REACH_MEMO = 4096
 """IK answers a planner remembers (the oldest are forgotten first)."""
-FAR = 0.08
-"""A residual (m) that no further restart will close: the target is out of reach."""
 STALL = 25
 """A WDLS start whose error fell less than 5 % over this many iterations is abandoned (as the
 IK backends do): on the shipped dishes every start that converges does so without such a
@@ -53,176 +53,8 @@ plateau (at most 27 iterations, or steadily), while a start that fails used to s
 iterations at its local minimum, 80 % of the planning time."""
 
 
-@dataclass(frozen=True)
-class ToolTarget:
-    """Where an arm's tool point must be: position (body frame) and tool-axis direction."""
-
-    position: FloatArray
-    axis: FloatArray | None = None
-    label: str = ""
-    rotation: FloatArray | None = None
-    """Full orientation (3x3, body frame); when given the IK matches it exactly (6 constraints)."""
-    axis_weight: float = 1.0
-    """Below 1 the tool axis is a soft goal: best effort, only the position must be met."""
-
-
-@dataclass(frozen=True)
-class Reach:
-    """An IK answer: the full 11-joint configuration and how well it meets the target."""
-
-    q: FloatArray
-    position_error: float
-    axis_error: float
-    limit_margin: float
-    """Smallest distance (rad) of an owned joint to its limit."""
-
-
 def _bytes(a: FloatArray | None) -> bytes | None:
     return None if a is None else np.asarray(a, dtype=float).tobytes()
-
-
-class Unreachable(NoSolutionFound):
-    """A reach that no start solved. The message names the best residual of the failed starts,
-    computed when first read (most failed reaches are caught and retried with a relaxed target,
-    and nobody reads theirs): finishing the starts abandoned at a stall costs what they saved."""
-
-    def __init__(self, head: str, detail: Callable[[], str]) -> None:
-        super().__init__(head)
-        self._head = head
-        self._detail: Callable[[], str] | None = detail
-
-    def __str__(self) -> str:
-        if self._detail is not None:
-            self.args = (f"{self._head}: {self._detail()}",)
-            self._detail = None
-        return str(self.args[0])
-
-    def __reduce__(self) -> tuple[type, tuple[str]]:  # pickles as the plain error it reads as
-        return NoSolutionFound, (str(self),)
-
-
-class _Solve:
-    """One multi-start WDLS solve: the target, the owned joints ``idx`` and their bounds,
-    shared by its steps (a start, its evaluation, its continuation past a stall)."""
-
-    def __init__(
-        self,
-        robot: RobotModel,
-        target: ToolTarget,
-        q0: FloatArray,
-        idx: list[int],
-        frame: str,
-        lo: FloatArray,
-        hi: FloatArray,
-        tolerance: float,
-        params: WDLSParams,
-    ) -> None:
-        self.robot, self.target, self.q0, self.idx, self.frame = robot, target, q0, idx, frame
-        self.lo, self.hi, self.tolerance, self.params = lo, hi, tolerance, params
-        self.goal = np.asarray(target.position, dtype=float)
-        self.axis = None if target.axis is None else np.asarray(target.axis, dtype=float)
-        self.rotation = target.rotation
-        self.soft = self.axis is not None and self.rotation is None and target.axis_weight < 1.0
-        self.kinematics = frame_kinematics(robot, q0, idx, frame)
-        self.eye3 = np.eye(3)
-        self.failed: list[tuple[FloatArray, WDLSResult]] = []
-
-    def residual(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """The stacked task: position, plus the full orientation or the (weighted) tool axis."""
-        R, p, J = self.kinematics(x)
-        err_p = self.goal - p
-        if self.rotation is not None:
-            return np.concatenate([err_p, rotvec(self.rotation @ R.T)]), J
-        if self.axis is None:
-            return err_p, J[:3]
-        z = R[:, 2]
-        err_r = cross3(z, self.axis)
-        P = self.eye3 - z[:, None] * z  # np.outer(z, z)
-        w = self.target.axis_weight
-        return np.concatenate([err_p, w * err_r]), np.concatenate([J[:3], w * (P @ J[3:])])
-
-    def position(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """The position task alone."""
-        _R, p, J = self.kinematics(x)
-        return self.goal - p, J[:3]
-
-    def start(self, seed: FloatArray, p: WDLSParams) -> tuple[FloatArray, WDLSResult]:
-        """One WDLS start (soft axis: position first, then the axis in its null space)."""
-        lo, hi = self.lo, self.hi
-        if self.soft:
-            result = wdls_solve(self.position, seed, lo, hi, p)
-            axis = cast(FloatArray, self.axis)  # soft: an axis is given
-            x = refine_axis(
-                self.robot, self.q0, self.idx, self.frame, self.goal, axis, result.q, lo, hi
-            )
-            return x, result
-        result = wdls_solve(self.residual, seed, lo, hi, p)
-        return result.q, result
-
-    def evaluate(self, x: FloatArray) -> tuple[Reach, bool]:
-        """The answer at ``x`` checked by FK, and whether it meets the target."""
-        q = self.q0.copy()
-        q[self.idx] = x
-        T = self.robot.fk(q, self.frame)
-        perr = float(np.linalg.norm(T[:3, 3] - self.goal))
-        if self.rotation is not None:
-            aerr = float(np.linalg.norm(rotvec(self.rotation @ T[:3, :3].T)))
-        elif self.axis is not None:
-            aerr = float(np.arccos(np.clip(T[:3, 2] @ self.axis, -1.0, 1.0)))
-        else:
-            aerr = 0.0
-        margin = float(np.min(np.minimum(x - self.lo, self.hi - x)))
-        tol = self.tolerance
-        ok = perr < tol and (self.target.axis_weight < 1.0 or aerr < 10 * tol)
-        return Reach(q, perr, aerr, margin), ok
-
-    def finish(self, x: FloatArray, result: WDLSResult) -> FloatArray:
-        """Where a start ends without the stall exit: run on from where it stalled for the
-        iterations it had left (the very iterates of an uninterrupted start)."""
-        params = self.params
-        if result.converged or result.iterations >= params.max_iterations:
-            return x
-        rest = replace(params, max_iterations=params.max_iterations - result.iterations)
-        return self.start(result.q, replace(rest, stall_window=0))[0]
-
-    def run(self, seeds: list[FloatArray]) -> Reach | None:
-        """The answer nearest ``q0`` over the starts (None: none met the target; the failed
-        starts are kept for :meth:`detail`)."""
-        best: Reach | None = None
-        worst: Reach | None = None
-        q0 = self.q0
-        for attempt, seed in enumerate(seeds):
-            if best is None and worst is not None and attempt >= 3 and worst.position_error > FAR:
-                break  # every start ends far away: out of reach, do not burn the other restarts
-            x, result = self.start(seed, self.params)
-            cand, ok = self.evaluate(x)
-            if ok and not result.converged:  # good enough where it stalled: use where it ends
-                x = self.finish(x, result)
-                cand, ok = self.evaluate(x)
-            if ok and (best is None or np.abs(cand.q - q0).sum() < np.abs(best.q - q0).sum()):
-                best = cand
-                if np.abs(x - q0[self.idx]).max() < 2.0:
-                    break
-            elif worst is None or cand.position_error < worst.position_error:
-                worst = cand
-            if not ok:
-                self.failed.append((x, result))
-        return best
-
-    def detail(self) -> str:
-        """The best residual of the failed starts, each run on where it stalled for the
-        iterations it had left (the very iterates a start without the stall exit ends at)."""
-        worst: Reach | None = None
-        for x, result in self.failed:
-            cand = self.evaluate(self.finish(x, result))[0]
-            if worst is None or cand.position_error < worst.position_error:
-                worst = cand
-        if worst is None:
-            return "no IK iterate"
-        return (
-            f"best residual {worst.position_error * 1000:.1f} mm, "
-            f"axis {np.degrees(worst.axis_error):.1f} deg"
-        )
 
 
 class JointPlanner:
@@ -252,13 +84,18 @@ class JointPlanner:
         q_start: ArrayLike,
         with_waist: bool = True,
         tolerance: float = 1e-3,
+        clear: GoalCheck | None = None,
     ) -> Reach:
         """IK for ``<arm>_tcp`` at ``target``; raises :class:`NoSolutionFound` naming the residual.
 
         A pure function of its arguments (restarts seeded by the target's label), so answers
         are remembered (:data:`REACH_MEMO` of them): planning asks the same IK again and again
         (each aiming step of a pour plans its detour's rise from the same start; a failing IK,
-        which burns all its restarts, is asked again by the next skill trying the same pose)."""
+        which burns all its restarts, is asked again by the next skill trying the same pose).
+
+        ``clear``: the goal must be clear of what it names; when the answer is not, the next
+        candidate (other branch, restart, waist angle; :func:`~yori.planning.clear_goal.
+        clear_reach`), else :class:`~yori.planning.clear_goal.BlockedGoal`."""
         q0 = np.asarray(q_start, dtype=float)
         key = (
             arm,
@@ -271,18 +108,37 @@ class JointPlanner:
             with_waist,
             float(tolerance),
         )
+        memo = self._remembered(key, lambda: self._solve(arm, target, q0, with_waist, tolerance))
+        if clear is not None and (clear.thorough or not isinstance(memo, NoSolutionFound)):
+            own = memo
+            blocked = own if isinstance(own, NoSolutionFound) else clear.blocking(own.q)
+            if blocked:
+                from yori.planning.clear_goal import clear_reach
+
+                memo = self._remembered(
+                    (*key, clear.key(), clear.thorough),
+                    lambda: clear_reach(
+                        self, arm, target, q0, with_waist, tolerance, clear, blocked
+                    ),
+                )
+        if isinstance(memo, NoSolutionFound):
+            raise memo.with_traceback(None)
+        return replace(memo, q=memo.q.copy())
+
+    def _remembered(
+        self, key: tuple[object, ...], solve: Callable[[], Reach]
+    ) -> Reach | NoSolutionFound:
+        """The memo's answer under ``key``, solved (and remembered) when it has none."""
         memo = self._memo.get(key)
         if memo is None:
             try:
-                memo = self._solve(arm, target, q0, with_waist, tolerance)
+                memo = solve()
             except NoSolutionFound as exc:
                 memo = exc
             if len(self._memo) >= REACH_MEMO:
                 self._memo.pop(next(iter(self._memo)))  # the oldest
             self._memo[key] = memo
-        if isinstance(memo, NoSolutionFound):
-            raise memo.with_traceback(None)
-        return replace(memo, q=memo.q.copy())
+        return memo
 
     def forget(self) -> None:
         """Drop the remembered IK answers (after changing what :meth:`reach` depends on: the
@@ -298,19 +154,14 @@ class JointPlanner:
         tolerance: float,
     ) -> Reach:
         """The closed form for a full pose with the waist, else multi-start WDLS with its stall
-        test and axis refinement (:class:`_Solve`)."""
+        test and axis refinement (:class:`~yori.planning.reach_solve.ReachSolve`)."""
         idx = self.owned(arm, with_waist)
-        lo, hi = self.limits.lower[idx] + LIMIT_MARGIN, self.limits.upper[idx] - LIMIT_MARGIN
         goal = np.asarray(target.position, dtype=float)
         if target.rotation is not None and with_waist:  # 6 joints, 6 constraints: closed form
             exact = self._analytic(arm, goal, target.rotation, q0, tolerance)
             if exact is not None:
                 return exact
-        params = WDLSParams(max_iterations=200, tolerance=tolerance * 0.01, stall_window=STALL)
-        # restarts seeded by the target's name: the same plan in every process (hash() is not)
-        rng = np.random.default_rng(zlib.crc32(f"{arm}/{target.label}".encode()))
-        seeds = [q0[idx]] + [rng.uniform(lo, hi) for _ in range(6)]
-        solve = _Solve(self.robot, target, q0, idx, f"{arm}_tcp", lo, hi, tolerance, params)
+        solve, seeds = self.solver(arm, target, q0, idx, tolerance)
         best = solve.run(seeds)
         if best is not None:
             return best
@@ -318,28 +169,76 @@ class JointPlanner:
             f"{arm} arm cannot reach {target.label or goal.round(3).tolist()}", solve.detail
         )
 
+    def solver(
+        self, arm: str, target: ToolTarget, q0: FloatArray, idx: list[int], tolerance: float
+    ) -> tuple[ReachSolve, list[FloatArray]]:
+        """The WDLS solve of ``target`` over joints ``idx`` from ``q0`` and its seeds: ``q0``,
+        then restarts drawn from a generator seeded by the target's name (the same plan in
+        every process: hash() is not)."""
+        lo, hi = self.limits.lower[idx] + LIMIT_MARGIN, self.limits.upper[idx] - LIMIT_MARGIN
+        params = WDLSParams(max_iterations=200, tolerance=tolerance * 0.01, stall_window=STALL)
+        rng = np.random.default_rng(zlib.crc32(f"{arm}/{target.label}".encode()))
+        seeds = [q0[idx]] + [rng.uniform(lo, hi) for _ in range(6)]
+        solve = ReachSolve(self.robot, target, q0, idx, f"{arm}_tcp", lo, hi, tolerance, params)
+        return solve, seeds
+
     def _analytic(
         self, arm: str, goal: FloatArray, rotation: FloatArray, q0: FloatArray, tolerance: float
     ) -> Reach | None:
         """The branch of the seed's closed-form IK nearest ``q0`` within the limits, if any."""
+        branch = self._closed_form(arm, goal, rotation, q0).nearest(q0[self.owned(arm, True)])
+        if branch is None:
+            return None
+        return self._verified(arm, goal, rotation, q0, branch.q, tolerance)
+
+    def branches(
+        self, arm: str, target: ToolTarget, q0: FloatArray, tolerance: float
+    ) -> list[Reach]:
+        """Every branch of the closed form within the limits that FK confirms (``target``'s
+        full pose; the other joints as in ``q0``)."""
+        goal = np.asarray(target.position, dtype=float)
+        rotation = target.rotation
+        if rotation is None:
+            return []
+        out = []
+        for branch in self._closed_form(arm, goal, rotation, q0).feasible:
+            reach = self._verified(arm, goal, rotation, q0, branch.q, tolerance)
+            if reach is not None:
+                out.append(reach)
+        return out
+
+    def _closed_form(
+        self, arm: str, goal: FloatArray, rotation: FloatArray, q0: FloatArray
+    ) -> AnalyticSolution:
         from yori.planning.ik.analytic import solve_analytic
 
-        chain = list(self.robot.description.chain_indices(arm))
+        chain = self.owned(arm, True)
         T_ee = np.eye(4)
         T_ee[:3, :3] = rotation
         T_ee[:3, 3] = goal - self.robot.description.tcp_offset * rotation[:, 2]
         lo, hi = self.limits.lower[chain] + LIMIT_MARGIN, self.limits.upper[chain] - LIMIT_MARGIN
-        branch = solve_analytic(arm, T_ee, "model", lower=lo, upper=hi).nearest(q0[chain])
-        if branch is None:
-            return None
+        return solve_analytic(arm, T_ee, "model", lower=lo, upper=hi)
+
+    def _verified(
+        self,
+        arm: str,
+        goal: FloatArray,
+        rotation: FloatArray,
+        q0: FloatArray,
+        chain_q: FloatArray,
+        tolerance: float = 1e-3,
+    ) -> Reach | None:
+        """The closed form's ``chain_q`` as an answer, if FK confirms it (within ``tolerance``)."""
+        chain = self.owned(arm, True)
         q = q0.copy()
-        q[chain] = branch.q
+        q[chain] = chain_q
         T = self.robot.fk(q, f"{arm}_tcp")  # verify independently of the closed form
         perr = float(np.linalg.norm(T[:3, 3] - goal))
         aerr = float(np.linalg.norm(rotvec(rotation @ T[:3, :3].T)))
         if perr > tolerance or aerr > 10 * tolerance:
             return None
-        margin = float(np.min(np.minimum(branch.q - lo, hi - branch.q)))
+        lo, hi = self.limits.lower[chain] + LIMIT_MARGIN, self.limits.upper[chain] - LIMIT_MARGIN
+        margin = float(np.min(np.minimum(chain_q - lo, hi - chain_q)))
         return Reach(q, perr, aerr, margin)
 
     def duration_for(self, q0: ArrayLike, q1: ArrayLike, minimum: float = 0.3) -> float:

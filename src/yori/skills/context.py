@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -26,6 +26,7 @@ from yori.world.state import Held, WorldState
 if TYPE_CHECKING:
     from yori.hardware.backend import Backend, JointState, SimulatedCell
     from yori.kitchen.layout import KitchenLayout
+    from yori.planning.clear_goal import GoalCheck
     from yori.skills.base import Action, ControlMode, SkillPlan
     from yori.world.loads import Payload
 
@@ -106,6 +107,8 @@ class PlanContext(FoodModel, CarriedLoads):
         label: str,
         q_from: FloatArray,
         recentre: bool = False,
+        ignore: tuple[str, ...] = (),
+        contact: bool = False,
     ) -> FloatArray:
         """IK for a world tool-point pose, relaxing orientation only as far as needed.
 
@@ -114,8 +117,15 @@ class PlanContext(FoodModel, CarriedLoads):
         axis turned as close to the requested one as the arm allows (task priority).
         ``recentre``: a relaxed pose puts the held load's centre (not the tool point) where the
         full pose would have (see :meth:`_recentre`): pouring over a plate, say.
+
+        The goal is clear of collisions for a motion from ``self.state``
+        (:func:`~yori.skills.goal_clearance.goal_check`: ``ignore`` the bodies it is meant to
+        come close to, ``contact`` a compliant motion); a goal in contact gives way to the next
+        candidate, and to the next relaxation when none is clear.
         """
-        return self.reach_relaxed(arm, world_T_tcp, label, q_from, recentre)[0]
+        return self.reach_relaxed(
+            arm, world_T_tcp, label, q_from, recentre, ignore=ignore, contact=contact
+        )[0]
 
     def reach_relaxed(
         self,
@@ -125,28 +135,37 @@ class PlanContext(FoodModel, CarriedLoads):
         q_from: FloatArray,
         recentre: bool = False,
         relaxed: int = 0,
+        ignore: tuple[str, ...] = (),
+        contact: bool = False,
     ) -> tuple[FloatArray, int]:
         """:meth:`reach`, and how far it relaxed the orientation (0: full pose, 1: position +
         tool axis, 2: the axis as close as the arm allows). ``relaxed``: start there (a
         sequence of nearby targets, as a pour's aiming steps, skips the attempts that failed
-        for the first of them: each failing IK burns all its restarts)."""
+        for the first of them: each failing IK burns all its restarts). When every attempt
+        fails and one of them found only goals in collision, that is the error raised."""
         from yori.exceptions import NoSolutionFound
+        from yori.planning.clear_goal import BlockedGoal
+        from yori.skills.goal_clearance import goal_check
 
         attempts = [(True, 1.0), (False, 1.0), (False, 0.5)]
         first = 0 if self.with_waist else 1
         error: NoSolutionFound | None = None
+        clear = goal_check(self, arm, ignore, contact)
         for level in range(max(first, relaxed), len(attempts)):
             full, weight = attempts[level]
             try:
                 if level == 1 and self._axis_hopeless(arm, world_T_tcp, label, q_from):
                     continue
                 target = self.target(world_T_tcp, label, full, weight)
-                q = self.planner.reach(arm, target, q_from, self.with_waist).q
+                q = self.planner.reach(arm, target, q_from, self.with_waist, clear=clear).q
                 if full or not recentre:
                     return q, level
-                return self._recentre(arm, world_T_tcp, label, q, weight), level
+                return self._recentre(arm, world_T_tcp, label, q, weight, clear), level
             except NoSolutionFound as exc:
-                error = exc
+                if isinstance(exc, BlockedGoal) and clear is not None:
+                    clear = replace(clear, thorough=True)  # the relaxed target, anywhere
+                if not isinstance(error, BlockedGoal):
+                    error = exc
         if error is None:  # pragma: no cover - attempts is never empty
             raise NoSolutionFound(f"{arm} arm: no IK attempt for {label}")
         raise error
@@ -168,7 +187,13 @@ class PlanContext(FoodModel, CarriedLoads):
         return best.axis_error > AXIS_HOPELESS
 
     def _recentre(
-        self, arm: str, world_T_tcp: FloatArray, label: str, q: FloatArray, weight: float
+        self,
+        arm: str,
+        world_T_tcp: FloatArray,
+        label: str,
+        q: FloatArray,
+        weight: float,
+        clear: GoalCheck | None = None,
     ) -> FloatArray:
         """With the orientation relaxed, the tool point is where asked but a held load (0.2 m
         out for a basket) swings with the orientation the arm could take: move the tool point
@@ -192,7 +217,7 @@ class PlanContext(FoodModel, CarriedLoads):
             aim[:3, 3] = T[:3, 3] + miss
             try:
                 target = self.target(aim, label, False, weight)
-                best = self.planner.reach(arm, target, best, self.with_waist).q
+                best = self.planner.reach(arm, target, best, self.with_waist, clear=clear).q
             except NoSolutionFound:
                 break
         return best

@@ -106,7 +106,8 @@ def move_tcp(
 
     A stiff segment is collision-checked (``ignore``: bodies it is meant to come close to, e.g.
     the handle it is about to grasp) and detours over the top when the direct motion hits."""
-    q1 = ctx.reach(arm, world_T_tcp, label, ctx.state.q, recentre)
+    compliant = mode is not None and mode.kind != "stiff"
+    q1 = ctx.reach(arm, world_T_tcp, label, ctx.state.q, recentre, ignore, compliant)
     return move_to(ctx, arm, q1, world_T_tcp, label, mode, duration, slow, ignore)
 
 
@@ -202,8 +203,8 @@ def _detour(
     for height in DETOUR_HEIGHTS:
         up = np.array([0.0, 0.0, height])
         try:
-            qa = ctx.reach(arm, offset(ctx.tcp(arm, q0), up), f"{label} (rise)", q0)
-            qb = ctx.reach(arm, offset(target, up), f"{label} (above)", qa)
+            qa = ctx.reach(arm, offset(ctx.tcp(arm, q0), up), f"{label} (rise)", q0, ignore=ignore)
+            qb = ctx.reach(arm, offset(target, up), f"{label} (above)", qa, ignore=ignore)
         except NoSolutionFound:
             continue
         pieces = [
