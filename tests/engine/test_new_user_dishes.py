@@ -8,6 +8,10 @@ from every frame the block's branches work at.
   off the fryer, in one ``parallel`` block.
 * ``new_user_plating``: the left arm at the shelf and the cooktop, the right arm plating the
   steak onto a plate on the trolley (behind the robot: a turn of ~130 deg from the cooktop).
+* ``new_user_top_level``: no block at all: the left arm takes the fry basket from home, then
+  the right arm a plate, each step's IK free to use the waist. The basket's pre-grasp IK
+  alone folds the left upper arm 31 mm into the pedestal (K001 before goals were checked for
+  contact); the planner takes the next goal that is clear.
 """
 
 from __future__ import annotations
@@ -23,7 +27,12 @@ from yori.engine.cell import Cell
 from yori.exceptions import EXIT_OK
 
 RECIPES = Path(__file__).resolve().parent / "recipes"
-DISHES = ["new_user_one_arm.yaml", "new_user_two_modules.yaml", "new_user_plating.yaml"]
+DISHES = [
+    "new_user_one_arm.yaml",
+    "new_user_two_modules.yaml",
+    "new_user_plating.yaml",
+    "new_user_top_level.yaml",
+]
 
 
 def test_the_dishes_name_no_waypoint_frame() -> None:
@@ -40,8 +49,8 @@ def test_each_dish_passes_static_kinematic_dynamic(capsys: pytest.CaptureFixture
     paths = [str(RECIPES / d) for d in DISHES]
     assert main(["validate", *paths, "--level", "dynamic", "--format", "json"]) == 0
     files = json.loads(capsys.readouterr().out)["files"]
-    assert [f["levels_run"] for f in files] == [["static", "kinematic", "dynamic"]] * 3
-    assert [f["diagnostics"] for f in files] == [[], [], []]
+    assert [f["levels_run"] for f in files] == [["static", "kinematic", "dynamic"]] * len(DISHES)
+    assert [f["diagnostics"] for f in files] == [[]] * len(DISHES)
 
 
 def test_the_planner_turns_the_waist_to_face_every_place_of_a_branch() -> None:
@@ -57,14 +66,33 @@ def test_the_planner_turns_the_waist_to_face_every_place_of_a_branch() -> None:
     assert placed is not None and placed.inside.get("steak", ("",))[0] == "plate_1"
 
 
+def test_a_top_level_step_takes_a_goal_clear_of_the_pedestal() -> None:
+    from yori.world.collision import CollisionChecker
+
+    cell = Cell.from_recipe(RECIPES / "new_user_top_level.yaml")
+    predicted = cell.predict()
+    assert all(p.error is None for p in predicted), [str(p.error) for p in predicted]
+    change = predicted[0].plan
+    assert change is not None
+    pre = next(s for s in change.segments if s.label == "pre-grasp fry_basket")
+    checker: CollisionChecker = cell.collisions()
+    checker.place(cell.initial_state().poses)
+    q = np.asarray(pre.trajectory.q)[-1]  # type: ignore[union-attr]
+    query = checker.state_query(q, {}, {})
+    assert checker.state_contacts(q, query) == []
+    # the IK's own goal for it lies 31 mm deep in the pedestal: this one is another
+    assert abs(float(q[1]) - 1.388) > 0.5
+
+
 @pytest.mark.slow
-def test_the_one_arm_dish_executes_in_mujoco(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+@pytest.mark.parametrize("dish", [DISHES[0], DISHES[3]])
+def test_the_dish_executes_in_mujoco(
+    dish: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     from yori.telemetry.reader import read_log
 
-    log = tmp_path / "one_arm.mcap"
-    code = main(["execute", str(RECIPES / DISHES[0]), "--record", str(log), "--quiet"])
+    log = tmp_path / "dish.mcap"
+    code = main(["execute", str(RECIPES / dish), "--record", str(log), "--quiet"])
     out = capsys.readouterr()
     assert code == EXIT_OK, out.out + out.err
     data = read_log(log)

@@ -127,7 +127,11 @@ class WholeStateChecks:
         """Per robot geom, its group's self-contact bit and the bits of the groups it may touch:
         the broad phase then never generates the pairs of one joint stack (the waist's shoulder
         actuators against the upper arms, whose cylinders overlap by construction) nor links of
-        one group; :meth:`self_pairs` then drops the few remaining adjacent pairs."""
+        one group; :meth:`self_pairs` then drops the few remaining adjacent pairs. Computed
+        once (the model's bodies do not change): a goal check prepares a query per motion."""
+        memo = getattr(self, "_self_bits_memo", None)
+        if memo is not None:
+            return memo  # type: ignore[no-any-return]
         m = self.model
         names = [m.body(int(b)).name for b in self._geom_body]
         group = []
@@ -141,6 +145,7 @@ class WholeStateChecks:
                 group.append(side + ("_upper" if int(link) <= 3 else "_lower"))
         own = np.array([SELF_BITS.get(g, 0) for g in group])
         partners = np.array([sum(SELF_BITS[p] for p in SELF_PARTNERS.get(g, ())) for g in group])
+        self._self_bits_memo = (own, partners)
         return own, partners
 
     def state_query(
