@@ -4,18 +4,22 @@ contact (an arm folded onto the pedestal, into the other arm, into the cell), th
 The planner stays pure: what "in contact" means comes from the caller as a :class:`GoalCheck`
 (the skill layer builds it from the plan-time collision checker). :func:`clear_reach` runs only
 when the planner's own answer is blocked, so a goal that was clear is the one it always was.
-It tries, nearest to the start first within each stage:
+It tries, nearest to the start first within each stage (the sum of the joint motions):
 
 1. every branch of the closed form (a full pose with the waist), and every WDLS restart over
    the owned joints, from the planner's seeds plus the start with the waist turned by each of
    :data:`WAIST_SEEDS`;
-2. with the waist (a tool-axis or position target, which leaves the waist free), the arm's own
-   IK with the waist held at each angle of a :data:`WAIST_STEP` grid over its range, nearest
-   the start's angle first (the 5 arm joints meet a position and tool axis at a given waist
-   angle; the 6-joint IK tends to one waist angle from every seed).
+2. with the waist, for a target that leaves it free (a position, or a position and a tool
+   axis), the arm's own IK with the waist held at each angle of a :data:`WAIST_STEP` grid over
+   its range, nearest the start's angle first. The 6-joint IK tends to one waist angle from
+   every seed (a 5-DoF arm meets an exact tool axis at few waist angles): where that one is
+   blocked, the relaxed target (the axis as close as the arm allows) is met at the angle the
+   grid finds, as a ``parallel`` block holding the waist would.
 
-Only when every candidate is blocked does the reach fail, with :class:`BlockedGoal` naming the
-contacts of the candidate nearest the start.
+A target the planner finds no answer for is searched too when the caller says so
+(:attr:`GoalCheck.thorough`: a stricter form of it found only goals in contact). Only when
+every candidate is blocked does the reach fail, with :class:`BlockedGoal` naming the contacts
+of the one nearest the start.
 """
 
 from __future__ import annotations
@@ -77,13 +81,15 @@ def clear_reach(
     tolerance: float,
     check: GoalCheck,
     blocked: tuple[str, ...] | NoSolutionFound,
+    own: FloatArray | None = None,
 ) -> Reach:
     """The first goal ``check`` finds clear (module docstring); ``blocked``: the contacts of
-    the planner's own answer, or why it found none (raised again when no other candidate
-    turns up). Raises :class:`BlockedGoal` naming the contacts of the nearest candidate."""
+    the planner's own answer ``own``, or why it found none (raised again when no other
+    candidate turns up). Raises :class:`BlockedGoal` naming the contacts of the nearest
+    candidate."""
     nearest = () if isinstance(blocked, NoSolutionFound) else blocked
-    tried = 0 if isinstance(blocked, NoSolutionFound) else 1
-    seen: list[FloatArray] = []
+    seen: list[FloatArray] = [] if own is None else [own]
+    tried = len(seen)
     for stage in (_first_stage, _waist_stage):
         for cand in stage(planner, arm, target, q0, with_waist, tolerance):
             if any(float(np.abs(cand.q - s).max()) < SAME for s in seen):

@@ -94,8 +94,8 @@ class JointPlanner:
         which burns all its restarts, is asked again by the next skill trying the same pose).
 
         ``clear``: the goal must be clear of what it names; when the answer is not, the next
-        candidate (other branch, restart, waist angle; :func:`~yori.planning.clear_goal.
-        clear_reach`), else :class:`~yori.planning.clear_goal.BlockedGoal`."""
+        candidate is taken (another branch, restart or waist angle:
+        :mod:`~yori.planning.clear_goal`), and a target with none clear raises ``BlockedGoal``."""
         q0 = np.asarray(q_start, dtype=float)
         key = (
             arm,
@@ -112,13 +112,14 @@ class JointPlanner:
         if clear is not None and (clear.thorough or not isinstance(memo, NoSolutionFound)):
             own = memo
             blocked = own if isinstance(own, NoSolutionFound) else clear.blocking(own.q)
+            own_q = None if isinstance(own, NoSolutionFound) else own.q
             if blocked:
                 from yori.planning.clear_goal import clear_reach
 
                 memo = self._remembered(
                     (*key, clear.key(), clear.thorough),
                     lambda: clear_reach(
-                        self, arm, target, q0, with_waist, tolerance, clear, blocked
+                        self, arm, target, q0, with_waist, tolerance, clear, blocked, own_q
                     ),
                 )
         if isinstance(memo, NoSolutionFound):
