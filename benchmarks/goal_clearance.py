@@ -26,7 +26,10 @@ from yori.skills import goal_clearance
 
 ROOT = Path(__file__).resolve().parents[1]
 DISHES = [
-    *(ROOT / "recipes" / f"{d}.yaml" for d in ("warmup", "steak_frites", "brownie")),
+    *(
+        ROOT / "recipes" / f"{d}.yaml"
+        for d in ("warmup", "steak_frites", "spicy_fried_chicken", "brownie")
+    ),
     ROOT / "tests" / "engine" / "recipes" / "new_user_top_level.yaml",
 ]
 
