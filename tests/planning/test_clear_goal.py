@@ -4,6 +4,7 @@ it was, and a target whose every goal is blocked fails naming the contacts."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -62,7 +63,7 @@ def test_a_blocked_closed_form_branch_gives_way_to_another(planner: JointPlanner
     own = planner.reach("left", target, np.zeros(11))
     branches = planner.branches("left", target, np.zeros(11), 1e-3)
     assert len(branches) >= 2
-    assert np.allclose(own.q, branches[0].q) or any(np.allclose(own.q, b.q) for b in branches)
+    assert any(np.allclose(own.q, b.q) for b in branches)  # the planner's own: a branch
     calls: list[np.ndarray] = []
     free = planner.reach("left", target, np.zeros(11), clear=_near(own.q, calls))
     assert float(np.abs(free.q - own.q).max()) > 0.05  # not the blocked goal
@@ -91,6 +92,25 @@ def test_every_goal_blocked_fails_naming_the_contacts(planner: JointPlanner) -> 
     text = str(info.value)
     assert text.startswith("left arm: every IK goal for t collides")
     assert "left_forearm into torso, 12 mm" in text
+
+
+def test_a_thorough_check_searches_where_the_planner_finds_nothing(
+    planner: JointPlanner, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from yori.planning.joint_planner import Unreachable
+
+    target = _target(planner, full=False)
+
+    def nothing(*args: object) -> None:
+        raise Unreachable("left arm cannot reach t", lambda: "best residual 99.0 mm")
+
+    monkeypatch.setattr(planner, "_solve", nothing)
+    clear = GoalCheck(lambda q: (), lambda: "none")
+    with pytest.raises(Unreachable):  # not thorough: the planner's own answer stands
+        planner.reach("left", target, np.zeros(11), clear=clear)
+    found = planner.reach("left", target, np.zeros(11), clear=replace(clear, thorough=True))
+    perr, aerr = _pose_error(planner, found.q, target)
+    assert perr < 1e-3 and aerr < 1e-2
 
 
 # -- with the kitchen's collision checker ------------------------------------------------------
