@@ -98,7 +98,7 @@ def check_costs() -> tuple[float, float]:
     ctx = Cell.from_recipe(DISHES[-1]).context()
     T = offset(ctx.grasp_pose("fry_basket"), along_approach=-APPROACH_CLEARANCE)
     blocked = ctx.planner.reach("left", ctx.target(T, "pre", False), ctx.state.q).q
-    clear = ctx.reach("left", T, "pre", ctx.state.q, ignore=("fry_basket",))
+    clear = ctx.reach("left", T, "pre", ctx.state.q, ignore=("fry_basket",), clear_of="all")
     check = goal_clearance.goal_check(ctx, "left", ("fry_basket",))
     assert check is not None
     out = []

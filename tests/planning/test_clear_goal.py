@@ -152,7 +152,9 @@ def test_the_pre_grasp_of_the_basket_from_home_does_not_fold_onto_the_pedestal(c
     assert check is not None
     assert [c for c in check.blocking(own) if "pedestal" in c]
     assert _min_distance(ctx.collisions, own, "left", "pedestal") < -0.02  # 3 cm deep
-    q = ctx.reach("left", T, "pre-grasp fry_basket", ctx.state.q, ignore=("fry_basket",))
+    q = ctx.reach(
+        "left", T, "pre-grasp fry_basket", ctx.state.q, ignore=("fry_basket",), clear_of="all"
+    )
     assert check.blocking(q) == ()
     assert _min_distance(ctx.collisions, q, "left", "pedestal") > 0.0
     assert _min_distance(ctx.collisions, q, "left", "torso") > 0.0

@@ -40,6 +40,8 @@ LIFT = 0.06
 RECENTRE_STEPS = 3
 RECENTRE_TOLERANCE = 0.005
 """How far (m) a held load's centre may end from where it was asked for (relaxed poses)."""
+CLEAR_OF = (None, "all", "robot")
+"""What a reach's goal must be clear of (:meth:`PlanContext.reach`)."""
 AXIS_HOPELESS = np.radians(5.0)
 """Tool-axis error (rad) of the best position-exact IK past which the exact tool axis is not
 tried (it needs 0.6 deg)."""
@@ -108,7 +110,7 @@ class PlanContext(FoodModel, CarriedLoads):
         q_from: FloatArray,
         recentre: bool = False,
         ignore: tuple[str, ...] = (),
-        contact: bool = False,
+        clear_of: str | None = None,
     ) -> FloatArray:
         """IK for a world tool-point pose, relaxing orientation only as far as needed.
 
@@ -118,13 +120,15 @@ class PlanContext(FoodModel, CarriedLoads):
         ``recentre``: a relaxed pose puts the held load's centre (not the tool point) where the
         full pose would have (see :meth:`_recentre`): pouring over a plate, say.
 
-        The goal is clear of collisions for a motion from ``self.state``
-        (:func:`~yori.skills.goal_clearance.goal_check`: ``ignore`` the bodies it is meant to
-        come close to, ``contact`` a compliant motion); a goal in contact gives way to the next
-        candidate, and to the next relaxation when none is clear.
+        ``clear_of``: the goal must be clear of collisions for a motion from ``self.state``
+        (:func:`~yori.skills.goal_clearance.goal_check`): ``"all"`` (a stiff motion: the robot
+        and the cell but the ``ignore`` bodies it is meant to come close to) or ``"robot"`` (a
+        compliant one: the robot's own pairs); a goal in contact gives way to the next
+        candidate, and to the next relaxation when none is clear. None: not checked (a goal
+        asked for its own sake, a grasp pose say).
         """
         return self.reach_relaxed(
-            arm, world_T_tcp, label, q_from, recentre, ignore=ignore, contact=contact
+            arm, world_T_tcp, label, q_from, recentre, ignore=ignore, clear_of=clear_of
         )[0]
 
     def reach_relaxed(
@@ -136,7 +140,7 @@ class PlanContext(FoodModel, CarriedLoads):
         recentre: bool = False,
         relaxed: int = 0,
         ignore: tuple[str, ...] = (),
-        contact: bool = False,
+        clear_of: str | None = None,
     ) -> tuple[FloatArray, int]:
         """:meth:`reach`, and how far it relaxed the orientation (0: full pose, 1: position +
         tool axis, 2: the axis as close as the arm allows). ``relaxed``: start there (a
@@ -150,7 +154,9 @@ class PlanContext(FoodModel, CarriedLoads):
         attempts = [(True, 1.0), (False, 1.0), (False, 0.5)]
         first = 0 if self.with_waist else 1
         error: NoSolutionFound | None = None
-        clear = goal_check(self, arm, ignore, contact)
+        if clear_of not in CLEAR_OF:
+            raise ValueError(f"clear_of must be one of {CLEAR_OF}, got {clear_of!r}")
+        clear = None if clear_of is None else goal_check(self, arm, ignore, clear_of == "robot")
         for level in range(max(first, relaxed), len(attempts)):
             full, weight = attempts[level]
             try:

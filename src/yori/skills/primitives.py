@@ -106,8 +106,8 @@ def move_tcp(
 
     A stiff segment is collision-checked (``ignore``: bodies it is meant to come close to, e.g.
     the handle it is about to grasp) and detours over the top when the direct motion hits."""
-    compliant = mode is not None and mode.kind != "stiff"
-    q1 = ctx.reach(arm, world_T_tcp, label, ctx.state.q, recentre, ignore, compliant)
+    clear_of = "all" if mode is None or mode.kind == "stiff" else "robot"
+    q1 = ctx.reach(arm, world_T_tcp, label, ctx.state.q, recentre, ignore, clear_of)
     return move_to(ctx, arm, q1, world_T_tcp, label, mode, duration, slow, ignore)
 
 
@@ -203,8 +203,9 @@ def _detour(
     for height in DETOUR_HEIGHTS:
         up = np.array([0.0, 0.0, height])
         try:
-            qa = ctx.reach(arm, offset(ctx.tcp(arm, q0), up), f"{label} (rise)", q0, ignore=ignore)
-            qb = ctx.reach(arm, offset(target, up), f"{label} (above)", qa, ignore=ignore)
+            rise, above = offset(ctx.tcp(arm, q0), up), offset(target, up)
+            qa = ctx.reach(arm, rise, f"{label} (rise)", q0, ignore=ignore, clear_of="all")
+            qb = ctx.reach(arm, above, f"{label} (above)", qa, ignore=ignore, clear_of="all")
         except NoSolutionFound:
             continue
         pieces = [

@@ -236,7 +236,7 @@ class WaistTurn(Skill):
                         point = ctx.to_body(T)[:3, 3]  # position only: the choice needs no axis
                         ctx.planner.reach(arm, ToolTarget(point, None, "waist choice"), qw, False)
                     for arm, name in (grasps or {}).items():  # then the grasp pose itself
-                        ctx.reach(arm, ctx.grasp_pose(name), "waist choice", qw, contact=True)
+                        ctx.reach(arm, ctx.grasp_pose(name), "waist choice", qw, clear_of="robot")
                 except NoSolutionFound:
                     continue
                 return float(w)
