@@ -35,7 +35,7 @@ def motions(dish: str, per_dish: int) -> tuple[Cell, list[tuple[np.ndarray, np.n
             continue
         for seg in step.plan.segments:
             tr = seg.trajectory
-            if tr is None or tr.label != "min_jerk" or tr.is_hold:
+            if tr is None or tr.label not in TIMING_LAWS or tr.is_hold:
                 continue
             found.append((np.array(tr.q[0]), np.array(tr.q[-1]), seg.payloads))
     pick = np.unique(np.linspace(0, len(found) - 1, min(per_dish, len(found))).round().astype(int))

@@ -20,6 +20,7 @@ from yori.engine.compiler.plan import Parallel, Plan, PlanNode, Sequence, SkillC
 from yori.exceptions import InfeasibleError, InternalError, YoriError
 from yori.planning.joint_planner import JointPlanner
 from yori.planning.limits import JointLimits
+from yori.planning.timing_law import DEFAULT_LAW
 from yori.robot.model import RobotModel
 from yori.skills.base import Skill, SkillPlan
 from yori.skills.context import PlanContext, WorldState
@@ -105,7 +106,7 @@ class Cell:
             self.layout,
             state or self.initial_state(),
             collisions=self.collisions(),
-            timing=self.plan.timing or "min_jerk",
+            timing=self.plan.timing or DEFAULT_LAW,
         )
 
     def collisions(self) -> Any:

@@ -1,8 +1,9 @@
 """TOPP-RA on a straight joint segment, jerk-limited, sampled on the planning grid.
 
 :func:`toppra_segment` times the line ``q(s) = q0 + s (q1 - q0)``, ``s`` in [0, 1], by TOPP-RA
-(:mod:`yori.planning.toppra_param`: joint velocity, acceleration and RNEA torque limits with
-the model's payload), then makes the result jerk-limited without leaving the line: TOPP-RA's
+(:mod:`yori.planning.toppra_grid`: joint velocity, acceleration and RNEA torque limits with
+the model's payload, the torque constraint computed for the whole grid at once; the grid's
+discretisation is absorbed by the final fit), then makes the result jerk-limited without leaving the line: TOPP-RA's
 ``s(t)`` has a piecewise-constant second derivative (infinite jerk at each switch), so it is
 replaced by its moving average over a window ``w``,
 
@@ -47,8 +48,6 @@ JERK_MARGIN = 0.98
 """Share of the jerk limit the fit aims at: the jerk of the averaged law jumps where TOPP-RA's
 acceleration does, and the executor's quintic interpolation of the 0.01 s knots overshoots a
 jump by up to ~1 %."""
-GRIDPOINTS = 101
-"""TOPP-RA grid points on the line (the final fit absorbs its discretisation)."""
 SMOOTH = 0.03
 """The second averaging window (s): three knots of the planning grid, over which the jerk of
 the once-averaged law ramps instead of jumping."""
@@ -181,11 +180,9 @@ def torque_bounds(path: LinePath, lim: JointLimits, peak: FloatArray, model: Rob
     """``lim`` with each joint's torque bound raised to ``peak`` where gravity alone along the
     line needs more than 98 % of it (a heavy load held out: no timing fits the continuous
     rating there; the dynamic level's sustained-load check still judges the dish)."""
-    from yori.planning.toppra_param import inverse_dynamics
+    from yori.planning.toppra_grid import gravity_along
 
-    inv = inverse_dynamics(path, model)
-    z = np.zeros(path.n)
-    g = np.max(np.abs([inv(path(s), z, z) for s in np.linspace(0.0, 1.0, 11)]), axis=0)
+    g = np.max(np.abs(gravity_along(path, model, np.linspace(0.0, 1.0, 11))), axis=0)
     torque = np.where(g > 0.98 * lim.torque, np.maximum(peak, lim.torque), lim.torque)
     return replace(lim, torque=torque)
 
@@ -240,15 +237,18 @@ def toppra_segment(
     peak_torque: ArrayLike | None = None,
     held_q: ArrayLike | None = None,
     label: str = "TOPP-RA",
+    points: int | None = None,
 ) -> ToppraLine:
     """The jerk-limited TOPP-RA timing of the line ``q0 -> q1`` (module docstring).
 
     ``bounds``: velocity, acceleration, jerk and torque limits of ``joint_names`` (torque with
     ``model``, whose payload counts; ``peak_torque``: the bound of a joint where gravity alone
-    needs more than its given torque bound). Raises
+    needs more than its given torque bound; ``points``: TOPP-RA's grid points, None: by the
+    line's length, :func:`~yori.planning.toppra_grid.gridpoints`). Raises
     :class:`~yori.planning.toppra_param.ParameterizationError` when TOPP-RA finds no timing."""
     from yori.exceptions import InvalidInputError
-    from yori.planning.toppra_param import ParameterizationError, velocity_profile
+    from yori.planning.toppra_grid import line_profile
+    from yori.planning.toppra_param import ParameterizationError
 
     a, b = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
     if float(np.max(np.abs(b - a))) <= 1e-12:
@@ -261,7 +261,7 @@ def toppra_segment(
     aim = lim.scaled(
         velocity=CHECK_MARGIN, acceleration=CHECK_MARGIN, jerk=JERK_MARGIN, torque=CHECK_MARGIN
     )
-    ss, sd, code = velocity_profile(path, aim, model, GRIDPOINTS)
+    ss, sd, code = line_profile(path, aim, model, points)
     if ss is None or sd is None:
         raise ParameterizationError(f"TOPP-RA failed on the line ({code})", code, "combined")
     T = float(np.sum(2.0 * np.diff(ss) / np.maximum(sd[1:] + sd[:-1], 1e-12)))

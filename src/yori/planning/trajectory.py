@@ -224,8 +224,7 @@ class Trajectory:
         ddq = np.zeros_like(full)
         dq[:, idx] = self.dq
         ddq[:, idx] = self.ddq
-        tau = np.array([model.rnea(full[i], dq[i], ddq[i]) for i in range(full.shape[0])])
-        return tau[:, idx]
+        return model.rnea_many(full, dq, ddq)[:, idx]
 
     # limits ------------------------------------------------------------------------------
     def check_limits(

@@ -160,3 +160,9 @@ class RobotModel:
         """Inverse dynamics ``M ddq + C dq + g`` (pinocchio adds armature ddq when it is set)."""
         qv, vv, av = (np.asarray(x, dtype=float) for x in (q, dq, ddq))
         return np.array(pin.rnea(self.model, self.data, qv, vv, av))
+
+    def rnea_many(self, q: ArrayLike, dq: ArrayLike, ddq: ArrayLike) -> FloatArray:
+        """:meth:`rnea` of each row of the (N, nq) arrays ``q``, ``dq``, ``ddq``: (N, nq)."""
+        Q, V, A = (np.ascontiguousarray(x, dtype=float) for x in (q, dq, ddq))
+        m, data = self.model, self.data
+        return np.array([pin.rnea(m, data, a, b, c) for a, b, c in zip(Q, V, A, strict=True)])

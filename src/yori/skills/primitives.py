@@ -69,23 +69,40 @@ def carry_time(ctx: PlanContext, q0: FloatArray, q1: FloatArray, slow: float = 1
     """Duration of the joint motion ``q0`` -> ``q1`` under the step's timing law: ``slow`` times
     the shortest one within the joint limits (:meth:`JointPlanner.duration_for`), or longer where food lies loose on a held pan, plate or tray
     (:meth:`~yori.skills.context.PlanContext.loose`) and the motion would accelerate it past
-    what friction holds. The path is fixed, so the food's acceleration scales with 1/T^2: it
-    is found once (finite differences over the path, along the minimum-jerk profile of
-    :mod:`yori.planning.min_jerk` whatever the law) and the duration stretched to suit."""
+    what friction holds. The path is fixed and every law's motion is uniformly time-scaled to
+    a given duration, so the food's acceleration scales with 1/T^2: it is found once, along
+    the law's own time profile (``p'(s) s'' + p''(s) s'^2``, the path derivatives by finite
+    differences; minimum jerk: its quintic profile), and the duration stretched to suit."""
     T = ctx.planner.duration_for(q0, q1) * slow
     loose = ctx.loose()
     if not loose:
         return T
     s = np.linspace(0.0, 1.0, LOOSE_SAMPLES)
-    blend = min_jerk_profile(s)[0]
     dq = np.asarray(q1, dtype=float) - np.asarray(q0, dtype=float)
-    path = [ctx.carried(q0 + b * dq) for b in blend]
     h = float(s[1] - s[0])
+    if ctx.planner.law == "min_jerk":
+        path = [ctx.carried(q0 + b * dq) for b in min_jerk_profile(s)[0]]
+        base = 1.0
+        for food, allowed in loose.items():
+            p = np.array([poses[food][:3, 3] for poses in path])
+            accel = (p[2:] - 2.0 * p[1:-1] + p[:-2]) / (h * h)  # at T = 1 s
+            peak = float(np.max(np.linalg.norm(accel, axis=1)))
+            T = max(T, base * float(np.sqrt(peak / allowed)))
+        return T
+    traj = ctx.planner.segment(q0, q1, T)  # the law's motion, T long
+    unit = dq / float(dq @ dq)
+    st, sd, sdd = traj.q @ unit - float(q0 @ unit), traj.dq @ unit, traj.ddq @ unit
+    path = [ctx.carried(q0 + b * dq) for b in s]
+    base = T
     for food, allowed in loose.items():
         p = np.array([poses[food][:3, 3] for poses in path])
-        accel = (p[2:] - 2.0 * p[1:-1] + p[:-2]) / (h * h)  # at T = 1 s
+        d1, d2 = np.gradient(p, h, axis=0), np.gradient(np.gradient(p, h, axis=0), h, axis=0)
+        at = np.clip(st, 0.0, 1.0)
+        p1 = np.stack([np.interp(at, s, d1[:, k]) for k in range(3)], axis=1)
+        p2 = np.stack([np.interp(at, s, d2[:, k]) for k in range(3)], axis=1)
+        accel = p1 * sdd[:, None] + p2 * (sd**2)[:, None]  # at duration ``base``
         peak = float(np.max(np.linalg.norm(accel, axis=1)))
-        T = max(T, float(np.sqrt(peak / allowed)))
+        T = max(T, base * float(np.sqrt(peak / allowed)))
     return T
 
 
