@@ -1,6 +1,11 @@
 """``sweep``: two arms -- the pan arm stiff holds the pan, the squeegee arm compliant strokes
 across it pressing down (seed 3.2, Fig. 3.3 h/i).
 
+The squeegee comes down into contact by minimum jerk whatever the step's timing law: its
+speed tapers off over the whole approach, where TOPP-RA's time-optimal profile brakes only at
+the end and strikes the pan hard enough to saturate the pan arm's wrist
+(docs/limitations.md).
+
 The squeegee arm's reference runs ``press_force / stiffness`` below the pan surface, so the
 impedance law presses with about ``press_force`` on contact. Strokes go towards ``into`` (or
 along the pan arm's forward direction) and back.
@@ -55,9 +60,11 @@ class Sweep(Skill):
                     ignore=food,
                 )
             ]
-            segments.append(
-                move_tcp(ctx, p.squeegee_arm, offset(start, sink), "squeegee down", press, slow=2.0)
-            )
+            with ctx.timed("min_jerk"):  # into contact slowing all the way (limitations.md)
+                down = move_tcp(
+                    ctx, p.squeegee_arm, offset(start, sink), "squeegee down", press, slow=2.0
+                )
+            segments.append(down)
             for k in range(p.strokes):
                 end = offset(start, sink + p.stroke_length * d)
                 segments.append(
