@@ -146,7 +146,10 @@ def test_food_slides_out_along_the_wall_and_falls_from_the_rim(ctx) -> None:  # 
     )
 
 
-def test_carrying_loose_food_on_a_pan_is_slowed_to_what_friction_holds(ctx) -> None:  # type: ignore[no-untyped-def]
+@pytest.mark.parametrize("law", ["min_jerk", "toppra"])
+def test_carrying_loose_food_on_a_pan_is_slowed_to_what_friction_holds(ctx, law: str) -> None:  # type: ignore[no-untyped-def]
+    """Under either law: the duration is found along the law's own time profile."""
+    ctx.planner.law = law
     q = ctx.state.q.copy()
     ctx.state = ctx.state.with_q(ctx.reach("left", ctx.grasp_pose("induction_pan"), "grasp", q))
     attach(ctx, "left", "induction_pan")
@@ -160,8 +163,9 @@ def test_carrying_loose_food_on_a_pan_is_slowed_to_what_friction_holds(ctx) -> N
     assert allowed == pytest.approx(LOOSE_GRIP * steak * GRAVITY)
     slowed = carry_time(ctx, q0, q1)
     assert slowed > 1.5 * bare
-    # the steak's largest acceleration on the min-jerk motion of that duration, sampled finely
+    # the steak's largest acceleration on the law's motion of that duration, sampled finely
     traj = ctx.planner.segment(q0, q1, slowed)
+    assert traj.label == law
     p = np.array([ctx.carried(q)["steak"][:3, 3] for q in traj.q])
     dt = float(traj.times[1] - traj.times[0])
     accel = (p[2:] - 2 * p[1:-1] + p[:-2]) / dt**2

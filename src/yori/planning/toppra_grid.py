@@ -134,6 +134,26 @@ def _params(
     return a, b, c, F, g, ubound, xbound
 
 
+def _algorithm_class() -> Any:
+    """toppra's ``TOPPRA`` with the Seidel solver wrapper built directly (what its constructor
+    does for ``solver_wrapper="seidel"``, without probing the importable solvers each time)."""
+    algorithm = require("toppra.algorithm")
+    base = require("toppra.algorithm.algorithm")
+    seidel = require("toppra.solverwrapper.cy_seidel_solverwrapper")
+
+    class _Seidel(algorithm.TOPPRA):  # type: ignore[misc, name-defined]
+        def __init__(self, constraints: list[Any], path: Any, gridpoints: FloatArray) -> None:
+            base.ParameterizationAlgorithm.__init__(self, constraints, path, gridpoints)
+            self.solver_wrapper = seidel.seidelWrapper(
+                self.constraints, self.path, self.gridpoints, solve_lp1d=True
+            )
+
+    return _Seidel
+
+
+_ALGORITHM: list[Any] = []
+
+
 class _Path:
     """The duck-typed geometric path toppra's algorithm stores (the constraint is precomputed,
     so only the interval and the degrees of freedom are read)."""
@@ -149,11 +169,12 @@ def line_profile(
     """TOPP-RA's grid ``s_i`` on the line ``path`` and the path speeds ``ds/dt`` there, rest
     to rest (None, None when infeasible), and toppra's return code. ``points``: grid points
     (None: :func:`gridpoints` of the line)."""
-    algorithm = require("toppra.algorithm")
+    if not _ALGORITHM:
+        _ALGORITHM.append(_algorithm_class())
     n = points if points is not None else gridpoints(path.q1 - path.q0)
     ss = np.linspace(0.0, 1.0, n)
     cons = LineConstraint(_params(path, lim, model, ss))
-    inst = algorithm.TOPPRA([cons], _Path(path.n), gridpoints=ss, solver_wrapper="seidel")
+    inst = _ALGORITHM[0]([cons], _Path(path.n), ss)
     _sdd, sd, _v = inst.compute_parameterization(0.0, 0.0)
     code = str(inst.problem_data.return_code)
     if sd is None or not np.all(np.isfinite(sd)):
