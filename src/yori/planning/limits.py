@@ -145,7 +145,10 @@ class JointLimits:
         )
 
     def subset(self, joints: Sequence[str]) -> JointLimits:
-        """The limits of ``joints`` (any order, a subset of ``joint_names``)."""
+        """The limits of ``joints`` (any order, a subset of ``joint_names``; these limits
+        themselves when ``joints`` are their joints in their order: they are immutable)."""
+        if tuple(joints) == self.joint_names:
+            return self
         idx = [self.index(j) for j in joints]
         return JointLimits(
             tuple(joints),
