@@ -8,7 +8,7 @@ position + axis task over the joints the step owns (the arm's five, plus the wai
 is not inside a ``parallel`` block), from several seeds, and verifies the answer by FK.
 
 ``segment`` makes the joint motion between two configurations under the planner's timing law
-(:mod:`yori.planning.timing_law`: minimum jerk by default, TOPP-RA or the seed's jerk/time
+(:mod:`yori.planning.timing_law`: TOPP-RA by default, minimum jerk or the seed's jerk/time
 optimisation), with the shortest duration within the limits unless one is given.
 """
 

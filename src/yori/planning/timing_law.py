@@ -4,10 +4,12 @@ Every joint motion the skills plan goes through :class:`Timer` (held by the
 :class:`~yori.planning.joint_planner.JointPlanner`, whose ``law`` the planning context sets per
 step: a step's ``timing:``, else the recipe's, else :data:`DEFAULT_LAW`):
 
-- ``min_jerk`` (default): the quintic rest-to-rest law of :func:`yori.planning.min_jerk.min_jerk`
+- ``min_jerk``: the quintic rest-to-rest law of :func:`yori.planning.min_jerk.min_jerk`
   with the shortest duration within ``speed`` x the velocity, acceleration and jerk limits
   (peak |dq| = 1.875 dq/T, |ddq| = 5.7735 dq/T^2, |jerk| = 60 dq/T^3), at least 0.3 s.
-- ``toppra``: TOPP-RA along the same straight joint segment (:mod:`yori.planning.toppra_line`)
+- ``toppra`` (default): TOPP-RA along the same straight joint segment
+  (:mod:`yori.planning.toppra_line`, the constraints of the whole grid computed at once by
+  :mod:`yori.planning.toppra_grid`)
   within ``speed`` x the velocity and acceleration limits and the RNEA torques with the carried
   payload at the actuators' continuous ratings (the peak rating on a joint where gravity alone
   needs more), then smoothed within the jerk limit the dynamic level checks, at least 0.3 s.
@@ -44,7 +46,7 @@ __all__ = ["DEFAULT_LAW", "PLAN_DT", "TIMING_LAWS", "Timer", "check_law"]
 FloatArray = NDArray[np.float64]
 
 TIMING_LAWS: tuple[str, ...] = ("min_jerk", "toppra", "jerk_time")
-DEFAULT_LAW = "min_jerk"
+DEFAULT_LAW = "toppra"
 PLAN_DT = 0.01
 """Knot spacing (s) of every planned motion."""
 MIN_DURATION = 0.3

@@ -7,11 +7,11 @@ from typing import Literal
 __all__ = ["TIMING_DESCRIPTION", "TimingLaw"]
 
 TimingLaw = Literal["min_jerk", "toppra", "jerk_time"]
-"""How motions are timed: minimum jerk (default), TOPP-RA, or the seed's jerk/time
+"""How motions are timed: minimum jerk, TOPP-RA (default), or the seed's jerk/time
 optimisation (the same names as :data:`yori.planning.timing_law.TIMING_LAWS`)."""
 
 TIMING_DESCRIPTION = (
-    "How the motions are timed: min_jerk (quintic, default), toppra (time-optimal within the "
+    "How the motions are timed: min_jerk (quintic), toppra (default: time-optimal within the "
     "velocity, acceleration, jerk and continuous-torque limits with the payload) or jerk_time "
     "(the seed's jerk/time optimisation)."
 )

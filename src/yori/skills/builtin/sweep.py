@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from yori.skills.base import ControlMode, Skill, SkillPlan
+from yori.skills.base import ControlMode, Segment, Skill, SkillPlan
 from yori.skills.context import PlanContext
 from yori.skills.params.sweep import SweepParams
 from yori.skills.primitives import hold, move_tcp, offset
@@ -60,11 +60,7 @@ class Sweep(Skill):
                     ignore=food,
                 )
             ]
-            with ctx.timed("min_jerk"):  # into contact slowing all the way (limitations.md)
-                down = move_tcp(
-                    ctx, p.squeegee_arm, offset(start, sink), "squeegee down", press, slow=2.0
-                )
-            segments.append(down)
+            segments.append(_down(ctx, p.squeegee_arm, offset(start, sink), press))
             for k in range(p.strokes):
                 end = offset(start, sink + p.stroke_length * d)
                 segments.append(
@@ -90,3 +86,10 @@ class Sweep(Skill):
             return SkillPlan(tuple(segments), ctx.state.q.copy(), {"sweep_time_s": total})
         finally:
             ctx.with_waist = waist
+
+
+def _down(ctx: PlanContext, arm: str, target: np.ndarray, press: ControlMode) -> Segment:
+    """The squeegee down into contact, by minimum jerk whatever the step's law (its speed
+    tapers off all the way: module docstring)."""
+    with ctx.timed("min_jerk"):
+        return move_tcp(ctx, arm, target, "squeegee down", press, slow=2.0)
