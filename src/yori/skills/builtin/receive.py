@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import zlib
 from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -176,7 +177,7 @@ class Receive(Skill):
         stiffness = p.stiffness if isinstance(p.stiffness, float) else _STIFFNESS[p.stiffness]
         soft = ControlMode.compliant(stiffness)
         carried = payloads(ctx)
-        to_intercept = ctx.planner.segment(q_start, icpt.q, icpt.approach_time)
+        to_intercept = _approach(ctx, q_start, icpt.q, icpt.approach_time)
         approach = Segment(
             label=f"intercept at {np.round(icpt.tcp, 2).tolist()} (lead {icpt.lead:.2f} s)",
             duration=icpt.approach_time,
@@ -240,3 +241,11 @@ class Receive(Skill):
             raise PolicyUnavailable(
                 f"receive policy {p.policy!r} ({POLICIES[p.policy]}): {exc}; 'mpc' needs nothing"
             ) from exc
+
+
+def _approach(ctx: PlanContext, q0: FloatArray, q1: FloatArray, duration: float) -> Any:
+    """The intercept approach by minimum jerk whatever the step's timing law: its duration is
+    the quintic's shortest at ``APPROACH_SPEED`` x the full limits (``receive_flight``), and
+    another law's motion squeezed into it exceeds them (TOPP-RA's: the jerk limit)."""
+    with ctx.timed("min_jerk"):
+        return ctx.planner.segment(q0, q1, duration)
