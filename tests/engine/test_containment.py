@@ -172,6 +172,9 @@ def test_carrying_loose_food_on_a_pan_is_slowed_to_what_friction_holds(ctx, law:
     peak = float(np.max(np.linalg.norm(accel, axis=1)))
     assert peak <= allowed * 1.02
     assert peak >= allowed * 0.9  # and no slower than it needs
+    if law == "toppra":  # the bound inside TOPP-RA beats stretching its unbounded motion
+        ctx.planner.loose = None
+        assert slowed < 0.97 * carry_time(ctx, q0, q1)
 
 
 def test_food_let_go_onto_food_on_a_plate_rests_on_top_of_it(ctx) -> None:  # type: ignore[no-untyped-def]

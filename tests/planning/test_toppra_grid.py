@@ -115,3 +115,23 @@ def test_timed_lines_within_the_bounds_at_1khz(robot: RobotModel, timer: Timer) 
             tau = fine.torques(model)
             worst = max(worst, float(np.max(np.abs(tau) / bounds.torque)))
     assert worst > 0.9, worst
+
+
+def test_loose_rows_are_the_point_acceleration_along_each_direction(robot: RobotModel) -> None:
+    """``a u + b x`` of a point fixed at the tool: its acceleration (finite differences of
+    forward kinematics along ``s(t) = s_i + s' t + u t^2 / 2``) along the 13 directions."""
+    from yori.planning.toppra_grid import DIRECTIONS, LooseLoad, loose_rows
+
+    q0, q1 = _lines(robot, 1, 3)[0]
+    path = LinePath(q0, q1, robot.joint_names)
+    point = np.array([0.05, -0.02, 0.1])
+    loose = LooseLoad(("left_tcp",), point[None], np.array([2.5]))
+    s = np.linspace(0.0, 1.0, 101)
+    a, b, bound = loose_rows(path, robot, loose)(s)
+    assert a.shape == b.shape == (101, 13) and np.all(bound == 2.5)
+    h = 1e-4
+    for i, u, sd in ((20, 1.7, 0.9), (60, -2.0, 1.4)):
+        at = s[i] + sd * np.array([-h, 0.0, h]) + 0.5 * u * np.array([h, 0.0, h]) ** 2
+        P = [(robot.fk(q0 + x * (q1 - q0), "left_tcp") @ np.append(point, 1.0))[:3] for x in at]
+        acc = (P[0] - 2.0 * P[1] + P[2]) / h**2
+        np.testing.assert_allclose(a[i] * u + b[i] * sd**2, DIRECTIONS @ acc, atol=2e-3)

@@ -18,7 +18,7 @@ import copy
 import zlib
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, cast
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -239,6 +239,9 @@ class JointPlanner:
         """The timing law of :meth:`segment` (set per step by the planning context)."""
         self.dynamics: Callable[[], RobotModel] | None = None
         """The robot model with what the arms carry now (None: the bare robot)."""
+        self.loose: Callable[[], Any] | None = None
+        """Food lying loose on what the arms hold now, a
+        :class:`~yori.planning.toppra_grid.LooseLoad` or None (TOPP-RA bounds its acceleration)."""
 
     def owned(self, arm: str, with_waist: bool) -> list[int]:
         """Joint indices a step of ``arm`` may move."""
@@ -347,14 +350,16 @@ class JointPlanner:
         (:mod:`yori.planning.timing_law`; torques with the ``dynamics`` model's payload)."""
         if self.law == "min_jerk":
             return self.timer.min_jerk_duration(q0, q1, minimum)
-        return max(minimum, self.timer.duration(self.law, q0, q1, self._model()))
+        loose = self.loose() if self.loose is not None else None
+        return max(minimum, self.timer.duration(self.law, q0, q1, self._model(), loose))
 
     def segment(self, q0: ArrayLike, q1: ArrayLike, duration: float | None = None) -> Trajectory:
         """The motion of all 11 joints from ``q0`` to ``q1`` under the timing ``law``
         (``duration``: uniformly time-scaled to it)."""
         if duration is None:
             duration = self.duration_for(q0, q1)
-        return self.timer.motion(self.law, q0, q1, duration, self._model())
+        loose = self.loose() if self.loose is not None else None
+        return self.timer.motion(self.law, q0, q1, duration, self._model(), loose)
 
     def time_path(self, result: PathResult, limits: JointLimits, label: str) -> Trajectory:
         """A planned path (:mod:`yori.planning.paths`) timed by the planner's ``law`` within
@@ -368,10 +373,17 @@ class JointPlanner:
     def _model(self) -> RobotModel:
         return self.robot if self.dynamics is None else self.dynamics()
 
-    def bind(self, law: str, dynamics: Callable[[], RobotModel] | None) -> JointPlanner:
+    def bind(
+        self,
+        law: str,
+        dynamics: Callable[[], RobotModel] | None,
+        loose: Callable[[], Any] | None = None,
+    ) -> JointPlanner:
         """This planner (sharing its IK memo and timer) timing by ``law`` with the robot model
-        ``dynamics()`` returns (what the arms carry now): one per planning context."""
+        ``dynamics()`` returns (what the arms carry now) and the loose food ``loose()`` returns:
+        one per planning context."""
         view = copy.copy(self)
         view.law = check_law(law)
         view.dynamics = dynamics
+        view.loose = loose
         return view

@@ -103,12 +103,19 @@ class Timer:
         return max(minimum, t_v, t_a, t_j)
 
     def duration(
-        self, law: str, q0: ArrayLike, q1: ArrayLike, model: RobotModel | None = None
+        self,
+        law: str,
+        q0: ArrayLike,
+        q1: ArrayLike,
+        model: RobotModel | None = None,
+        loose: Any = None,
     ) -> float:
-        """The shortest duration of the motion ``q0 -> q1`` under ``law``."""
+        """The shortest duration of the motion ``q0 -> q1`` under ``law`` (``loose``: a
+        :class:`~yori.planning.toppra_grid.LooseLoad` TOPP-RA keeps within its accelerations;
+        the other laws leave it to the caller)."""
         if law == "min_jerk" or _still(q0, q1):
             return self.min_jerk_duration(q0, q1)
-        return max(MIN_DURATION, self._timed(law, q0, q1, model).duration)
+        return max(MIN_DURATION, self._timed(law, q0, q1, model, loose).duration)
 
     def motion(
         self,
@@ -117,25 +124,35 @@ class Timer:
         q1: ArrayLike,
         duration: float | None = None,
         model: RobotModel | None = None,
+        loose: Any = None,
     ) -> Trajectory:
         """The motion ``q0 -> q1`` of all joints under ``law``, ``duration`` long (None: the
-        shortest, :meth:`duration`)."""
+        shortest, :meth:`duration`; ``loose`` as there)."""
         names = self.robot.joint_names
         if law == "min_jerk" or _still(q0, q1):
             T = self.min_jerk_duration(q0, q1) if duration is None else float(duration)
             return min_jerk(q0, q1, names, T, dt=PLAN_DT, label="min_jerk")
-        timed = self._timed(law, q0, q1, model)
+        timed = self._timed(law, q0, q1, model, loose)
         T = max(MIN_DURATION, timed.duration) if duration is None else float(duration)
         return timed.trajectory(T, PLAN_DT)
 
-    def _timed(self, law: str, q0: ArrayLike, q1: ArrayLike, model: RobotModel | None) -> Any:
+    def _timed(
+        self, law: str, q0: ArrayLike, q1: ArrayLike, model: RobotModel | None, loose: Any = None
+    ) -> Any:
         """The law's timing of the line (remembered: a skill asks the duration, then the
-        motion; the key holds the model, whose payload the torques depend on)."""
+        motion; the key holds the model, whose payload the torques depend on, and the loose
+        load's points)."""
         a, b = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
-        key = (check_law(law), a.tobytes(), b.tobytes(), id(model))
+        held = None if loose is None or law != "toppra" else loose
+        key = (check_law(law), a.tobytes(), b.tobytes(), id(model), held and held.key)
         hit = self._memo.get(key)
         if hit is None:
-            hit = (_LAWS[law](self, a, b, model), model)  # the model kept alive with its id
+            timed = (
+                _toppra(self, a, b, model, held)
+                if law == "toppra"
+                else _LAWS[law](self, a, b, model)
+            )
+            hit = (timed, model)  # the model kept alive with its id
             if len(self._memo) >= MEMO:
                 self._memo.pop(next(iter(self._memo)))
             self._memo[key] = hit
@@ -146,12 +163,22 @@ def _still(q0: ArrayLike, q1: ArrayLike) -> bool:
     return bool(np.array_equal(np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)))
 
 
-def _toppra(timer: Timer, q0: FloatArray, q1: FloatArray, model: RobotModel | None) -> Any:
+def _toppra(
+    timer: Timer, q0: FloatArray, q1: FloatArray, model: RobotModel | None, loose: Any = None
+) -> Any:
     from yori.planning.toppra_line import toppra_segment
 
     names = timer.robot.joint_names
     return toppra_segment(
-        q0, q1, names, timer.bounds(), model, peak_torque=timer.limits.torque, label="toppra"
+        q0,
+        q1,
+        names,
+        timer.bounds(),
+        model,
+        peak_torque=timer.limits.torque,
+        label="toppra",
+        loose=loose,
+        robot=timer.robot,
     )
 
 

@@ -15,11 +15,15 @@ On the line ``q(s) = q0 + s d`` (``d = q1 - q0``, ``q' = d``, ``q'' = 0``) the t
 constraint (``F = [I; -I]``, the same at every point), solved by the Seidel solver; the number of
 grid points grows with the line's length (:func:`gridpoints`). Nothing here builds a Python
 object per grid point, and toppra's own trajectory (a spline the timing law does not use) is
-never built: :func:`line_profile` returns the grid and the path speeds there.
+never built: :func:`line_profile` returns the grid and the path speeds there. Food lying loose
+on a held container (:class:`LooseLoad`) adds rows: its acceleration ``p'(s) u + p''(s) x``
+along :data:`DIRECTIONS` within what friction allows (:func:`loose_rows`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -29,7 +33,15 @@ from yori._optional import require
 from yori.planning.limits import JointLimits
 from yori.robot.model import RobotModel
 
-__all__ = ["LineConstraint", "gravity_along", "gridpoints", "line_dynamics", "line_profile"]
+__all__ = [
+    "LineConstraint",
+    "LooseLoad",
+    "gravity_along",
+    "gridpoints",
+    "line_dynamics",
+    "line_profile",
+    "loose_rows",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -39,6 +51,53 @@ MAX_POINTS = 101
 """Grid points on the longest lines (the former fixed grid)."""
 POINT_SPACING = 0.015
 """Largest joint displacement (rad) between neighbouring grid points, up to :data:`MAX_POINTS`."""
+
+
+_AXES = np.array(
+    [[1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 0], [1, -1, 0], [1, 0, 1], [1, 0, -1], [0, 1, 1]]
+    + [[0, 1, -1], [1, 1, 1], [1, 1, -1], [1, -1, 1], [1, -1, -1]],
+    dtype=float,
+)
+DIRECTIONS = _AXES / np.linalg.norm(_AXES, axis=1)[:, None]
+"""The 13 directions (cube faces, edges, corners) along which a loose point's acceleration is
+bounded: a polytope around the ball of the allowed acceleration (the duration fit checks the
+norm itself)."""
+
+Rows = Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]
+
+
+@dataclass(frozen=True)
+class LooseLoad:
+    """Points fixed in robot frames (food lying loose on a held container) and the largest
+    acceleration (m/s^2) a motion may give each: ``points[i]`` in ``frames[i]``."""
+
+    frames: tuple[str, ...]
+    points: FloatArray
+    allowed: FloatArray
+
+    @property
+    def key(self) -> tuple[object, ...]:
+        return (self.frames, self.points.tobytes(), self.allowed.tobytes())
+
+
+def loose_rows(path: Any, model: RobotModel, loose: LooseLoad) -> Rows:
+    """``s -> (a, b, bound)``: the accelerations ``p'(s) u + p''(s) x`` of the loose points
+    along :data:`DIRECTIONS`, each within ``+-bound`` (``p`` by forward kinematics at ``s``,
+    its derivatives by finite differences over the grid)."""
+
+    def rows(s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        Q, _d, _idx = _full(path, model, s)
+        h = float(s[1] - s[0])
+        a, b, bound = [], [], []
+        for frame, point, allowed in zip(loose.frames, loose.points, loose.allowed, strict=True):
+            P = np.array([(model.fk(q, frame) @ np.append(point, 1.0))[:3] for q in Q])
+            d1 = np.gradient(P, h, axis=0)
+            a.append(d1 @ DIRECTIONS.T)
+            b.append(np.gradient(d1, h, axis=0) @ DIRECTIONS.T)
+            bound.append(np.full(len(DIRECTIONS), float(allowed)))
+        return np.hstack(a), np.hstack(b), np.concatenate(bound)
+
+    return rows
 
 
 def gridpoints(d: FloatArray) -> int:
@@ -113,9 +172,10 @@ def LineConstraint(params: tuple[Any, ...]) -> Any:
 
 
 def _params(
-    path: Any, lim: JointLimits, model: RobotModel | None, ss: FloatArray
+    path: Any, lim: JointLimits, model: RobotModel | None, ss: FloatArray, extra: Rows | None
 ) -> tuple[Any, ...]:
-    """The constraint arrays of the line on the grid ``ss`` (module docstring)."""
+    """The constraint arrays of the line on the grid ``ss`` (module docstring), with the
+    ``extra`` rows (:func:`loose_rows`)."""
     N = ss.size
     d = np.abs(path.q1 - path.q0)
     moving = d > 1e-12
@@ -131,6 +191,14 @@ def _params(
         n = a.shape[1]
         F = np.vstack([np.eye(n), -np.eye(n)])
         g = np.concatenate([lim.torque, lim.torque])
+    if extra is not None:
+        ea, eb, bound = extra(ss)
+        a, b, c = np.hstack([a, ea]), np.hstack([b, eb]), np.hstack([c, np.zeros_like(ea)])
+        hi = np.concatenate([g[: len(g) // 2], bound]) if model is not None else bound
+        F = np.vstack([np.eye(hi.size), -np.eye(hi.size)])
+        g = np.concatenate([hi, hi])
+        if model is None:
+            a, b, c = a[:, 1:], b[:, 1:], c[:, 1:]  # the vacuous row out
     return a, b, c, F, g, ubound, xbound
 
 
@@ -164,16 +232,21 @@ class _Path:
 
 
 def line_profile(
-    path: Any, lim: JointLimits, model: RobotModel | None, points: int | None = None
+    path: Any,
+    lim: JointLimits,
+    model: RobotModel | None,
+    points: int | None = None,
+    extra: Rows | None = None,
 ) -> tuple[FloatArray | None, FloatArray | None, str]:
     """TOPP-RA's grid ``s_i`` on the line ``path`` and the path speeds ``ds/dt`` there, rest
     to rest (None, None when infeasible), and toppra's return code. ``points``: grid points
-    (None: :func:`gridpoints` of the line)."""
+    (None: :func:`gridpoints` of the line); ``extra``: more constraint rows
+    (:func:`loose_rows`)."""
     if not _ALGORITHM:
         _ALGORITHM.append(_algorithm_class())
     n = points if points is not None else gridpoints(path.q1 - path.q0)
     ss = np.linspace(0.0, 1.0, n)
-    cons = LineConstraint(_params(path, lim, model, ss))
+    cons = LineConstraint(_params(path, lim, model, ss, extra))
     inst = _ALGORITHM[0]([cons], _Path(path.n), ss)
     _sdd, sd, _v = inst.compute_parameterization(0.0, 0.0)
     code = str(inst.problem_data.return_code)

@@ -238,16 +238,20 @@ def toppra_segment(
     held_q: ArrayLike | None = None,
     label: str = "TOPP-RA",
     points: int | None = None,
+    loose: Any = None,
+    robot: RobotModel | None = None,
 ) -> ToppraLine:
     """The jerk-limited TOPP-RA timing of the line ``q0 -> q1`` (module docstring).
 
     ``bounds``: velocity, acceleration, jerk and torque limits of ``joint_names`` (torque with
     ``model``, whose payload counts; ``peak_torque``: the bound of a joint where gravity alone
     needs more than its given torque bound; ``points``: TOPP-RA's grid points, None: by the
-    line's length, :func:`~yori.planning.toppra_grid.gridpoints`). Raises
+    line's length, :func:`~yori.planning.toppra_grid.gridpoints`; ``loose``: a
+    :class:`~yori.planning.toppra_grid.LooseLoad` whose accelerations TOPP-RA bounds too, its
+    points placed by ``robot``'s kinematics, default ``model``'s). Raises
     :class:`~yori.planning.toppra_param.ParameterizationError` when TOPP-RA finds no timing."""
     from yori.exceptions import InvalidInputError
-    from yori.planning.toppra_grid import line_profile
+    from yori.planning.toppra_grid import line_profile, loose_rows
     from yori.planning.toppra_param import ParameterizationError
 
     a, b = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
@@ -261,7 +265,11 @@ def toppra_segment(
     aim = lim.scaled(
         velocity=CHECK_MARGIN, acceleration=CHECK_MARGIN, jerk=JERK_MARGIN, torque=CHECK_MARGIN
     )
-    ss, sd, code = line_profile(path, aim, model, points)
+    kin = model if model is not None else robot
+    if loose is not None and kin is None:
+        raise InvalidInputError("toppra_segment: loose points need a robot model")
+    extra = loose_rows(path, kin, loose) if loose is not None and kin is not None else None
+    ss, sd, code = line_profile(path, aim, model, points, extra)
     if ss is None or sd is None:
         raise ParameterizationError(f"TOPP-RA failed on the line ({code})", code, "combined")
     T = float(np.sum(2.0 * np.diff(ss) / np.maximum(sd[1:] + sd[:-1], 1e-12)))

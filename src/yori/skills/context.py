@@ -64,7 +64,7 @@ class PlanContext(FoodModel, CarriedLoads):
         # this context's own view of the planner (shared IK memo): its law, its loads; a copy
         # of a context (a skill's trial, ``dataclasses.replace``) keeps the law in effect
         law = self.timing if self.planner.dynamics is None else self.planner.law
-        self.planner = self.planner.bind(law, self.loaded_model)
+        self.planner = self.planner.bind(law, self.loaded_model, self.loose_load)
 
     def loaded_model(self) -> Any:
         """The robot model carrying what the arms hold now (full mass properties), for the
@@ -76,6 +76,23 @@ class PlanContext(FoodModel, CarriedLoads):
         if key not in self._models:
             self._models[key] = loaded_model(self.planner.robot, Loads(loads))
         return self._models[key]
+
+    def loose_load(self) -> Any:
+        """The food lying loose on what the arms hold now (:meth:`loose`) as points fixed at
+        the tool points, with the acceleration each may be given (None: none)."""
+        from yori.planning.toppra_grid import LooseLoad
+
+        loose = self.loose()
+        found = [
+            (f"{arm}_tcp", (h.tcp_T_object @ self.state.inside[name][1])[:3, 3], loose[name])
+            for arm, h in sorted(self.state.held.items())
+            for name in self.state.contents(h.name)
+            if name in loose
+        ]
+        if not found:
+            return None
+        frames, points, allowed = zip(*found, strict=True)
+        return LooseLoad(tuple(frames), np.array(points), np.array(allowed, dtype=float))
 
     @contextmanager
     def timed(self, law: str | None) -> Iterator[None]:

@@ -69,10 +69,12 @@ def carry_time(ctx: PlanContext, q0: FloatArray, q1: FloatArray, slow: float = 1
     """Duration of the joint motion ``q0`` -> ``q1`` under the step's timing law: ``slow`` times
     the shortest one within the joint limits (:meth:`JointPlanner.duration_for`), or longer where food lies loose on a held pan, plate or tray
     (:meth:`~yori.skills.context.PlanContext.loose`) and the motion would accelerate it past
-    what friction holds. The path is fixed and every law's motion is uniformly time-scaled to
-    a given duration, so the food's acceleration scales with 1/T^2: it is found once, along
-    the law's own time profile (``p'(s) s'' + p''(s) s'^2``, the path derivatives by finite
-    differences; minimum jerk: its quintic profile), and the duration stretched to suit."""
+    what friction holds (under ``toppra`` a constraint of the law itself:
+    :meth:`~yori.skills.context.PlanContext.loose_load`). The path is fixed and every law's
+    motion is uniformly time-scaled to a given duration, so the food's acceleration scales with
+    1/T^2: it is found once, along the law's own time profile (``p'(s) s'' + p''(s) s'^2``, the
+    path derivatives by finite differences; minimum jerk: its quintic profile), and the
+    duration stretched to suit."""
     T = ctx.planner.duration_for(q0, q1) * slow
     loose = ctx.loose()
     if not loose:
