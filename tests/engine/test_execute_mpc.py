@@ -46,7 +46,8 @@ def test_a_move_under_mpc_runs_every_tick_of_the_arm_on_the_mpc(
 ) -> None:
     """``move`` takes ``controller: mpc`` too: both of its motions run under the MPC on the
     moving arm only, the other arm stays on inverse dynamics, and the MPC keeps the arm on
-    its plan (15 mrad measured, inside the guard's 20 mrad)."""
+    its plan (15 mrad measured, inside the guard's 20 mrad) on the quintic (the recipe says
+    ``timing: min_jerk``; on the default TOPP-RA motions it is ~31 mrad, limitations.md 15)."""
     from yori.telemetry.reader import read_log
 
     log = tmp_path / "mpc_move.mcap"
