@@ -177,25 +177,7 @@ class Receive(Skill):
         stiffness = p.stiffness if isinstance(p.stiffness, float) else _STIFFNESS[p.stiffness]
         soft = ControlMode.compliant(stiffness)
         carried = payloads(ctx)
-        to_intercept = _approach(ctx, q_start, icpt.q, icpt.approach_time)
-        approach = Segment(
-            label=f"intercept at {np.round(icpt.tcp, 2).tolist()} (lead {icpt.lead:.2f} s)",
-            duration=icpt.approach_time,
-            trajectory=to_intercept,
-            modes={
-                p.arm: ControlMode.mpc(to_intercept)
-                if p.controller == "mpc"
-                else ControlMode.stiff()
-            },
-            start=(
-                Action(
-                    ActionKind.THROW,
-                    target=p.object,
-                    args={"position": flight.launch.copy(), "velocity": flight.velocity.copy()},
-                ),
-            ),
-            payloads=carried,
-        )
+        approach = _approach(ctx, p, flight, icpt, q_start, carried)
         ctx.state = ctx.state.with_q(icpt.q.copy())
         near, missed, still_held = _conditions(p.arm, p.object, box_half)
         wait = icpt.lead + CATCH_SLACK
@@ -243,9 +225,33 @@ class Receive(Skill):
             ) from exc
 
 
-def _approach(ctx: PlanContext, q0: FloatArray, q1: FloatArray, duration: float) -> Any:
-    """The intercept approach by minimum jerk whatever the step's timing law: its duration is
-    the quintic's shortest at ``APPROACH_SPEED`` x the full limits (``receive_flight``), and
-    another law's motion squeezed into it exceeds them (TOPP-RA's: the jerk limit)."""
+def _approach(
+    ctx: PlanContext,
+    p: ReceiveParams,
+    flight: Flight,
+    icpt: Intercept,
+    q_start: FloatArray,
+    carried: Any,
+) -> Segment:
+    """The intercept approach (stiff or under the MPC; it starts the throw), by minimum jerk
+    whatever the step's timing law: its duration is the quintic's shortest at
+    ``APPROACH_SPEED`` x the full limits (``receive_flight``), and another law's motion
+    squeezed into it exceeds them (TOPP-RA's: the jerk limit)."""
     with ctx.timed("min_jerk"):
-        return ctx.planner.segment(q0, q1, duration)
+        to_intercept = ctx.planner.segment(q_start, icpt.q, icpt.approach_time)
+    return Segment(
+        label=f"intercept at {np.round(icpt.tcp, 2).tolist()} (lead {icpt.lead:.2f} s)",
+        duration=icpt.approach_time,
+        trajectory=to_intercept,
+        modes={
+            p.arm: ControlMode.mpc(to_intercept) if p.controller == "mpc" else ControlMode.stiff()
+        },
+        start=(
+            Action(
+                ActionKind.THROW,
+                target=p.object,
+                args={"position": flight.launch.copy(), "velocity": flight.velocity.copy()},
+            ),
+        ),
+        payloads=carried,
+    )
