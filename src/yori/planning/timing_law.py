@@ -4,10 +4,12 @@ Every joint motion the skills plan goes through :class:`Timer` (held by the
 :class:`~yori.planning.joint_planner.JointPlanner`, whose ``law`` the planning context sets per
 step: a step's ``timing:``, else the recipe's, else :data:`DEFAULT_LAW`):
 
-- ``min_jerk`` (default): the quintic rest-to-rest law of :func:`yori.planning.min_jerk.min_jerk`
+- ``min_jerk``: the quintic rest-to-rest law of :func:`yori.planning.min_jerk.min_jerk`
   with the shortest duration within ``speed`` x the velocity, acceleration and jerk limits
   (peak |dq| = 1.875 dq/T, |ddq| = 5.7735 dq/T^2, |jerk| = 60 dq/T^3), at least 0.3 s.
-- ``toppra``: TOPP-RA along the same straight joint segment (:mod:`yori.planning.toppra_line`)
+- ``toppra`` (default): TOPP-RA along the same straight joint segment
+  (:mod:`yori.planning.toppra_line`, the constraints of the whole grid computed at once by
+  :mod:`yori.planning.toppra_grid`)
   within ``speed`` x the velocity and acceleration limits and the RNEA torques with the carried
   payload at the actuators' continuous ratings (the peak rating on a joint where gravity alone
   needs more), then smoothed within the jerk limit the dynamic level checks, at least 0.3 s.
@@ -44,7 +46,7 @@ __all__ = ["DEFAULT_LAW", "PLAN_DT", "TIMING_LAWS", "Timer", "check_law"]
 FloatArray = NDArray[np.float64]
 
 TIMING_LAWS: tuple[str, ...] = ("min_jerk", "toppra", "jerk_time")
-DEFAULT_LAW = "min_jerk"
+DEFAULT_LAW = "toppra"
 PLAN_DT = 0.01
 """Knot spacing (s) of every planned motion."""
 MIN_DURATION = 0.3
@@ -101,12 +103,19 @@ class Timer:
         return max(minimum, t_v, t_a, t_j)
 
     def duration(
-        self, law: str, q0: ArrayLike, q1: ArrayLike, model: RobotModel | None = None
+        self,
+        law: str,
+        q0: ArrayLike,
+        q1: ArrayLike,
+        model: RobotModel | None = None,
+        loose: Any = None,
     ) -> float:
-        """The shortest duration of the motion ``q0 -> q1`` under ``law``."""
+        """The shortest duration of the motion ``q0 -> q1`` under ``law`` (``loose``: a
+        :class:`~yori.planning.toppra_grid.LooseLoad` TOPP-RA keeps within its accelerations;
+        the other laws leave it to the caller)."""
         if law == "min_jerk" or _still(q0, q1):
             return self.min_jerk_duration(q0, q1)
-        return max(MIN_DURATION, self._timed(law, q0, q1, model).duration)
+        return max(MIN_DURATION, self._timed(law, q0, q1, model, loose).duration)
 
     def motion(
         self,
@@ -115,25 +124,35 @@ class Timer:
         q1: ArrayLike,
         duration: float | None = None,
         model: RobotModel | None = None,
+        loose: Any = None,
     ) -> Trajectory:
         """The motion ``q0 -> q1`` of all joints under ``law``, ``duration`` long (None: the
-        shortest, :meth:`duration`)."""
+        shortest, :meth:`duration`; ``loose`` as there)."""
         names = self.robot.joint_names
         if law == "min_jerk" or _still(q0, q1):
             T = self.min_jerk_duration(q0, q1) if duration is None else float(duration)
             return min_jerk(q0, q1, names, T, dt=PLAN_DT, label="min_jerk")
-        timed = self._timed(law, q0, q1, model)
+        timed = self._timed(law, q0, q1, model, loose)
         T = max(MIN_DURATION, timed.duration) if duration is None else float(duration)
         return timed.trajectory(T, PLAN_DT)
 
-    def _timed(self, law: str, q0: ArrayLike, q1: ArrayLike, model: RobotModel | None) -> Any:
+    def _timed(
+        self, law: str, q0: ArrayLike, q1: ArrayLike, model: RobotModel | None, loose: Any = None
+    ) -> Any:
         """The law's timing of the line (remembered: a skill asks the duration, then the
-        motion; the key holds the model, whose payload the torques depend on)."""
+        motion; the key holds the model, whose payload the torques depend on, and the loose
+        load's points)."""
         a, b = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
-        key = (check_law(law), a.tobytes(), b.tobytes(), id(model))
+        held = None if loose is None or law != "toppra" else loose
+        key = (check_law(law), a.tobytes(), b.tobytes(), id(model), held and held.key)
         hit = self._memo.get(key)
         if hit is None:
-            hit = (_LAWS[law](self, a, b, model), model)  # the model kept alive with its id
+            timed = (
+                _toppra(self, a, b, model, held)
+                if law == "toppra"
+                else _LAWS[law](self, a, b, model)
+            )
+            hit = (timed, model)  # the model kept alive with its id
             if len(self._memo) >= MEMO:
                 self._memo.pop(next(iter(self._memo)))
             self._memo[key] = hit
@@ -144,12 +163,22 @@ def _still(q0: ArrayLike, q1: ArrayLike) -> bool:
     return bool(np.array_equal(np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)))
 
 
-def _toppra(timer: Timer, q0: FloatArray, q1: FloatArray, model: RobotModel | None) -> Any:
+def _toppra(
+    timer: Timer, q0: FloatArray, q1: FloatArray, model: RobotModel | None, loose: Any = None
+) -> Any:
     from yori.planning.toppra_line import toppra_segment
 
     names = timer.robot.joint_names
     return toppra_segment(
-        q0, q1, names, timer.bounds(), model, peak_torque=timer.limits.torque, label="toppra"
+        q0,
+        q1,
+        names,
+        timer.bounds(),
+        model,
+        peak_torque=timer.limits.torque,
+        label="toppra",
+        loose=loose,
+        robot=timer.robot,
     )
 
 

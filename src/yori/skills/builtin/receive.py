@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import zlib
 from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -161,36 +162,6 @@ class Receive(Skill):
         }
         return SkillPlan(tuple(segments), icpt.q.copy(), margins)
 
-    def _approach(
-        self,
-        ctx: PlanContext,
-        flight: Flight,
-        icpt: Intercept,
-        q_start: FloatArray,
-        carried: Mapping[str, float],
-    ) -> Segment:
-        """The stiff (or ``controller: mpc``) move to the intercept; it starts the throw."""
-        p = self.params
-        to_intercept = ctx.planner.segment(q_start, icpt.q, icpt.approach_time)
-        return Segment(
-            label=f"intercept at {np.round(icpt.tcp, 2).tolist()} (lead {icpt.lead:.2f} s)",
-            duration=icpt.approach_time,
-            trajectory=to_intercept,
-            modes={
-                p.arm: ControlMode.mpc(to_intercept)
-                if p.controller == "mpc"
-                else ControlMode.stiff()
-            },
-            start=(
-                Action(
-                    ActionKind.THROW,
-                    target=p.object,
-                    args={"position": flight.launch.copy(), "velocity": flight.velocity.copy()},
-                ),
-            ),
-            payloads=carried,
-        )
-
     def _catch(
         self,
         ctx: PlanContext,
@@ -206,7 +177,7 @@ class Receive(Skill):
         stiffness = p.stiffness if isinstance(p.stiffness, float) else _STIFFNESS[p.stiffness]
         soft = ControlMode.compliant(stiffness)
         carried = payloads(ctx)
-        approach = self._approach(ctx, flight, icpt, q_start, carried)
+        approach = _approach(ctx, p, flight, icpt, q_start, carried)
         ctx.state = ctx.state.with_q(icpt.q.copy())
         near, missed, still_held = _conditions(p.arm, p.object, box_half)
         wait = icpt.lead + CATCH_SLACK
@@ -252,3 +223,35 @@ class Receive(Skill):
             raise PolicyUnavailable(
                 f"receive policy {p.policy!r} ({POLICIES[p.policy]}): {exc}; 'mpc' needs nothing"
             ) from exc
+
+
+def _approach(
+    ctx: PlanContext,
+    p: ReceiveParams,
+    flight: Flight,
+    icpt: Intercept,
+    q_start: FloatArray,
+    carried: Any,
+) -> Segment:
+    """The intercept approach (stiff or under the MPC; it starts the throw), by minimum jerk
+    whatever the step's timing law: its duration is the quintic's shortest at
+    ``APPROACH_SPEED`` x the full limits (``receive_flight``), and another law's motion
+    squeezed into it exceeds them (TOPP-RA's: the jerk limit)."""
+    with ctx.timed("min_jerk"):
+        to_intercept = ctx.planner.segment(q_start, icpt.q, icpt.approach_time)
+    return Segment(
+        label=f"intercept at {np.round(icpt.tcp, 2).tolist()} (lead {icpt.lead:.2f} s)",
+        duration=icpt.approach_time,
+        trajectory=to_intercept,
+        modes={
+            p.arm: ControlMode.mpc(to_intercept) if p.controller == "mpc" else ControlMode.stiff()
+        },
+        start=(
+            Action(
+                ActionKind.THROW,
+                target=p.object,
+                args={"position": flight.launch.copy(), "velocity": flight.velocity.copy()},
+            ),
+        ),
+        payloads=carried,
+    )

@@ -1,6 +1,11 @@
 """``sweep``: two arms -- the pan arm stiff holds the pan, the squeegee arm compliant strokes
 across it pressing down (seed 3.2, Fig. 3.3 h/i).
 
+The squeegee comes down into contact by minimum jerk whatever the step's timing law: its
+speed tapers off over the whole approach, where TOPP-RA's time-optimal profile brakes only at
+the end and strikes the pan hard enough to saturate the pan arm's wrist
+(docs/limitations.md).
+
 The squeegee arm's reference runs ``press_force / stiffness`` below the pan surface, so the
 impedance law presses with about ``press_force`` on contact. Strokes go towards ``into`` (or
 along the pan arm's forward direction) and back.
@@ -10,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from yori.skills.base import ControlMode, Skill, SkillPlan
+from yori.skills.base import ControlMode, Segment, Skill, SkillPlan
 from yori.skills.context import PlanContext
 from yori.skills.params.sweep import SweepParams
 from yori.skills.primitives import hold, move_tcp, offset
@@ -55,9 +60,7 @@ class Sweep(Skill):
                     ignore=food,
                 )
             ]
-            segments.append(
-                move_tcp(ctx, p.squeegee_arm, offset(start, sink), "squeegee down", press, slow=2.0)
-            )
+            segments.append(_down(ctx, p.squeegee_arm, offset(start, sink), press))
             for k in range(p.strokes):
                 end = offset(start, sink + p.stroke_length * d)
                 segments.append(
@@ -83,3 +86,10 @@ class Sweep(Skill):
             return SkillPlan(tuple(segments), ctx.state.q.copy(), {"sweep_time_s": total})
         finally:
             ctx.with_waist = waist
+
+
+def _down(ctx: PlanContext, arm: str, target: np.ndarray, press: ControlMode) -> Segment:
+    """The squeegee down into contact, by minimum jerk whatever the step's law (its speed
+    tapers off all the way: module docstring)."""
+    with ctx.timed("min_jerk"):
+        return move_tcp(ctx, arm, target, "squeegee down", press, slow=2.0)
