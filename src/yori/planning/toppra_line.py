@@ -187,6 +187,24 @@ def torque_bounds(path: LinePath, lim: JointLimits, peak: FloatArray, model: Rob
     return replace(lim, torque=torque)
 
 
+def _held_still(path: LinePath, lim: JointLimits, model: RobotModel) -> str | None:
+    """Why no timing exists when gravity alone needs more torque than a joint may give
+    somewhere on the line (a load too heavy to hold, however slowly it moves), or None."""
+    from yori.planning.toppra_grid import gravity_along
+
+    s = np.linspace(0.0, 1.0, 21)
+    g = gravity_along(path, model, s)
+    over = np.abs(g) / np.maximum(lim.torque, 1e-12)
+    i, j = np.unravel_index(int(np.argmax(over)), over.shape)
+    if over[i, j] <= 1.0:
+        return None
+    return (
+        f"no timing can carry this: torque of {path.joint_names[j]} is {g[i, j]:.2f} N m "
+        f"holding still at {100 * s[i]:.0f} % of the motion (gravity on the arm and its "
+        f"payload alone), limit {lim.torque[j]:.3g}; lighten the payload or hold it closer in"
+    )
+
+
 def verified(
     build: Callable[[float], Trajectory],
     duration: float,
@@ -271,6 +289,9 @@ def toppra_segment(
     extra = loose_rows(path, kin, loose) if loose is not None and kin is not None else None
     ss, sd, code = line_profile(path, aim, model, points, extra)
     if ss is None or sd is None:
+        held = _held_still(path, lim, model) if model is not None else None
+        if held is not None:
+            raise ParameterizationError(held, code, "torque")
         raise ParameterizationError(f"TOPP-RA failed on the line ({code})", code, "combined")
     T = float(np.sum(2.0 * np.diff(ss) / np.maximum(sd[1:] + sd[:-1], 1e-12)))
     w = min(2.0 * float(np.max(lim.acceleration / lim.jerk)), 0.5 * T)

@@ -1,7 +1,8 @@
-"""The warm-up over the emulated BEAR buses (firmware models, frames, driver checks; the
-kitchen's MuJoCo scene behind them) completes, its log reads back with no fault or safe stop,
-and every joint stays within its limits. The four shipped dishes take too long for CI: they run
-in ``benchmarks/bear_dishes.py`` (wall times and real-time factors in docs/performance.md)."""
+"""The warm-up and a whole shipped dish over the emulated BEAR buses (firmware models, frames,
+driver checks; the kitchen's MuJoCo scene behind them) complete, their logs read back with no
+fault or safe stop, and every joint stays within its limits. The dish run here is Spicy Fried
+Chicken (the quickest over the buses, about 2 minutes); all four dishes and the warm-up run in
+``benchmarks/bear_dishes.py`` (wall times and real-time factors in docs/performance.md)."""
 
 from __future__ import annotations
 
@@ -43,3 +44,10 @@ def _executes(recipe: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
 
 def test_warmup_over_the_bear_buses(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     _executes("warmup.yaml", tmp_path, capsys)
+
+
+@pytest.mark.slow
+def test_a_whole_dish_over_the_bear_buses(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    _executes("spicy_fried_chicken.yaml", tmp_path, capsys)

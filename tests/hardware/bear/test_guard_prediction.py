@@ -1,6 +1,11 @@
-"""Validation predicts the guard: a load too heavy for the left wrist fails ``validate`` at the
-dynamic level with the joint and the step named, and executed over the emulated BEAR buses
-the guard trips on that joint in that step."""
+"""Validation predicts the guard: a load too heavy for the left wrist fails ``validate`` with
+the joint and the step named, and executed over the emulated BEAR buses the guard trips on that
+joint in that step.
+
+Timed by TOPP-RA (the default, torque-bounded) the load is refused at planning: gravity alone
+needs more than the wrist may give, so no timing exists, and ``execute`` refuses before anything
+moves. Timed by minimum jerk (a law that does not bound torque) the plan is made, the dynamic
+level predicts the trip, and the executed run faults on that joint."""
 
 from __future__ import annotations
 
@@ -17,11 +22,34 @@ from yori.control.profile import TRACKING_ALLOWANCE, ControlProfile
 from yori.engine.cell import Cell
 from yori.robot.model import RobotModel
 
-RECIPE = Path(__file__).parent / "recipes" / "too_heavy.yaml"
+HEAVY = Path(__file__).parent / "recipes" / "too_heavy.yaml"
+RECIPE = Path(__file__).parent / "recipes" / "too_heavy_min_jerk.yaml"
 
 
-def _line(text: str) -> int:
-    return next(i for i, t in enumerate(RECIPE.read_text().splitlines(), 1) if text in t)
+def _line(text: str, recipe: Path = RECIPE) -> int:
+    return next(i for i, t in enumerate(recipe.read_text().splitlines(), 1) if text in t)
+
+
+def test_toppra_finds_no_timing_naming_the_joint(capsys) -> None:  # type: ignore[no-untyped-def]
+    code = main(["validate", str(HEAVY), "--level", "dynamic", "--jobs", "1"])
+    out = capsys.readouterr().out
+    assert code == 3
+    line = _line("transport:", HEAVY)
+    hits = [t for t in out.splitlines() if f"too_heavy.yaml:{line}:" in t and "K001" in t]
+    assert len(hits) == 1 and "step 'transport'" in hits[0], out
+    assert "no timing can carry this: torque of left_wrist_pitch" in hits[0]
+    assert "limit 10.5" in hits[0]
+    held = float(hits[0].split("left_wrist_pitch is ")[1].split(" N m")[0])
+    assert 10.5 < abs(held) < 13.0  # gravity of the 9 kg steak on the wrist, not a solver code
+
+
+def test_execute_refuses_the_untimeable_load(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    log = tmp_path / "heavy.mcap"
+    code = main(["execute", str(HEAVY), "--backend", "bear", "--emulate", "--record", str(log)])
+    captured = capsys.readouterr()
+    assert code == 3
+    assert "nothing moved" in captured.out + captured.err
+    assert "left_wrist_pitch" in captured.out + captured.err
 
 
 def test_validate_names_the_joint_and_the_step(capsys) -> None:  # type: ignore[no-untyped-def]
@@ -29,7 +57,7 @@ def test_validate_names_the_joint_and_the_step(capsys) -> None:  # type: ignore[
     out = capsys.readouterr().out
     assert code == 3
     line = _line("transport:")
-    hits = [t for t in out.splitlines() if f"too_heavy.yaml:{line}:" in t and "D001" in t]
+    hits = [t for t in out.splitlines() if f"too_heavy_min_jerk.yaml:{line}:" in t and "D001" in t]
     assert hits and all("step 'transport'" in t for t in hits)
     assert any("torque of left_wrist_pitch" in t and "limit 10.5" in t for t in hits)
     assert not any("left_shoulder" in t or "left_elbow" in t for t in hits)  # the wrist alone

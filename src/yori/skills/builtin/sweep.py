@@ -6,8 +6,9 @@ speed tapers off over the whole approach, where TOPP-RA's time-optimal profile b
 the end and strikes the pan hard enough to saturate the pan arm's wrist
 (docs/limitations.md).
 
-The squeegee arm's reference runs ``press_force / stiffness`` below the pan surface, so the
-impedance law presses with about ``press_force`` on contact. Strokes go towards ``into`` (or
+The squeegee arm's reference runs ``press_force / stiffness`` below the pan surface (the tool
+point placed so that the held blade's lowest edge is at the pan's top: :func:`blade_height`),
+so the impedance law presses with about ``press_force`` on contact. Strokes go towards ``into`` (or
 along the pan arm's forward direction) and back.
 """
 
@@ -18,9 +19,9 @@ import numpy as np
 from yori.skills.base import ControlMode, Segment, Skill, SkillPlan
 from yori.skills.context import PlanContext
 from yori.skills.params.sweep import SweepParams
-from yori.skills.primitives import hold, move_tcp, offset
+from yori.skills.primitives import move_tcp, offset
 
-__all__ = ["Sweep"]
+__all__ = ["Sweep", "blade_height"]
 
 STIFFNESS = 300.0
 
@@ -42,11 +43,11 @@ class Sweep(Skill):
                 d = T_pan[:3, 0].copy()
             d[2] = 0.0
             d /= max(float(np.linalg.norm(d)), 1e-9)
-            held = ctx.state.held.get(p.squeegee_arm)
             T0 = ctx.tcp(p.squeegee_arm)
-            centre = T_pan[:3, 3] + np.array([0.0, 0.0, 0.06])
             start = T0.copy()
-            start[:3, 3] = centre - 0.5 * p.stroke_length * d
+            start[:3, 3] = T_pan[:3, 3] - 0.5 * p.stroke_length * d
+            # the tool point where the blade's lowest edge just touches the pan's top
+            start[2, 3] = ctx.top(p.pan) + blade_height(ctx, p.squeegee_arm, start)
             press = ControlMode.compliant(STIFFNESS, p.press_force)
             sink = np.array([0.0, 0.0, -p.press_force / STIFFNESS])
             # the pan and what it sweeps in it: the squeegee touches them by design
@@ -81,11 +82,25 @@ class Sweep(Skill):
                 )
             )
             total = sum(s.duration for s in segments)
-            pan_hold = hold(ctx, (p.pan_arm,), 0.0, "pan held")
-            del held, pan_hold
             return SkillPlan(tuple(segments), ctx.state.q.copy(), {"sweep_time_s": total})
         finally:
             ctx.with_waist = waist
+
+
+def blade_height(ctx: PlanContext, arm: str, world_T_tcp: np.ndarray) -> float:
+    """Height (m) of ``arm``'s tool point above the lowest point of what it holds (its bounding
+    box, bottom centre at the body origin), with the tool point at ``world_T_tcp``: where the
+    tool point must be for the held tool's lowest edge to touch a surface below it."""
+    held = ctx.state.held.get(arm)
+    spec = None if held is None else ctx.layout.body(held.name)
+    if held is None or spec is None:
+        return 0.0
+    sx, sy, sz = (float(v) for v in spec.size)
+    corners = np.array(
+        [[x, y, z, 1.0] for x in (-sx / 2, sx / 2) for y in (-sy / 2, sy / 2) for z in (0.0, sz)]
+    )
+    world = (world_T_tcp @ held.tcp_T_object @ corners.T)[2]
+    return float(world_T_tcp[2, 3] - np.min(world))
 
 
 def _down(ctx: PlanContext, arm: str, target: np.ndarray, press: ControlMode) -> Segment:

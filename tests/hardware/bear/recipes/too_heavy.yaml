@@ -1,5 +1,5 @@
-# Negative test: the steak transported as if it weighed 9 kg. The dynamic level predicts the
-# guard's torque check on the left wrist; executed, the guard trips on that joint.
+# Negative test: the steak transported as if it weighed 9 kg. No timing can carry it (gravity
+# alone needs more than the left wrist may give): validation and execution refuse the plan.
 yori: 1
 kind: recipe
 name: too_heavy
