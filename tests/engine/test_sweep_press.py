@@ -1,7 +1,8 @@
-"""The squeegee presses the pan with about the force the recipe asks for.
+"""The squeegee presses the pan with the force the sweep designs, and validation counts it.
 
 The sweep places the squeegee's tool point so that the held blade's lowest edge is at the pan's
-top (``blade_height``), and runs the impedance reference ``press_force / stiffness`` below it.
+top (``blade_height``), runs the impedance reference ``press_force / stiffness`` below it and
+feeds ``press_force`` forward: about twice ``press_force`` in all.
 Executed in MuJoCo (the worked two-arm example of docs/recipes.md), the normal contact force
 between squeegee and pan is measured every 0.1 s while the squeegee arm is compliant. Before
 the blade's height was computed from its geometry the reference lay ~3 cm inside the pan: the
@@ -66,6 +67,55 @@ def test_the_squeegee_presses_with_the_asked_force() -> None:
     assert result.status == "completed", result.reason
     pressing = [f for f in normal if f > 0.0]
     assert len(pressing) >= 20  # 3 strokes and returns, in contact
-    # press_force: 2 N fed forward plus the reference's sink (press_force / stiffness): ~4 N
+    # press_force: 2 N fed forward plus the spring's preload (press_force): ~4 N nominal
     assert 1.0 < float(np.median(pressing)) < 6.0
     assert max(pan_wrist) < 8.5  # limit 10.5 N m (it reached 10.3-10.6 before)
+
+
+def test_press_torques_do_the_virtual_work_of_the_press() -> None:
+    """tau . dq == f . dp for a small motion of either arm (the press's force at the squeegee's
+    tool point, the holding arm's share at that point carried by its tool-point link)."""
+    from yori.engine.validation.press_torques import press_torques
+    from yori.robot.model import RobotModel
+    from yori.skills.base import ControlMode
+
+    model = RobotModel.load()
+    desc = model.description
+    rng = np.random.default_rng(7)
+    q = rng.uniform(-0.6, 0.6, model.nq)
+    names = tuple(desc.joint_names)
+    mode = ControlMode.compliant(300.0, 5.0, against="left")
+    tau = press_torques(model, q[None, :], names, {"right": mode})
+    assert tau is not None
+    p = model.fk(q, "right_tcp")[:3, 3]
+    tcp_p = np.linalg.solve(model.fk(q, "left_tcp"), np.append(p, 1.0))  # in the left tcp frame
+    for arm, force in (("right", -5.0), ("left", 5.0)):
+        joints = list(desc.chain_indices(arm))[1:]
+        dq = np.zeros(model.nq)
+        dq[joints] = rng.normal(0.0, 1e-6, len(joints))
+        if arm == "right":
+            dp = model.fk(q + dq, "right_tcp")[:3, 3] - p
+        else:
+            dp = (model.fk(q + dq, "left_tcp") @ tcp_p)[:3] - p
+        work = force * dp[2]
+        assert float(tau[0] @ dq) == pytest.approx(work, rel=1e-4, abs=1e-12)
+    assert tau[0, desc.joint_index("waist")] == 0.0  # the two shares cancel at the waist
+
+
+def test_validate_refuses_a_press_the_pan_arm_cannot_hold(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from yori.cli import main
+
+    text = RECIPE.read_text(encoding="utf-8").replace("press_force: 2 N", "press_force: 25 N")
+    recipe = tmp_path / "hard_press.yaml"
+    recipe.write_text(text, encoding="utf-8")
+    assert main(["validate", str(recipe), "--level", "dynamic"]) == 3
+    out = capsys.readouterr().out
+    line = next(i for i, t in enumerate(text.splitlines(), 1) if "- sweep:" in t)
+    hits = [t for t in out.splitlines() if f"hard_press.yaml:{line}:" in t and "D001" in t]
+    wrist = [t for t in hits if "torque of left_wrist_pitch" in t]  # the pan arm's wrist
+    assert wrist and all("step 'sweep'" in t for t in hits)
+    peak = max(abs(float(t.split("reaches ")[1].split(" at")[0])) for t in wrist)
+    # 4.2 N m holding the pan, plus the contact (25 N fed forward, 25 N of preload) ~0.44 m out
+    assert 20.0 < peak < 32.0

@@ -51,5 +51,8 @@ def test_the_example_passes_static_kinematic_dynamic(capsys: pytest.CaptureFixtu
         ("K003", 49),
         ("K003", 55),
         ("K003", 60),  # the forearms still overlap as the squeegee leaves for the rack
+        # the pan wrist holds the level pan at 4.17 N m of its 4.2 N m 15-s rating; the
+        # squeegee's 2 N press on the pan takes the 15 s RMS to 4.43 (docs/limitations.md 18)
+        ("D004", 41),
     ]
     assert "right_forearm into left_tool_changer" in report["diagnostics"][0]["message"]

@@ -94,6 +94,12 @@ class ControlMode:
     stiffness: float = 3000.0
     press_force: float = 0.0
     """Constant downward force (N) at the tool point, e.g. the squeegee pressing on the pan."""
+    against: str | None = None
+    """The arm holding what the tool presses on (it takes the force at the tool point); None:
+    a fixed surface. The dynamic level adds both arms' share of the press to their torques."""
+    preload: float = 0.0
+    """The spring's share of the contact force (N): the stiffness times how far the reference
+    runs below the surface. The contact force is about ``press_force + preload``."""
     preview: Trajectory | None = field(default=None, compare=False, repr=False)
     """``mpc``: the reference the MPC's horizon looks ahead along (not part of equality)."""
 
@@ -102,8 +108,16 @@ class ControlMode:
         return cls(ControlKind.STIFF)
 
     @classmethod
-    def compliant(cls, stiffness: float = 400.0, press_force: float = 0.0) -> ControlMode:
-        return cls(ControlKind.COMPLIANT, float(stiffness), float(press_force))
+    def compliant(
+        cls,
+        stiffness: float = 400.0,
+        press_force: float = 0.0,
+        against: str | None = None,
+        preload: float = 0.0,
+    ) -> ControlMode:
+        return cls(
+            ControlKind.COMPLIANT, float(stiffness), float(press_force), against, float(preload)
+        )
 
     @classmethod
     def mpc(cls, preview: Trajectory) -> ControlMode:

@@ -202,13 +202,14 @@ class _Timeline:
 
 
 class _Torques:
-    """RNEA torques of each planned trajectory with its payloads, computed once for both the
-    limit check and the sustained-load timeline (one loaded model per payload combination)."""
+    """RNEA torques of each planned trajectory with its payloads, plus what a press adds to
+    both arms (:mod:`~yori.engine.validation.press_torques`), computed once for both the limit
+    check and the sustained-load timeline (one loaded model per payload combination)."""
 
     def __init__(self, robot: RobotModel) -> None:
         self.robot = robot
         self._models: dict[tuple[tuple[str, Any], ...], RobotModel] = {}
-        self._tau: dict[int, tuple[Trajectory, FloatArray]] = {}
+        self._tau: dict[tuple[int, bool], tuple[Trajectory, FloatArray]] = {}
 
     def model(self, payloads: Any) -> RobotModel:
         """The robot carrying a segment's loads as the executor models them (full mass
@@ -221,17 +222,29 @@ class _Torques:
             self._models[key] = loaded_model(self.robot, dict(key))
         return self._models[key]
 
-    def of(self, seg: Any) -> FloatArray:
-        """Torques along ``seg.trajectory`` (keyed by the segment object, kept alive here)."""
-        hit = self._tau.get(id(seg))
+    def of(self, seg: Any, press: bool = True) -> FloatArray:
+        """Torques along ``seg.trajectory`` (keyed by the segment object, kept alive here),
+        with what a press adds (``press``) or the motion's alone."""
+        hit = self._tau.get((id(seg), press))
         if hit is None:
-            hit = (seg, seg.trajectory.torques(self.model(seg.payloads)))
-            self._tau[id(seg)] = hit
+            from yori.engine.validation.press_torques import press_torques
+
+            model, traj = self.model(seg.payloads), seg.trajectory
+            tau = self.of(seg, press=False) if press else traj.torques(model)
+            pressed = None
+            if press:
+                pressed = press_torques(model, traj.full_q(model)[0], traj.joint_names, seg.modes)
+            hit = (seg, tau if pressed is None else tau + pressed)
+            self._tau[(id(seg), press)] = hit
         return hit[1]
 
 
-def _thermal(cell: Any, steps: tuple, torques: _Torques) -> Iterator[Diagnostic]:  # type: ignore[type-arg]
-    """Sustained load over the whole predicted dish against the continuous ratings."""
+def _worst_sustained(
+    steps: tuple,
+    torques: _Torques,
+    press: bool,  # type: ignore[type-arg]
+) -> tuple[FloatArray, FloatArray, list[int], float] | None:
+    """:meth:`_Timeline.worst_windows` of the whole predicted dish (None: nothing planned)."""
     line = _Timeline([], [], [], [])
     t0 = 0.0
     for index, step in enumerate(steps):
@@ -239,26 +252,43 @@ def _thermal(cell: Any, steps: tuple, torques: _Torques) -> Iterator[Diagnostic]
             continue
         for seg in step.plan.segments:
             if seg.trajectory is not None:
-                line.add(t0, seg.trajectory, torques.of(seg), index)
+                line.add(t0, seg.trajectory, torques.of(seg, press), index)
             t0 += seg.duration
-    if not line.t:
+    return line.worst_windows(THERMAL_WINDOW) if line.t else None
+
+
+def _thermal(cell: Any, steps: tuple, torques: _Torques) -> Iterator[Diagnostic]:  # type: ignore[type-arg]
+    """Sustained load over the whole predicted dish against the continuous ratings: D002 (an
+    error) on the motion's torques; D004 (a warning) where only a press's share takes a joint
+    over its rating (docs/limitations.md item 18)."""
+    motion = _worst_sustained(steps, torques, press=False)
+    if motion is None:
         return
-    rms, start, where, window = line.worst_windows(THERMAL_WINDOW)
+    pressed = _worst_sustained(steps, torques, press=True) or motion
     desc = cell.robot.description
     for j, joint in enumerate(desc.joint_names):
         rating = desc.joints[j].continuous_torque
-        if rms[j] > rating * (1 + 1e-6):
+        for code, (rms, start, where, window) in (("D002", motion), ("D004", pressed)):
+            if rms[j] <= rating * (1 + 1e-6):
+                continue
             call = steps[where[j]].call
-            yield Diagnostic(
-                "D002",
+            text = (
                 f"step {call.label!r} ({call.skill}, arm {'/'.join(call.arms) or '-'}): sustained "
                 f"torque of {joint} is {rms[j]:.3g} N m RMS over {window:.3g} s from "
                 f"t={start[j]:.1f} s of the dish, over its continuous rating {rating:g} N m "
-                f"({desc.joints[j].actuator.model})",
+                f"({desc.joints[j].actuator.model})"
+            )
+            if code == "D004":
+                text += f" with the press of a pressing step (the motion alone: {motion[0][j]:.3g})"
+            yield Diagnostic(
+                code,
+                text,
                 call.pos,
+                severity=Severity.ERROR if code == "D002" else Severity.WARNING,
                 via=call.via,
                 exit_code=EXIT_INFEASIBLE,
             )
+            break
 
 
 def dynamic(ctx: CheckContext) -> Iterable[Diagnostic]:

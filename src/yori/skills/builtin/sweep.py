@@ -6,9 +6,13 @@ speed tapers off over the whole approach, where TOPP-RA's time-optimal profile b
 the end and strikes the pan hard enough to saturate the pan arm's wrist
 (docs/limitations.md).
 
-The squeegee arm's reference runs ``press_force / stiffness`` below the pan surface (the tool
-point placed so that the held blade's lowest edge is at the pan's top: :func:`blade_height`),
-so the impedance law presses with about ``press_force`` on contact. Strokes go towards ``into`` (or
+The squeegee arm's reference runs ``press_force / stiffness`` below the pan's top (the tool
+point placed so that the held blade's lowest edge is there: :func:`blade_height`), and the
+executor feeds ``press_force`` forward at the tool point: the spring's preload keeps the blade
+on the pan through the strokes (the held pan gives way ~3 mm under it; with the feed-forward
+alone the blade lifted off for a third of the strokes), so the blade presses with about twice
+``press_force`` (3-5 N measured for 2 N). The mode names the pan arm (``against``), which takes
+the force, so the dynamic level adds the press to both arms' torques. Strokes go towards ``into`` (or
 along the pan arm's forward direction) and back.
 """
 
@@ -48,8 +52,10 @@ class Sweep(Skill):
             start[:3, 3] = T_pan[:3, 3] - 0.5 * p.stroke_length * d
             # the tool point where the blade's lowest edge just touches the pan's top
             start[2, 3] = ctx.top(p.pan) + blade_height(ctx, p.squeegee_arm, start)
-            press = ControlMode.compliant(STIFFNESS, p.press_force)
             sink = np.array([0.0, 0.0, -p.press_force / STIFFNESS])
+            press = ControlMode.compliant(
+                STIFFNESS, p.press_force, against=p.pan_arm, preload=p.press_force
+            )
             # the pan and what it sweeps in it: the squeegee touches them by design
             food = (p.pan, *ctx.state.contents(p.pan))
             segments = [
