@@ -63,6 +63,10 @@ class PredictedStep:
     """Identifies the call for the executor (the same node at run time)."""
     after: WorldState | None = None
     """The belief after this call (what the executor adopts when it runs this very plan)."""
+    before: WorldState | None = None
+    """The belief the call was planned from: ``before -> after`` is the call's own effect,
+    which the executor applies to the belief it has when the call runs (in a ``parallel``
+    block the other branch's steps have run meanwhile, or not yet)."""
 
 
 class Cell:
@@ -150,9 +154,10 @@ class Cell:
             ctx.with_waist = not in_parallel
             try:
                 skill = given or make_skill(call)
+                before = ctx.state
                 plan, ctx.state = skill.plan_from(ctx, ctx.state)
                 key = ("turn", id(given.block)) if given is not None else id(call)  # type: ignore[attr-defined]
-                out.append(PredictedStep(call, plan, None, key, ctx.state))
+                out.append(PredictedStep(call, plan, None, key, ctx.state, before))
                 continue
             except YoriError as exc:
                 error: YoriError = exc
@@ -199,7 +204,9 @@ class Cell:
             # run exactly the plans the checks validated (each is used when the run reaches its
             # step from the configuration it was planned from; otherwise -- a retry, a recovery
             # -- the step plans afresh from where the robot is)
-            validated = {s.key: (s.plan, s.after) for s in (predicted or ()) if s.plan is not None}
+            validated = {
+                s.key: (s.plan, s.after, s.before) for s in (predicted or ()) if s.plan is not None
+            }
             options = ExecutionOptions(
                 realtime=realtime,
                 fast_forward=fast_forward,

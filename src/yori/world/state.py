@@ -104,6 +104,22 @@ class WorldState:
             inside=_updated(self.inside, name, None if where is None else _frozen_inside(where)),
         )
 
+    def rebased(self, before: WorldState | None, after: WorldState) -> WorldState:
+        """This belief with what changed from ``before`` to ``after`` (one step's effect, as
+        planned) applied on top: the joints that moved, the bodies that moved, were taken,
+        let go, mounted or put in; everything else as it is here. ``before`` None: ``after``."""
+        if before is None:
+            return after
+        moved = np.asarray(after.q) != np.asarray(before.q)
+        q = np.where(moved, after.q, self.q)
+        return WorldState(
+            q,
+            _merged(self.poses, before.poses, after.poses),
+            _merged(self.held, before.held, after.held),
+            _merged(self.tool, before.tool, after.tool),
+            _merged(self.inside, before.inside, after.inside),
+        )
+
     # -- queries -----------------------------------------------------------------------------
     def holder_of(self, name: str) -> str | None:
         for arm, held in self.held.items():
@@ -124,3 +140,30 @@ def _updated(m: Mapping[str, Any], key: str, value: Any) -> Mapping[str, Any]:
     else:
         out[key] = value
     return MappingProxyType(out)
+
+
+def _same(a: Any, b: Any) -> bool:
+    if a is b:
+        return True
+    if a is None or b is None:
+        return False
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return bool(np.array_equal(a, b))
+    if isinstance(a, tuple) and isinstance(b, tuple):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
+    if isinstance(a, Held) and isinstance(b, Held):
+        return a.name == b.name and a.mass == b.mass and _same(a.tcp_T_object, b.tcp_T_object)
+    return bool(a == b)
+
+
+def _merged(now: Mapping[str, Any], before: Mapping[str, Any], after: Mapping[str, Any]) -> Any:
+    """``now`` with the entries that differ between ``before`` and ``after`` set as in
+    ``after`` (removed where ``after`` has none)."""
+    out = dict(now)
+    for key in set(before) | set(after):
+        if not _same(before.get(key), after.get(key)):
+            if key in after:
+                out[key] = after[key]
+            else:
+                out.pop(key, None)
+    return out

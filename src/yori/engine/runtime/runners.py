@@ -138,8 +138,8 @@ class SkillRunner(Runner):
         self.owned = sorted(owned)
         try:
             if stored is not None and _starts_at(stored[0], rt.q_ref, self.owned):
-                self.plan = stored[0]  # the very plan the checks validated
-                ctx.state = stored[1]
+                self.plan = stored[0]  # the very plan the checks validated, and its effect
+                ctx.state = ctx.state.rebased(stored[2], stored[1])
             else:
                 self.plan, ctx.state = self.skill.plan_from(ctx, ctx.state.with_q(rt.q_ref))
         except YoriError as exc:
