@@ -262,9 +262,12 @@ class Runtime:
     t: float = 0.0
     act: Callable[[Action], None] | None = None
     """Carries out a segment action (set by the executor)."""
-    validated: dict[Any, tuple[SkillPlan, WorldState]] = field(default_factory=dict)
-    """Plans the checks validated, by call, with the belief after each (the executor runs a
-    validated plan as it is when the robot is where it was planned from)."""
+    validated: dict[Any, tuple[SkillPlan, WorldState, WorldState | None]] = field(
+        default_factory=dict
+    )
+    """Plans the checks validated, by call, with the belief after and before each (the
+    executor runs a validated plan as it is when the robot is where it was planned from, and
+    applies its effect, ``before -> after``, to the belief it has then)."""
     payloads: dict[str, Payload] = field(default_factory=dict)
     """What each arm carries now (the controller's model)."""
     stop: str | None = None
