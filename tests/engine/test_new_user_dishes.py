@@ -100,3 +100,22 @@ def test_the_dish_executes_in_mujoco(
     succeeded = {e.step_id for e in data.events if e.kind == "step_succeeded"}
     assert data.complete and started and started == succeeded
     assert not [e for e in data.events if e.kind in ("step_failed", "fault", "safe_stop")]
+
+
+def test_an_idle_arm_in_the_way_is_named_with_what_to_do(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    recipe = RECIPES / "new_user_idle_arm.yaml"
+    assert main(["validate", str(recipe), "--level", "kinematic"]) == 3
+    out = capsys.readouterr().out
+    (error,) = [t for t in out.splitlines() if "error[K001]" in t]
+    assert "left_tool_changer into induction_pan" in error
+    assert "the left arm, idle, is carried into it as the waist turns" in error
+    assert "`move: {arm: left, pose: stow}`" in error
+    # and the advice holds: the left arm stowed first, the same steps plan
+    text = recipe.read_text(encoding="utf-8").replace(
+        "steps:\n", "steps:\n  - move: {arm: left, pose: stow}\n", 1
+    )
+    stowed = tmp_path / "stowed.yaml"
+    stowed.write_text(text, encoding="utf-8")
+    assert main(["validate", str(stowed), "--level", "kinematic"]) == 0
