@@ -22,6 +22,7 @@ import numpy as np
 
 from yori.engine.cell import SkippedStep
 from yori.engine.validation.checks import CheckContext, register_level
+from yori.engine.validation.limit_hints import slower
 from yori.exceptions import EXIT_INFEASIBLE, EXIT_RUNTIME, InternalError
 from yori.schemas.diagnostics import Diagnostic, Severity
 
@@ -313,7 +314,8 @@ def dynamic(ctx: CheckContext) -> Iterable[Diagnostic]:
                     f"step {step.call.label!r} ({step.call.skill}, arm {'/'.join(step.call.arms) or '-'}), segment "
                     f"{seg.label!r}: {kind} of {joint} reaches {value:+.4g} at t={t:.2f} s, limit "
                     f"{limit:.4g} (over by {abs(value) - abs(limit):.3g})"
-                    + (f" with {carried}" if carried else ""),
+                    + (f" with {carried}" if carried else "")
+                    + slower(step.call, seg.label, kind, value, limit),
                     step.call.pos,
                     via=step.call.via,
                     exit_code=EXIT_INFEASIBLE,
