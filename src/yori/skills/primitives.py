@@ -13,6 +13,7 @@ from yori.planning.min_jerk import min_jerk_profile
 from yori.planning.trajectory import Trajectory, concatenate
 from yori.skills.base import Action, ActionKind, ControlMode, Segment
 from yori.skills.context import APPROACH_CLEARANCE, LIFT, Held, PlanContext
+from yori.skills.idle_arm import idle_arm_hint
 from yori.world.collision import Contact
 
 DETOUR_HEIGHTS = (0.15, 0.08, 0.25)
@@ -241,20 +242,7 @@ def _detour(
     what = f" ({hit.robot_geom} into {hit.other_geom}, {hit.depth * 1000:.0f} mm)" if hit else ""
     raise NoSolutionFound(
         f"{arm} arm: {label}: the direct path collides and no detour over the top clears{what}"
-        + _idle_arm_hint(ctx, arm, hit)
-    )
-
-
-def _idle_arm_hint(ctx: PlanContext, arm: str, hit: Contact | None) -> str:
-    """What an author can do when the contact is the other arm's, carried by the waist this
-    step turns (a top-level step; docs/limitations.md item 4)."""
-    other = "right" if arm == "left" else "left"
-    if hit is None or not ctx.with_waist or not hit.robot_geom.startswith(f"{other}_"):
-        return ""
-    return (
-        f"; the {other} arm, idle, is carried into it as the waist turns: move it out of the "
-        f"way first (e.g. `move: {{arm: {other}, pose: stow}}`), or put this step in a "
-        f"`parallel` block, whose waist turn comes first"
+        + idle_arm_hint(ctx, arm, hit)
     )
 
 
