@@ -120,6 +120,7 @@ def _physics(path: str, mtime: float, over: str = "sim") -> tuple[Diagnostic, ..
                     EXIT_RUNTIME,
                 ),
             )
+        ran = float(backend.data.time)  # the slips after it are the settle's, not the dish's
         if result.status == "completed":
             settle(backend, cell.robot, SETTLE_S)
         final = Final(
@@ -128,7 +129,7 @@ def _physics(path: str, mtime: float, over: str = "sim") -> tuple[Diagnostic, ..
             np.array(backend.data.xipos, copy=True),
         )
         bodies = {name: backend.body_id(name) for name in backend.objects}
-        slips = backend.slips
+        slips = tuple(slip for slip in backend.slips if slip.t <= ran + 1e-9)
     finally:
         backend.shutdown()
     run = _Run(cell, predicted, recorder, result, final, bodies, slips)
