@@ -265,7 +265,14 @@ def _thermal(cell: Any, steps: tuple, torques: _Torques) -> Iterator[Diagnostic]
     motion = _worst_sustained(steps, torques, press=False)
     if motion is None:
         return
-    pressed = _worst_sustained(steps, torques, press=True) or motion
+    presses = any(
+        float(getattr(m, "press_force", 0.0)) > 0.0
+        for step in steps
+        if step.plan is not None
+        for seg in step.plan.segments
+        for m in seg.modes.values()
+    )  # the second timeline only where a press adds to the torques
+    pressed = (_worst_sustained(steps, torques, press=True) if presses else None) or motion
     desc = cell.robot.description
     for j, joint in enumerate(desc.joint_names):
         rating = desc.joints[j].continuous_torque
