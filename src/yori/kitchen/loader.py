@@ -52,9 +52,15 @@ def load_default_layout(name: str = DEFAULT_LAYOUT) -> KitchenLayout:
 
 
 def load_layout(path: str | Path) -> KitchenLayout:
-    """Read and validate a kitchen layout file."""
+    """Read and validate a kitchen layout file (a file read before, unchanged since, is not
+    parsed again: layouts are immutable, and every recipe of a batch names the same kitchen)."""
     p = Path(path)
     try:
+        stat = p.stat()
+        key = (str(p.resolve()), stat.st_mtime_ns, stat.st_size)
+        hit = _LOADED.get(key)
+        if hit is not None:
+            return hit
         raw = p.read_bytes()
     except OSError as exc:
         raise KitchenLayoutError(str(p), f"cannot read the file: {exc.strerror or exc}") from None
@@ -64,14 +70,23 @@ def load_layout(path: str | Path) -> KitchenLayout:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise KitchenLayoutError(str(p), f"not UTF-8 text (byte {exc.start})") from None
-    return parse_layout(text, source=str(p))
+    layout = parse_layout(text, source=str(p))
+    if len(_LOADED) >= 8:
+        _LOADED.pop(next(iter(_LOADED)))
+    _LOADED[key] = layout
+    return layout
+
+
+_LOADED: dict[tuple[str, int, int], KitchenLayout] = {}
+"""Layouts by (resolved path, mtime, size): :func:`load_layout`'s memory, the 8 latest."""
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+"""libyaml's safe loader where PyYAML was built with it (~20x faster than the pure Python one)."""
 
 
 def parse_layout(text: str, source: str = "<string>") -> KitchenLayout:
     """Validate layout YAML ``text``; ``source`` names it in errors."""
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_LOADER)  # a safe loader (no arbitrary objects)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark
         line = mark.line + 1 if mark else None
@@ -91,7 +106,7 @@ def parse_layout(text: str, source: str = "<string>") -> KitchenLayout:
         cause = (err.get("ctx") or {}).get("error")
         loc = tuple(err["loc"]) + tuple(getattr(cause, "loc", ()))
         key = ".".join(str(k) for k in loc) or "(file)"
-        line, col = _position(node, loc)
+        line, col = _position(yaml.compose(text, Loader=_LOADER), loc)
         more = len(exc.errors()) - 1
         tail = f" (and {more} more error{'s' if more > 1 else ''})" if more else ""
         msg = err["msg"].removeprefix("Value error, ")

@@ -17,9 +17,11 @@ acceleration limit over the jerk limit (the ramp from full acceleration to full 
 at most half TOPP-RA's time (then the acceleration pulses become triangles: the shape of the
 time-optimal jerk-limited motion). The averaging spreads each limit over a
 slightly different stretch of the line, so the final duration is the shortest uniform time
-scaling of ``s_w`` within every limit (velocity, acceleration, jerk, torque) checked at
-:data:`CHECK_DT` (:func:`yori.planning.timing.fit_duration`): the result meets the limits it
-was given at the control rate, by construction rather than by TOPP-RA's grid.
+scaling of ``s_w`` within every limit, found on the planned 0.01 s knots as the executor
+interpolates them, checked every :data:`CHECK_DT` (:func:`verified`): velocity, acceleration
+and jerk in closed form (they scale as 1/T, 1/T^2, 1/T^3), the torque by the exact time
+scale of :func:`yori.planning.timing.torque_scale` where it binds. The result meets the limits
+it was given at the control rate, by construction rather than by TOPP-RA's grid.
 """
 
 from __future__ import annotations
@@ -32,7 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from yori.planning.limits import JointLimits, LimitKind
-from yori.planning.timing import fit_duration
+from yori.planning.timing import kinematic_duration
 from yori.planning.trajectory import Trajectory
 from yori.robot.model import RobotModel
 
@@ -213,17 +215,33 @@ def verified(
     *,
     step: float = 1.01,
     tries: int = 30,
+    torque_aim: FloatArray | None = None,
 ) -> float:
     """``duration``, or the first of it times ``step``, ``step^2`` ... whose planned knots
     (``build(T)``), interpolated as the executor does and sampled every :data:`CHECK_DT`, keep
-    within ``limits`` (the interpolant of the 0.01 s knots may overshoot the law it samples)."""
+    within ``limits`` (the interpolant of the 0.01 s knots may overshoot the law it samples).
+
+    ``torque_aim``: the torque each joint is held to (below ``limits``' own, whatever lies
+    between the check samples stays inside); a duration over it is lengthened in one jump,
+    by the exact time scale that brings the sampled motion onto it
+    (:func:`~yori.planning.timing.torque_scale`), before any ``step``."""
+    from yori.planning.timing import torque_scale
+
     kinds: tuple[LimitKind, ...] = (LimitKind.VELOCITY, LimitKind.ACCELERATION, LimitKind.JERK)
     if model is not None:
         kinds = (*kinds, LimitKind.TORQUE)
-    T = duration
+    check = limits if torque_aim is None else replace(limits, torque=torque_aim)
+    T, jumped = duration, torque_aim is None or model is None
     for _ in range(tries):
-        if build(T).resample(CHECK_DT).check_limits(limits, model, kinds=kinds).ok:
+        sampled = build(T).resample(CHECK_DT)
+        report = sampled.check_limits(check, model, kinds=kinds)
+        if report.ok:
             return T
+        if not jumped and report.worst.kind is LimitKind.TORQUE:
+            assert model is not None
+            T *= max(step, torque_scale(sampled, check, model))
+            jumped = True
+            continue
         T *= step
     return T
 
@@ -296,10 +314,12 @@ def toppra_segment(
     T = float(np.sum(2.0 * np.diff(ss) / np.maximum(sd[1:] + sd[:-1], 1e-12)))
     w = min(2.0 * float(np.max(lim.acceleration / lim.jerk)), 0.5 * T)
     law = _Averaged.of(ss, sd, w, min(SMOOTH, 0.5 * w))
-    fitted = fit_duration(
-        lambda D: _line_trajectory(law, path, D, CHECK_DT, label), aim, model, rel_tol=2e-3
-    )
+    fastest = kinematic_duration(_line_trajectory(law, path, 1.0, CHECK_DT, label), aim)
     duration = verified(
-        lambda D: _line_trajectory(law, path, D, 0.01, label), fitted.duration, lim, model
+        lambda D: _line_trajectory(law, path, D, 0.01, label),
+        max(fastest, 1e-3),
+        lim,
+        model,
+        torque_aim=aim.torque,
     )
     return ToppraLine(law, path, duration, label)

@@ -82,16 +82,9 @@ def _lane(seq: Sequence, by_key: dict[Any, Any], start: Any) -> list[_Piece] | N
     return pieces
 
 
-def _at(lane: list[_Piece], t: float) -> _Piece | None:
-    for piece in lane:
-        if piece.t0 <= t < piece.t1:
-            return piece
-    return lane[-1] if lane else None
-
-
-def _still(piece: _Piece | None) -> bool:
-    """Whether the arm does not move during ``piece`` (a wait, a hold, or no piece)."""
-    return piece is None or piece.still or piece.trajectory is None or piece.trajectory.is_hold
+def _still(piece: _Piece) -> bool:
+    """Whether the arm does not move during ``piece`` (a wait or a hold)."""
+    return piece.still or piece.trajectory is None or piece.trajectory.is_hold
 
 
 def _carried(ctx: Any, arm: str, state: Any, q: np.ndarray) -> dict[str, np.ndarray]:
@@ -126,6 +119,31 @@ def parallel_crossings(cell: Any, steps: tuple[Any, ...]) -> Iterator[Diagnostic
             yield _diagnostic(block, *hit)
 
 
+def _sampled(
+    lane: list[_Piece], times: np.ndarray, names: list[str], chain: list[int]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Which piece of ``lane`` each of ``times`` falls in (the last one after the lane's end) and the arm's ``chain`` joints there, (len(times), len(chain)) (NaN where a
+    piece has no trajectory): each piece's trajectory sampled once at all its times."""
+    ends = np.array([p.t1 for p in lane])
+    which = np.minimum(np.searchsorted(ends, times, side="right"), len(lane) - 1)
+    q = np.full((times.size, len(chain)), np.nan)
+    for k in np.unique(which):
+        piece = lane[int(k)]
+        traj = piece.trajectory
+        if traj is None:
+            continue
+        at = np.flatnonzero(which == k)
+        local = np.minimum(times[at], piece.t1) - piece.t0 + float(traj.times[0])
+        if piece.still:
+            local = np.full(at.size, float(traj.times[-1]))
+        qa = np.asarray(traj.sample(local)[0], dtype=float).reshape(at.size, -1)
+        for j, name in enumerate(traj.joint_names):
+            idx = names.index(name)
+            if idx in chain:
+                q[at, chain.index(idx)] = qa[:, j]
+    return which, q
+
+
 def _first_crossing(
     cell: Any, checker: Any, start: Any, lanes: dict[str, list[_Piece]]
 ) -> tuple[float, dict[str, _Piece], Any] | None:
@@ -142,31 +160,24 @@ def _first_crossing(
             idle = _carried(ctx, arm, start, np.asarray(start.q, dtype=float))
             idle_arm = arm
     end = max((lane[-1].t1 for lane in lanes.values() if lane), default=0.0)
+    times = np.arange(0.0, end + SAMPLE / 2, SAMPLE)
+    sampled = {
+        arm: _sampled(lane, times, names, chains[arm]) for arm, lane in lanes.items() if lane
+    }
     queries: dict[tuple[int, ...], Any] = {}
     previous: tuple[int, ...] = ()
-    for t in np.arange(0.0, end + SAMPLE / 2, SAMPLE):
-        q = np.array(start.q, dtype=float)
-        now: dict[str, _Piece] = {}
-        pieces = tuple(id(_at(lane, float(t))) for lane in lanes.values())
-        if pieces == previous and all(_still(_at(lane, float(t))) for lane in lanes.values()):
+    base = np.array(start.q, dtype=float)
+    for i, t in enumerate(times):
+        now = {arm: lanes[arm][int(which[i])] for arm, (which, _) in sampled.items()}
+        pieces = tuple(id(p) for p in now.values())
+        if pieces == previous and all(_still(p) for p in now.values()):
             continue  # nothing moves since the last sample
         previous = pieces
-        for arm, lane in lanes.items():
-            piece = _at(lane, float(t))
-            if piece is None or piece.trajectory is None:
-                if piece is not None:
-                    now[arm] = piece
-                continue
-            now[arm] = piece
-            traj = piece.trajectory
-            local = min(float(t), piece.t1) - piece.t0 + float(traj.times[0])
-            if piece.still:
-                local = float(traj.times[-1])
-            qa = np.asarray(traj.sample(local)[0], dtype=float)
-            for j, name in enumerate(traj.joint_names):
-                idx = names.index(name)
-                if idx in chains[arm]:
-                    q[idx] = qa[j]
+        q = base.copy()
+        for arm, (_, qs) in sampled.items():
+            row = qs[i]
+            set_ = ~np.isnan(row)
+            q[np.asarray(chains[arm])[set_]] = row[set_]
         key = tuple(id(p.state) for p in now.values())
         carried: dict[str, np.ndarray] = dict(idle)
         holders: dict[str, str] = dict.fromkeys(idle, idle_arm) if idle else {}
