@@ -140,15 +140,19 @@ steps:
       right:
         - move: {arm: right, to: cooktop.squeegee_wait}
           name: squeegee up off the pan
-        - move: {arm: right, to: spice_dispenser.squeegee_face}
-          name: squeegee close in front of the chest (clear of the modules for the turn)
     name: squeegee off the pan
   - parallel:
       waist: keep
       left:
         - tool_change: {arm: left, tool: none, at: cooktop.pan_mount}
           name: pan back on the cooktop
+        - move: {arm: left, pose: ready}
     name: pan down
+  - parallel:
+      waist: keep
+      right:
+        - move: {arm: right, pose: ready}
+    name: squeegee in front of the chest
   - parallel:
       right:
         - use: motions/park_tool.yaml

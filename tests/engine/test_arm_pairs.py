@@ -118,14 +118,34 @@ steps:
 """
 
 
-def test_a_branch_moving_into_the_idle_arm_is_reported(
+def test_a_branch_moving_into_the_idle_arm_is_refused_at_plan_time(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
+    # a block with one branch: the other arm holds still, so it is an obstacle of every motion
+    # and goal of the branch (not left to the in-time check, which only warns)
     path = tmp_path / "idle.yaml"
     path.write_text(IDLE, encoding="utf-8")
     main(["validate", str(path), "--level", "kinematic", "--format", "json"])
     (report,) = json.loads(capsys.readouterr().out)["files"]
     (diag,) = report["diagnostics"]
-    assert (diag["code"], diag["line"]) == ("K003", 11), diag  # the second block
-    assert "the other arm idle" in diag["message"]
-    assert "left_" in diag["message"] and "right_" in diag["message"]
+    assert (diag["code"], diag["severity"], diag["line"]) == ("K001", "error", 14), diag
+    assert "left_tool_changer into right_tool_changer" in diag["message"], diag["message"]
+
+
+def test_the_idle_arm_is_no_obstacle_of_a_branch_beside_another(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # with two branches the other arm moves meanwhile: each branch answers for its own arm,
+    # the pair is judged in time (K003) -- the same goal, the left arm leaving it first
+    two = IDLE.replace(
+        "      right:\n        - move: {arm: right, to: cooktop.pan_lift}",
+        "      left:\n        - move: {arm: left, pose: ready}\n"
+        "      right:\n        - wait: {duration: 3 s}\n"
+        "        - move: {arm: right, to: cooktop.pan_lift}",
+    )
+    assert two != IDLE
+    path = tmp_path / "two.yaml"
+    path.write_text(two, encoding="utf-8")
+    main(["validate", str(path), "--level", "kinematic", "--format", "json"])
+    (report,) = json.loads(capsys.readouterr().out)["files"]
+    assert report["diagnostics"] == [], report["diagnostics"]

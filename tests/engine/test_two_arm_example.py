@@ -3,7 +3,7 @@
 The dish (``tests/engine/recipes/two_arm_sweep.yaml``) has the shipped dishes' structure: one
 ``parallel`` block per place, a two-branch block where the left arm takes the pan while the
 right arm brings the squeegee over it, the two-arm ``sweep`` between blocks, ``waist: keep``
-blocks while the pan is held.
+blocks while the pan is held (each with one branch: the other arm an obstacle).
 """
 
 from __future__ import annotations
@@ -42,15 +42,12 @@ def test_the_example_passes_static_kinematic_dynamic(capsys: pytest.CaptureFixtu
     (report,) = json.loads(capsys.readouterr().out)["files"]
     assert report["levels_run"] == ["static", "kinematic", "dynamic"]
     assert [d for d in report["diagnostics"] if d["severity"] == "error"] == []
-    # the warnings: the arms touch around the held pan -- the right arm waits at ready in the
-    # left arm's way to the pan's handle, the squeegee arm's way up passes the left wrist, and
-    # the two forearms overlap before the pan goes back (docs/limitations.md item 4: the
-    # planner does not move a waiting or idle arm out of the way yet)
+    # the warnings: in the two-branch block the right arm waits at ready in the left arm's way
+    # to the pan's handle (docs/limitations.md item 4: the planner does not move a waiting arm
+    # out of the way yet); the one-branch blocks after the sweep plan around the idle arm, so
+    # the contacts there are gone
     assert [(d["code"], d["line"]) for d in report["diagnostics"]] == [
         ("K003", 35),
-        ("K003", 49),
-        ("K003", 55),
-        ("K003", 60),  # the forearms still overlap as the squeegee leaves for the rack
         # the pan wrist holds the level pan at 4.17 N m of its 4.2 N m 15-s rating; the
         # squeegee's 2 N press on the pan takes the 15 s RMS to 4.43 (docs/limitations.md 18)
         ("D004", 41),

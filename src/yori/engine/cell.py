@@ -142,7 +142,7 @@ class Cell:
         blocked: dict[str, SkillCall] = {}
         """Resource (``kind:name``) -> the failed call whose result it was waiting for."""
         calls = list(_calls(self.plan.root, False))
-        for index, (call, in_parallel, given) in enumerate(calls):
+        for index, (call, in_parallel, given, alone) in enumerate(calls):
             if on_step is not None:
                 on_step(index, len(calls), call.label)
             needs = _resources(call)
@@ -151,7 +151,7 @@ class Cell:
                 out.append(PredictedStep(call, None, SkippedStep(cause)))
                 blocked.update(dict.fromkeys(needs, cause))
                 continue
-            ctx.with_waist = not in_parallel
+            ctx.with_waist, ctx.other_idle = not in_parallel, alone
             try:
                 skill = given or make_skill(call)
                 before = ctx.state
@@ -263,18 +263,21 @@ def _checker(scene: Path, joints: tuple[str, ...]) -> Any:
     return checker
 
 
-def _calls(node: PlanNode, in_parallel: bool) -> Iterator[tuple[SkillCall, bool, Skill | None]]:
+def _calls(
+    node: PlanNode, in_parallel: bool, alone: bool = True
+) -> Iterator[tuple[SkillCall, bool, Skill | None, bool]]:
     """Every skill call in execution order, with the waist turn the executor adds before each
-    parallel block (its skill object given; ``None`` = build from the call)."""
+    parallel block (its skill object given; ``None`` = build from the call), and whether the
+    other arm holds still meanwhile (``alone``: outside a block, or a block's one branch)."""
     if isinstance(node, SkillCall):
-        yield node, in_parallel, None
+        yield node, in_parallel, None, alone
     elif isinstance(node, Parallel):
         from yori.engine.runtime.composites import turn_call
         from yori.engine.runtime.waist_turn import WaistTurn
 
-        yield turn_call(node), False, WaistTurn(node)
+        yield turn_call(node), False, WaistTurn(node), True
         for _arm, seq in node.branches:
-            yield from _calls(seq, True)
+            yield from _calls(seq, True, len(node.branches) == 1)
     elif isinstance(node, Sequence):
         for child in node.steps:
-            yield from _calls(child, in_parallel)
+            yield from _calls(child, in_parallel, alone)

@@ -55,6 +55,11 @@ class PlanContext(FoodModel, CarriedLoads):
     layout: KitchenLayout
     state: WorldState
     with_waist: bool = True
+    other_idle: bool = True
+    """Whether the other arm holds still while this step moves (a step outside a ``parallel``
+    block, or in a block with one branch): its motions then count against that arm too; in a
+    block with two branches each branch answers for its own arm, and the two are checked
+    against each other in time (the kinematic level's K003)."""
     speed: float = 0.5
     collisions: Any = None
     """A :class:`~yori.world.collision.CollisionChecker` (None: no collision checks)."""

@@ -7,8 +7,9 @@ loads against the cell (``ignore``: the bodies the motion is meant to come close
 robot-robot pair (an arm against its own non-neighbour links, the torso and pedestal, the
 other arm and its load). A compliant motion's goal is where contact with the cell is meant:
 only its robot-robot pairs count. Inside a ``parallel`` block (the waist stays) a goal counts
-the moving arm and its load against the arm's own links, the torso and the pedestal only: the
-other arm is its own branch's (the block's ``K003`` check), and a goal against the cell fails
+the moving arm and its load against the arm's own links, the torso and the pedestal, and against
+the other arm where that one holds still (a block with one branch); in a block with two
+branches the other arm is its own branch's (the block's ``K003`` check). A goal against the cell fails
 the motion's path check as before, which the skills' fallbacks rely on (a transport tries a
 lower approach when the higher one is blocked: the fried chicken's basket under the
 dispenser). A pair already touching where the motion starts is the earlier step's and does
@@ -59,7 +60,8 @@ def goal_check(
     cell = {n: ctx.pose(n) for n in state.poses if n not in carried}
     loads = holders(ctx)
     cell_too = with_waist and not contact
-    pairs = ("robot",) if with_waist else (arm,)
+    # the waist fixed (a block): the arm against itself, and the other arm where it holds still
+    pairs = ("robot",) if with_waist else (arm, "arms") if ctx.other_idle else (arm,)
     prepared: list[object] = []
 
     def query() -> object:
@@ -97,6 +99,6 @@ def goal_check(
     def key() -> Hashable:
         held = tuple(sorted((a, h.name, h.tcp_T_object.tobytes()) for a, h in state.held.items()))
         bodies = tuple(sorted((n, np.asarray(T).tobytes()) for n, T in cell.items()))
-        return ("clear", arm, ignore, cell_too, with_waist, q_start.tobytes(), held, bodies)
+        return ("clear", arm, ignore, cell_too, pairs, q_start.tobytes(), held, bodies)
 
     return GoalCheck(blocking, key)

@@ -14,6 +14,7 @@ from yori.planning.trajectory import Trajectory, concatenate
 from yori.skills.base import Action, ActionKind, ControlMode, Segment
 from yori.skills.context import APPROACH_CLEARANCE, LIFT, Held, PlanContext
 from yori.skills.idle_arm import idle_arm_hint
+from yori.skills.planned_path import by_other_arm, free_path
 from yori.world.collision import Contact
 
 DETOUR_HEIGHTS = (0.15, 0.08, 0.25)
@@ -148,8 +149,9 @@ def move_to(
     T = duration if duration is not None else carry_time(ctx, q0, q1, slow)
     traj = ctx.planner.segment(q0, q1, T)
     mode = mode or ControlMode.stiff()
-    if mode.kind == "stiff" and collision(ctx, traj, ignore, arm) is not None:
-        traj = _detour(ctx, arm, q0, q1, world_T_tcp, label, ignore, slow)
+    hit = collision(ctx, traj, ignore, arm) if mode.kind == "stiff" else None
+    if hit is not None:
+        traj = _detour(ctx, arm, q0, q1, world_T_tcp, label, ignore, slow, hit)
         T = traj.duration
     seg = Segment(
         label=label,
@@ -189,9 +191,16 @@ def collision(
     hit = ctx.collisions.first_contact(qs, ctx.carried, ignore, parts=parts, holders=holders)
     if hit is None and len(qs):
         query = ctx.collisions.state_query(qs[0], ctx.carried(qs[0]), holders, ignore)
-        pairs = ("robot",) if arm is None or parts is None else (arm,)
+        pairs = ("robot",) if arm is None or parts is None else _pairs(ctx, arm)
         hit = ctx.collisions.first_robot_contact(qs, query, pairs)
     return None if hit is None else hit[1]
+
+
+def _pairs(ctx: PlanContext, arm: str) -> tuple[str, ...]:
+    """The robot-robot pairs a motion of ``arm`` with the waist fixed answers for: the arm
+    against itself and the torso, and against the other arm where that one holds still
+    (:attr:`PlanContext.other_idle`)."""
+    return (arm, "arms") if ctx.other_idle else (arm,)
 
 
 def require_clear(ctx: PlanContext, seg: Segment, who: str) -> Segment:
@@ -215,10 +224,14 @@ def _detour(
     label: str,
     ignore: tuple[str, ...] = (),
     slow: float = 1.0,
+    blocked: Contact | None = None,
 ) -> Trajectory:
     """Up from where the tool is, across above the target, down onto it (one trajectory).
 
-    Tries :data:`DETOUR_HEIGHTS` in turn (the first the arm reaches that clears the cell)."""
+    Tries :data:`DETOUR_HEIGHTS` in turn (the first the arm reaches that clears the cell), then
+    a planned path (:func:`free_path`): outside a block always; inside one (the waist fixed)
+    where the direct motion was ``blocked`` by the other, idle arm or its load (a cell obstacle
+    there is left to the skill's own fallbacks: a lower approach, another aim)."""
     hit: Contact | None = None
     for height in DETOUR_HEIGHTS:
         up = np.array([0.0, 0.0, height])
@@ -236,7 +249,8 @@ def _detour(
         hit = collision(ctx, path, ignore, arm)
         if hit is None:
             return path
-    planned = free_path(ctx, arm, q0, q1, label, ignore)
+    around_arm = blocked is not None and by_other_arm(ctx, arm, blocked)
+    planned = free_path(ctx, arm, q0, q1, label, ignore) if ctx.with_waist or around_arm else None
     if planned is not None:
         return planned
     what = f" ({hit.robot_geom} into {hit.other_geom}, {hit.depth * 1000:.0f} mm)" if hit else ""
@@ -244,59 +258,6 @@ def _detour(
         f"{arm} arm: {label}: the direct path collides and no detour over the top clears{what}"
         + idle_arm_hint(ctx, arm, hit)
     )
-
-
-PATH_BUDGET = 1.0
-"""Seconds the sampling-based path planner may take for one motion."""
-PATH_PACE = 0.5
-"""A planned path's speed as a share of a direct motion's: it stops at every waypoint and
-winds around obstacles, so the stiff loop's tracking error (the physics level's 0.05 rad
-bound) grows on it; at half the pace a held pot's turn around the dispenser tracks within it."""
-
-
-def free_path(
-    ctx: PlanContext,
-    group: str,
-    q0: FloatArray,
-    q1: FloatArray,
-    label: str,
-    ignore: tuple[str, ...] = (),
-) -> Trajectory | None:
-    """A collision-free joint path moving ``group`` (an arm and the waist, or ``both`` arms and
-    the waist) from ``q0`` to ``q1`` (OMPL RRTConnect, seeded, densely re-checked:
-    :mod:`yori.planning.paths`), for when neither the direct motion nor a detour over the top
-    clears; None when it finds none in :data:`PATH_BUDGET`, inside a parallel block (the waist
-    is the block's) or without the ``paths`` extra."""
-    if ctx.collisions is None or not ctx.with_waist:
-        return None
-    from yori.exceptions import MissingExtraError
-    from yori.planning.paths import PathPlanner
-
-    moving = set(ctx.carried(q0))
-    holders: dict[str, str] = {}
-    for holder, h in ctx.state.held.items():
-        holders[h.name] = holder
-        holders.update(dict.fromkeys(ctx.state.contents(h.name), holder))
-    try:
-        planner = PathPlanner(ctx.collisions, ctx.planner.limits)
-        result = planner.plan(
-            q0,
-            q1,
-            group,
-            carried=ctx.carried(q0),
-            holders=holders,
-            ignore=ignore,
-            poses={n: ctx.pose(n) for n in ctx.state.poses if n not in moving},
-            budget=PATH_BUDGET,
-            seed=1,
-        )
-    except MissingExtraError:
-        return None
-    if not result.ok:
-        return None
-    speed = ctx.planner.speed * PATH_PACE  # gentler than a direct motion (module docstring)
-    timing = ctx.planner.limits.scaled(velocity=speed, acceleration=speed, jerk=speed)
-    return ctx.planner.time_path(result, timing, label=f"{label} (planned path)")
 
 
 def hold(ctx: PlanContext, arms: tuple[str, ...], duration: float, label: str) -> Segment:

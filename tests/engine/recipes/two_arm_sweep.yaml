@@ -50,13 +50,18 @@ steps:
       waist: keep
       right:
         - move: {arm: right, to: cooktop.squeegee_wait}
-        - move: {arm: right, to: spice_dispenser.squeegee_face}
     name: squeegee up off the pan
   - parallel:
       waist: keep
       left:
         - tool_change: {arm: left, tool: none, at: cooktop.pan_mount}
+        - move: {arm: left, pose: ready}
     name: pan back on the cooktop
+  - parallel:
+      waist: keep
+      right:
+        - move: {arm: right, pose: ready}
+    name: squeegee in front of the chest
   - parallel:
       right:
         - use: motions/park_tool.yaml

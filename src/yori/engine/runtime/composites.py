@@ -149,19 +149,25 @@ class PolicyRunner(Runner):
 
 
 def make_runner(
-    node: PlanNode, factory: SkillFactory, step_id: str = "1", in_parallel: bool = False
+    node: PlanNode,
+    factory: SkillFactory,
+    step_id: str = "1",
+    in_parallel: bool = False,
+    alone: bool = True,
 ) -> Runner:
-    """The runner tree of a plan node."""
+    """The runner tree of a plan node (``alone``: the other arm holds still meanwhile)."""
     policy = node.policy
 
     def build() -> Runner:
         if isinstance(node, SkillCall):
-            return SkillRunner(node, step_id, factory(node), with_waist=not in_parallel)
+            return SkillRunner(
+                node, step_id, factory(node), with_waist=not in_parallel, other_idle=alone
+            )
         if isinstance(node, Parallel):
             from yori.engine.runtime.waist_turn import WaistTurn
 
             branches = [
-                make_runner(seq, factory, f"{step_id}.{arm}", in_parallel=True)
+                make_runner(seq, factory, f"{step_id}.{arm}", True, len(node.branches) == 1)
                 for arm, seq in node.branches
             ]
             turn = SkillRunner(
@@ -176,7 +182,7 @@ def make_runner(
             return SequenceRunner(node, f"{step_id}.seq", [turn, block])  # type: ignore[arg-type]
         if isinstance(node, Sequence):
             kids = [
-                make_runner(c, factory, f"{step_id}.{i + 1}", in_parallel)
+                make_runner(c, factory, f"{step_id}.{i + 1}", in_parallel, alone)
                 for i, c in enumerate(node.steps)
             ]
             return SequenceRunner(node, step_id, kids)
@@ -185,7 +191,9 @@ def make_runner(
     if policy.retry or policy.timeout is not None or policy.on_failure is not None:
         recovery = None
         if policy.on_failure is not None:
-            recovery = make_runner(policy.on_failure, factory, f"{step_id}.on_failure", in_parallel)
+            recovery = make_runner(
+                policy.on_failure, factory, f"{step_id}.on_failure", in_parallel, alone
+            )
         return PolicyRunner(node, step_id, build, recovery)
     return build()
 

@@ -106,9 +106,12 @@ class SkillRunner(Runner):
         skill: Skill,
         with_waist: bool,
         extra: tuple[int, ...] = (),
+        other_idle: bool = True,
     ) -> None:
         super().__init__(node, step_id)
         self.extra = extra
+        self.other_idle = other_idle
+        """Whether the other arm holds still meanwhile (:attr:`PlanContext.other_idle`)."""
         self.key: Any = id(node)
         """Key of this call's validated plan (see :meth:`yori.engine.cell.Cell.execute`)."""
         """Joints the step owns besides its arms' (the waist turn owns the waist)."""
@@ -123,7 +126,7 @@ class SkillRunner(Runner):
 
     def initialise(self, rt: Runtime) -> None:
         ctx = rt.ctx
-        ctx.with_waist = self.with_waist
+        ctx.with_waist, ctx.other_idle = self.with_waist, self.other_idle
         stored = rt.validated.pop(self.key, None)
         # the food about to be grasped (by this step, or by a branch of the block this waist
         # turn starts) is not where the checks planned the grasp: plan afresh

@@ -17,11 +17,11 @@ from yori.exceptions import NoSolutionFound
 from yori.planning.joint_planner import ToolTarget
 from yori.skills.base import Segment, Skill, SkillPlan
 from yori.skills.context import PlanContext
+from yori.skills.planned_path import free_path
 from yori.skills.primitives import (
     NAMED_POSES,
     carry_time,
     collision,
-    free_path,
     move_tcp,
     payloads,
     require_clear,

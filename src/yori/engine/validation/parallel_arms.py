@@ -9,9 +9,11 @@ what it holds touches the other arm or what that one holds (``K003``, naming bot
 both geoms). A block in which a step failed is left to that step's own diagnostic.
 
 K003 is a warning, not yet an error: the planner does not yet move a waiting arm out of the
-other's way (docs/limitations.md item 4), and the shipped steak frites has four such
-contacts around the held pan (the first: the left arm's pre-grasp of the pan's handle into
-the forearm of the right arm waiting at ``ready`` with the squeegee, 14 mm).
+other branch's way (docs/limitations.md item 4), and the shipped steak frites has one such
+contact (the left arm's pre-grasp of the pan's handle into the forearm of the right arm
+waiting at ``ready`` with the squeegee, 7 mm). In a one-branch block the idle arm is already
+an obstacle of the branch's own motions and goals (:attr:`PlanContext.other_idle`), so this
+replay finds nothing there unless an arm starts the block inside the other.
 """
 
 from __future__ import annotations
