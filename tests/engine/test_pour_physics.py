@@ -37,7 +37,7 @@ def test_a_pour_that_tips_too_little_is_refused_at_plan_time(tmp_path: Path) -> 
     (error,) = file_report.errors
     assert error.code == "K001"
     assert "slides out of it only past 122 deg" in error.message
-    assert error.position.line == 24
+    assert error.position.line == 30
 
 
 def test_the_rim_the_food_leaves_over_moves_no_faster_than_the_limit() -> None:

@@ -51,6 +51,11 @@ STALL = 25
 IK backends do): on the shipped dishes every start that converges does so without such a
 plateau (at most 27 iterations, or steadily), while a start that fails used to spend all 200
 iterations at its local minimum, 80 % of the planning time."""
+WAIST_STEP = np.radians(10.0)
+"""Grid of the waist angles a whole-body reach tries with the arm alone when its joint WDLS
+fails (:meth:`JointPlanner._turned`)."""
+TURNED_STARTS = 3
+"""WDLS starts per waist angle there (the arm's own, then two restarts)."""
 
 
 def _bytes(a: FloatArray | None) -> bytes | None:
@@ -167,11 +172,34 @@ class JointPlanner:
                 return exact
         solve, seeds = self.solver(arm, target, q0, idx, tolerance)
         best = solve.run(seeds)
+        if best is None and with_waist:
+            best = self._turned(arm, target, q0, tolerance)
         if best is not None:
             return best
         raise Unreachable(
             f"{arm} arm cannot reach {target.label or goal.round(3).tolist()}", solve.detail
         )
+
+    def _turned(
+        self, arm: str, target: ToolTarget, q0: FloatArray, tolerance: float
+    ) -> Reach | None:
+        """The arm alone with the waist set on a 10 deg grid within 90 deg of the target's
+        bearing, nearest it first (what a ``parallel`` block's waist choice does): a whole-body
+        WDLS starts with the waist where it is and, for a target far round, ends in a local
+        minimum that a waist turned towards the target does not have (None: none reaches)."""
+        waist = self.robot.description.joint("waist")
+        bearing = float(np.arctan2(target.position[1], target.position[0]))
+        grid = np.arange(waist.lower, waist.upper + 1e-9, WAIST_STEP)
+        near = sorted(grid, key=lambda w: abs(np.angle(np.exp(1j * (w - bearing)))))[:18]
+        arm_only = self.owned(arm, False)
+        for w in near:
+            qw = q0.copy()
+            qw[0] = w
+            solve, seeds = self.solver(arm, target, qw, arm_only, tolerance)
+            best = solve.run(seeds[:TURNED_STARTS])
+            if best is not None:
+                return best
+        return None
 
     def solver(
         self, arm: str, target: ToolTarget, q0: FloatArray, idx: list[int], tolerance: float

@@ -18,6 +18,12 @@ steps:
         - move: {arm: left, pose: ready}
     name: penne into the pasta basket
   - parallel:
+      waist: 0 deg
+      left:
+        - move: {arm: left, pose: stow}
+          name: left arm out of the way (at ready it stands where the basket pours)
+    name: left arm stowed
+  - parallel:
       right:
         - move: {arm: right, to: pasta_cooker.drop}
         - tool_change: {arm: right, tool: pasta_basket}
