@@ -262,12 +262,12 @@ def free_path(
     label: str,
     ignore: tuple[str, ...] = (),
 ) -> Trajectory | None:
-    """A collision-free joint path moving ``group`` (an arm and the waist, or ``both`` arms and
-    the waist) from ``q0`` to ``q1`` (OMPL RRTConnect, seeded, densely re-checked:
-    :mod:`yori.planning.paths`), for when neither the direct motion nor a detour over the top
-    clears; None when it finds none in :data:`PATH_BUDGET`, inside a parallel block (the waist
-    is the block's) or without the ``paths`` extra."""
-    if ctx.collisions is None or not ctx.with_waist:
+    """A collision-free joint path moving ``group`` (an arm and the waist, ``both`` arms and
+    the waist, or ``<arm>_arm``: the arm alone) from ``q0`` to ``q1`` (OMPL RRTConnect, seeded,
+    densely re-checked: :mod:`yori.planning.paths`), for when neither the direct motion nor a
+    detour over the top clears; None when it finds none in :data:`PATH_BUDGET`, moving the
+    waist inside a parallel block (the waist is the block's) or without the ``paths`` extra."""
+    if ctx.collisions is None or not (ctx.with_waist or group.endswith("_arm")):
         return None
     from yori.exceptions import MissingExtraError
     from yori.planning.paths import PathPlanner

@@ -10,6 +10,8 @@ turns to that angle.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
 
 from yori.engine.compiler.plan import Parallel, PlanNode, Sequence, SkillCall
@@ -98,8 +100,16 @@ class WaistTurn(Skill):
             picked = first.params.picks_up() if first is not None else None
             if picked is not None:
                 grasps[arm] = picked
+        tries = None if self.block.waist_angle is not None else _slot_waist(ctx, self.block)
+        slot: float | None = None
+        if tries is not None:  # a branch works in a slot entered from the side: the first
+            every = goals + [(a, p) for a, p, _h in later]  # angle it works from, all reached
+            found = (self._search(ctx, q_start, every, grasps, goals, (w,)) for w in tries)
+            slot = next((w for w in found if w is not None), None)
         if self.block.waist_angle is not None:  # written: the author's angle
             angle = float(self.block.waist_angle)
+        elif slot is not None:
+            angle = slot
         else:
             angle = self._choose(ctx, q_start, goals, grasps, later) if goals else float(q_start[0])
         turn = self._turn(ctx, angle)
@@ -295,6 +305,39 @@ def _plausible(
     wrapped = float(np.angle(np.exp(1j * yaw)))
     slack = 0.3 + float(np.arcsin(min(1.0, held / max(distance, held, 1e-9))))
     return limit.lower - slack <= wrapped <= limit.upper + slack
+
+
+SLOT_TRIES = 8
+"""Waist angles tried for a block working in a slot entered from the side."""
+
+
+def _slot_waist(ctx: PlanContext, block: Parallel) -> Iterator[float] | None:
+    """The waist angles from which the arm of the block's first branch working in a slot
+    entered from the side does its work there (:func:`~yori.skills.slot_approach.works_from`):
+    the angle that puts its shoulder in line with the slot's axis, then the 10 deg grid
+    nearest the slot's bearing (at most :data:`SLOT_TRIES` tried); None: no branch works in
+    such a slot."""
+    from yori.skills.slot_approach import aligned_waist, insertion, slot_of, works_from
+
+    for arm, seq in block.branches:
+        for call in seq.skill_calls():
+            for name in call.params.places():
+                slot = insertion(ctx, name) if name in ctx.layout.frames() else None
+                if slot is None and name in ctx.state.poses:
+                    slot = slot_of(ctx, name)
+                if slot is None:
+                    continue
+                T = np.eye(4)
+                T[:3, 3] = slot.point
+                p = ctx.to_body(T)[:3, 3]
+                bearing = float(np.arctan2(p[1], p[0]))
+                waist = ctx.robot.description.joint("waist")
+                grid = np.arange(waist.lower, waist.upper + 1e-9, np.radians(10.0))
+                near = sorted(grid, key=lambda w: abs(np.angle(np.exp(1j * (w - bearing)))))
+                aligned = aligned_waist(ctx, arm, slot)
+                tries = ([] if aligned is None else [aligned]) + [float(w) for w in near]
+                return (w for w in tries[:SLOT_TRIES] if works_from(ctx, arm, slot, w))
+    return None
 
 
 def _ready(ctx: PlanContext, arm: str) -> Segment:

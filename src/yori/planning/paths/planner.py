@@ -37,8 +37,9 @@ from yori.planning.paths.search import rrt_connect
 __all__ = ["DENSE_STEP", "GROUPS", "MOTION_STEP", "PathPlanner"]
 
 FloatArray = NDArray[np.float64]
-GROUPS = ("left", "right", "both")
-"""Which joints a query moves: the waist and one arm (6), or the waist and both arms (11)."""
+GROUPS = ("left", "right", "both", "left_arm", "right_arm")
+"""Which joints a query moves: the waist and one arm (6), the waist and both arms (11), or one
+arm alone (5: inside a ``parallel`` block, where the waist is the block's)."""
 MOTION_STEP = 0.04
 """OMPL's motion check resolution (rad, Euclidean in the moving joints)."""
 DENSE_STEP = 0.01
@@ -70,6 +71,9 @@ class PathPlanner:
         if group not in GROUPS:
             raise UnknownNameError("joint group", group, GROUPS)
         names = self.limits.joint_names
+        if group.endswith("_arm"):
+            arm = group.removesuffix("_arm")
+            return tuple(i for i, n in enumerate(names) if n.split("_", 1)[0] == arm)
         arms = ("left", "right") if group == "both" else (group,)
         return tuple(i for i, n in enumerate(names) if n == "waist" or n.split("_", 1)[0] in arms)
 

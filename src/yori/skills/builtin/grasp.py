@@ -10,6 +10,9 @@ within the gripper's rating (:data:`yori.grasping.gripper.MAX_GRIP_FORCE`).
 An object (not a tool-changer tool) is held by friction: the attach action carries the squeeze
 and the law's mu, and the simulation lets the object go when its load exceeds what that squeeze
 holds with the object's true friction (:mod:`yori.hardware.sim.grip`).
+
+An object in a slot entered from the side (an oven's tray slot) is reached along the slot's
+axis on a straight line, and taken out the same way (:mod:`yori.skills.slot_approach`).
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ from yori.skills.base import ActionKind, Segment, Skill, SkillPlan
 from yori.skills.context import PlanContext
 from yori.skills.params.grasp import GraspParams
 from yori.skills.primitives import pick
+from yori.skills.slot_approach import fetch, slot_of
 
 __all__ = ["Grasp", "friction_aware_force"]
 
@@ -80,7 +84,11 @@ class Grasp(Skill):
                 f"{choice.source}), gripper rated {MAX_GRIP_FORCE:.0f} N"
             )
         stiffness = p.stiffness if isinstance(p.stiffness, float) else 400.0
-        segments = pick(ctx, p.arm, p.object, stiffness)
+        slot = slot_of(ctx, p.object)
+        if slot is not None:  # in a slot entered from the side: in and out along its axis
+            segments = fetch(ctx, p.arm, p.object, slot)
+        else:
+            segments = pick(ctx, p.arm, p.object, stiffness)
         if isinstance(spec, ObjectSpec):  # tools are latched by the tool changer
             segments = _gripped(segments, force, choice.mu)
         margins = {

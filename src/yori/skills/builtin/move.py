@@ -15,6 +15,7 @@ from yori.skills.primitives import (
     NAMED_POSES,
     carry_time,
     collision,
+    free_path,
     move_tcp,
     offset,
     payloads,
@@ -70,6 +71,15 @@ class Move(Skill):
             seg, q1 = self._swing(ctx, mode)
             if collision(ctx, seg.trajectory) is None:  # type: ignore[arg-type]
                 break
+        else:  # every swing hits: a sampled path (inside a block, of the arm alone)
+            tried, ctx.state = ctx.state, ctx.state.with_q(start.copy())
+            group = p.arm if ctx.with_waist else f"{p.arm}_arm"
+            path = free_path(ctx, group, start, q1, f"move to {p.pose}")
+            if path is None:
+                ctx.state = tried
+            else:
+                segments = []
+                seg = replace(seg, label=path.label, duration=path.duration, trajectory=path)
         segments.append(require_clear(ctx, seg, f"{p.arm} arm"))
         ctx.state = ctx.state.with_q(q1)
         return SkillPlan(self._controlled(tuple(segments)), ctx.state.q.copy())
