@@ -12,6 +12,10 @@ from every frame the block's branches work at.
   the right arm a plate, each step's IK free to use the waist. The basket's pre-grasp IK
   alone folds the left upper arm 31 mm into the pedestal (K001 before goals were checked for
   contact); the planner takes the next goal that is clear.
+* ``new_user_oven``: the right arm slides the brownie tray from the trolley into the oven
+  under the salamander grill and takes it out again, with no waypoint frame: the planner
+  approaches the oven's tray slot along its axis on a straight line and turns the block's waist
+  to an angle the arm works from there.
 """
 
 from __future__ import annotations
@@ -32,6 +36,7 @@ DISHES = [
     "new_user_two_modules.yaml",
     "new_user_plating.yaml",
     "new_user_top_level.yaml",
+    "new_user_oven.yaml",
 ]
 
 
@@ -85,7 +90,7 @@ def test_a_top_level_step_takes_a_goal_clear_of_the_pedestal() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("dish", [DISHES[0], DISHES[3]])
+@pytest.mark.parametrize("dish", [DISHES[0], DISHES[3], DISHES[4]])
 def test_the_dish_executes_in_mujoco(
     dish: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -119,3 +124,16 @@ def test_an_idle_arm_in_the_way_is_named_with_what_to_do(
     stowed = tmp_path / "stowed.yaml"
     stowed.write_text(text, encoding="utf-8")
     assert main(["validate", str(stowed), "--level", "kinematic"]) == 0
+
+
+@pytest.mark.slow
+def test_the_oven_dish_ends_with_the_tray_on_the_trolley(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """The physics level runs the dish in MuJoCo and judges where the tray ends: on the
+    trolley's tray slot (no P-level error), every contact planned."""
+    recipe = str(RECIPES / "new_user_oven.yaml")
+    assert main(["validate", recipe, "--format", "json"]) == 0
+    (file,) = json.loads(capsys.readouterr().out)["files"]
+    assert file["levels_run"] == ["static", "kinematic", "dynamic", "physics"]
+    assert not [d for d in file["diagnostics"] if d["severity"] == "error"]

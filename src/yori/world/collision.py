@@ -257,6 +257,38 @@ class CollisionChecker(WholeStateChecks):
                 return i, max(found, key=lambda c: c.depth)
         return None
 
+    def clearance(
+        self,
+        q: FloatArray,
+        carried: dict[str, FloatArray],
+        near: str | tuple[str, ...],
+        distmax: float = 0.3,
+    ) -> tuple[float, str, str]:
+        """The smallest distance (m; negative: the depth of a penetration) between the robot or
+        what it carries (``carried``: body -> world pose) and the geoms named ``<near>/...``
+        (a module's, or any of several), with the names of the two geoms; ``distmax`` where
+        none is closer. Unlike the contact queries it sees a graze too shallow to count."""
+        mj, m, d = self._mj, self.model, self.data
+        d.qpos[self._qadr_array] = q
+        for name, T in carried.items():
+            adr = self._free.get(name)
+            if adr is not None:
+                d.qpos[adr : adr + 3] = T[:3, 3]
+                d.qpos[adr + 3 : adr + 7] = _quaternions([T])[0]
+        mj.mj_kinematics(m, d)
+        held = [self._body_id[n] for n in carried if n in self._body_id]
+        ours = np.flatnonzero(self._robot_geom | np.isin(self._geom_body, held))
+        prefixes = tuple(f"{n}/" for n in ((near,) if isinstance(near, str) else near))
+        theirs = [g for g in range(m.ngeom) if _name(m, g).startswith(prefixes)]
+        best = (distmax, "", "")
+        fromto = np.zeros(6)
+        for a in ours:
+            for b in theirs:
+                dist = mj.mj_geomDistance(m, d, int(a), int(b), distmax, fromto)
+                if dist < best[0]:
+                    best = (float(dist), _name(m, int(a)), _name(m, int(b)))
+        return best
+
     # whole-robot state checks (planning): arm-arm and arm-self pairs too ------------------
 
 

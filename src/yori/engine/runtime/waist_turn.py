@@ -11,6 +11,7 @@ turns to that angle.
 from __future__ import annotations
 
 from collections.abc import Iterator
+from typing import Any
 
 import numpy as np
 
@@ -307,7 +308,7 @@ def _plausible(
     return limit.lower - slack <= wrapped <= limit.upper + slack
 
 
-SLOT_TRIES = 8
+SLOT_TRIES = 12
 """Waist angles tried for a block working in a slot entered from the side."""
 
 
@@ -317,7 +318,7 @@ def _slot_waist(ctx: PlanContext, block: Parallel) -> Iterator[float] | None:
     the angle that puts its shoulder in line with the slot's axis, then the 10 deg grid
     nearest the slot's bearing (at most :data:`SLOT_TRIES` tried); None: no branch works in
     such a slot."""
-    from yori.skills.slot_approach import aligned_waist, insertion, slot_of, works_from
+    from yori.skills.slot_approach import aligned_waist, insertion, slot_of
 
     for arm, seq in block.branches:
         for call in seq.skill_calls():
@@ -336,8 +337,24 @@ def _slot_waist(ctx: PlanContext, block: Parallel) -> Iterator[float] | None:
                 near = sorted(grid, key=lambda w: abs(np.angle(np.exp(1j * (w - bearing)))))
                 aligned = aligned_waist(ctx, arm, slot)
                 tries = ([] if aligned is None else [aligned]) + [float(w) for w in near]
-                return (w for w in tries[:SLOT_TRIES] if works_from(ctx, arm, slot, w))
+                return _working(ctx, arm, slot, tries[:SLOT_TRIES])
     return None
+
+
+def _working(ctx: PlanContext, arm: str, slot: Any, tries: list[float]) -> Iterator[float]:
+    """The angles of ``tries`` from which ``arm`` works at ``slot``, then (when none does) the
+    first from which it reaches the goal inside: the step then fails naming what blocks its
+    line."""
+    from yori.skills.slot_approach import works_from
+
+    reached: list[float] = []
+    for w in tries:
+        score = works_from(ctx, arm, slot, w)
+        if score == 2:
+            yield w
+        elif score == 1:
+            reached.append(w)
+    yield from reached[:1]
 
 
 def _ready(ctx: PlanContext, arm: str) -> Segment:
