@@ -345,7 +345,7 @@ def _working(ctx: PlanContext, arm: str, slot: Any, tries: list[float]) -> Itera
     """The angles of ``tries`` from which ``arm`` works at ``slot``, then (when none does) the
     first from which it reaches the goal inside: the step then fails naming what blocks its
     line."""
-    from yori.skills.slot_approach import works_from
+    from yori.skills.slot_waist import works_from
 
     reached: list[float] = []
     for w in tries:
