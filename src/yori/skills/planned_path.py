@@ -45,16 +45,18 @@ def free_path(
     label: str,
     ignore: tuple[str, ...] = (),
 ) -> Trajectory | None:
-    """A collision-free joint path moving ``group`` (an arm and the waist, or ``both`` arms and
-    the waist) from ``q0`` to ``q1`` (OMPL RRTConnect, seeded, densely re-checked:
-    :mod:`yori.planning.paths`), for when neither the direct motion nor a detour over the top
-    clears. Inside a ``parallel`` block the waist is the block's: the arm alone moves, around
-    the other arm where that one holds still (a block with one branch). None when it finds
-    none in :data:`PATH_BUDGET`, in a block with two branches (the other arm moves meanwhile:
-    the block's K003 check) or without the ``paths`` extra."""
-    if ctx.collisions is None or not (ctx.with_waist or ctx.other_idle):
+    """A collision-free joint path moving ``group`` (an arm and the waist, ``both`` arms and
+    the waist, or ``<arm>_arm``: the arm alone) from ``q0`` to ``q1`` (OMPL RRTConnect, seeded,
+    densely re-checked: :mod:`yori.planning.paths`), for when neither the direct motion nor a
+    detour over the top clears. Inside a ``parallel`` block the waist is the block's: an arm's
+    group moves the arm alone there, where the other arm holds still (a block with one
+    branch) or where the caller asks for the arm alone (``<arm>_arm``). None when it finds none
+    in :data:`PATH_BUDGET`, for the waist inside a block, or without the ``paths`` extra."""
+    if ctx.collisions is None:
         return None
-    if not ctx.with_waist:
+    if not ctx.with_waist and not group.endswith("_arm"):
+        if not ctx.other_idle or group == "both":
+            return None
         group = f"{group}_arm"
     from yori.exceptions import MissingExtraError
     from yori.planning.paths import PathPlanner

@@ -10,6 +10,9 @@ turns to that angle.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from typing import Any
+
 import numpy as np
 
 from yori.engine.compiler.plan import Parallel, PlanNode, Sequence, SkillCall
@@ -98,8 +101,16 @@ class WaistTurn(Skill):
             picked = first.params.picks_up() if first is not None else None
             if picked is not None:
                 grasps[arm] = picked
+        tries = None if self.block.waist_angle is not None else _slot_waist(ctx, self.block)
+        slot: float | None = None
+        if tries is not None:  # a branch works in a slot entered from the side: the first
+            every = goals + [(a, p) for a, p, _h in later]  # angle it works from, all reached
+            found = (self._search(ctx, q_start, every, grasps, goals, (w,)) for w in tries)
+            slot = next((w for w in found if w is not None), None)
         if self.block.waist_angle is not None:  # written: the author's angle
             angle = float(self.block.waist_angle)
+        elif slot is not None:
+            angle = slot
         else:
             angle = self._choose(ctx, q_start, goals, grasps, later) if goals else float(q_start[0])
         turn = self._turn(ctx, angle)
@@ -295,6 +306,55 @@ def _plausible(
     wrapped = float(np.angle(np.exp(1j * yaw)))
     slack = 0.3 + float(np.arcsin(min(1.0, held / max(distance, held, 1e-9))))
     return limit.lower - slack <= wrapped <= limit.upper + slack
+
+
+SLOT_TRIES = 12
+"""Waist angles tried for a block working in a slot entered from the side."""
+
+
+def _slot_waist(ctx: PlanContext, block: Parallel) -> Iterator[float] | None:
+    """The waist angles from which the arm of the block's first branch working in a slot
+    entered from the side does its work there (:func:`~yori.skills.slot_approach.works_from`):
+    the angle that puts its shoulder in line with the slot's axis, then the 10 deg grid
+    nearest the slot's bearing (at most :data:`SLOT_TRIES` tried); None: no branch works in
+    such a slot."""
+    from yori.skills.slot_approach import aligned_waist, insertion, slot_of
+
+    for arm, seq in block.branches:
+        for call in seq.skill_calls():
+            for name in call.params.places():
+                slot = insertion(ctx, name) if name in ctx.layout.frames() else None
+                if slot is None and name in ctx.state.poses:
+                    slot = slot_of(ctx, name)
+                if slot is None:
+                    continue
+                T = np.eye(4)
+                T[:3, 3] = slot.point
+                p = ctx.to_body(T)[:3, 3]
+                bearing = float(np.arctan2(p[1], p[0]))
+                waist = ctx.robot.description.joint("waist")
+                grid = np.arange(waist.lower, waist.upper + 1e-9, np.radians(10.0))
+                near = sorted(grid, key=lambda w: abs(np.angle(np.exp(1j * (w - bearing)))))
+                aligned = aligned_waist(ctx, arm, slot)
+                tries = ([] if aligned is None else [aligned]) + [float(w) for w in near]
+                return _working(ctx, arm, slot, tries[:SLOT_TRIES])
+    return None
+
+
+def _working(ctx: PlanContext, arm: str, slot: Any, tries: list[float]) -> Iterator[float]:
+    """The angles of ``tries`` from which ``arm`` works at ``slot``, then (when none does) the
+    first from which it reaches the goal inside: the step then fails naming what blocks its
+    line."""
+    from yori.skills.slot_waist import works_from
+
+    reached: list[float] = []
+    for w in tries:
+        score = works_from(ctx, arm, slot, w)
+        if score == 2:
+            yield w
+        elif score == 1:
+            reached.append(w)
+    yield from reached[:1]
 
 
 def _ready(ctx: PlanContext, arm: str) -> Segment:
