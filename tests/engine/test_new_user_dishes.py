@@ -16,6 +16,14 @@ from every frame the block's branches work at.
   under the salamander grill and takes it out again, with no waypoint frame: the planner
   approaches the oven's tray slot along its axis on a straight line and turns the block's waist
   to an angle the arm works from there.
+* ``new_user_sequential``: no block, two arms one after the other: the right arm's grasp of
+  the steak in the pan (the whole-body WDLS from the left arm's last pose stalled 36 mm short:
+  the arm alone is then tried with the waist set on a grid nearest the target's bearing,
+  here 0 deg, which reaches it), and
+  plating it onto plate_2 was refused: put exactly onto the plate, the steak (tilted in the
+  gripper) met it by 3 mm in a block, and outside one the goal check saw MuJoCo's convex
+  depth of a flat load over a plate (~150 mm, the sideways way out). It is let go from 5 mm
+  above instead, the plate it goes onto not counted.
 """
 
 from __future__ import annotations
@@ -37,6 +45,7 @@ DISHES = [
     "new_user_plating.yaml",
     "new_user_top_level.yaml",
     "new_user_oven.yaml",
+    "new_user_sequential.yaml",
 ]
 
 
@@ -90,7 +99,7 @@ def test_a_top_level_step_takes_a_goal_clear_of_the_pedestal() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("dish", [DISHES[0], DISHES[3], DISHES[4]])
+@pytest.mark.parametrize("dish", [DISHES[0], DISHES[3], DISHES[4], DISHES[5]])
 def test_the_dish_executes_in_mujoco(
     dish: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -105,6 +114,16 @@ def test_the_dish_executes_in_mujoco(
     succeeded = {e.step_id for e in data.events if e.kind == "step_succeeded"}
     assert data.complete and started and started == succeeded
     assert not [e for e in data.events if e.kind in ("step_failed", "fault", "safe_stop")]
+
+
+def test_steps_without_blocks_turn_the_waist_and_plate_clear_of_the_plate() -> None:
+    predicted = Cell.from_recipe(RECIPES / "new_user_sequential.yaml").predict()
+    assert all(p.error is None for p in predicted), [str(p.error) for p in predicted]
+    carry = next(p for p in predicted if p.call.skill == "transport" and "right" in p.call.arms)
+    assert carry.plan is not None
+    assert carry.plan.segments[-1].label == "onto plate_2 (from 5 mm above)"
+    placed = predicted[-2].after
+    assert placed is not None and placed.inside.get("steak", ("",))[0] == "plate_2"
 
 
 def test_an_idle_arm_in_the_way_is_named_with_what_to_do(

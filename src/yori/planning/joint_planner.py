@@ -185,8 +185,9 @@ class JointPlanner:
     ) -> Reach | None:
         """The arm alone with the waist set on a 10 deg grid within 90 deg of the target's
         bearing, nearest it first (what a ``parallel`` block's waist choice does): a whole-body
-        WDLS starts with the waist where it is and, for a target far round, ends in a local
-        minimum that a waist turned towards the target does not have (None: none reaches)."""
+        WDLS moves the waist too and can end in a local minimum (a new user's right-arm grasp
+        of the steak in the pan stalled 36 mm short) that the arm alone, from a waist set
+        towards the target, does not have (None: none reaches)."""
         waist = self.robot.description.joint("waist")
         bearing = float(np.arctan2(target.position[1], target.position[0]))
         grid = np.arange(waist.lower, waist.upper + 1e-9, WAIST_STEP)

@@ -37,8 +37,10 @@ class Sweep(Skill):
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
         ctx.state = ctx.state.with_q(q_start.copy())
-        waist = ctx.with_waist
+        waist, idle = ctx.with_waist, ctx.other_idle
         ctx.with_waist = False  # the pan arm must not move: the waist stays put
+        # the pan arm is this skill's own: the squeegee meets the pan it holds on purpose
+        ctx.other_idle = False
         try:
             T_pan = ctx.pose(p.pan)
             if p.into is not None:
@@ -90,7 +92,7 @@ class Sweep(Skill):
             total = sum(s.duration for s in segments)
             return SkillPlan(tuple(segments), ctx.state.q.copy(), {"sweep_time_s": total})
         finally:
-            ctx.with_waist = waist
+            ctx.with_waist, ctx.other_idle = waist, idle
 
 
 def blade_height(ctx: PlanContext, arm: str, world_T_tcp: np.ndarray) -> float:

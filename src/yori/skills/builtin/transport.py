@@ -1,7 +1,8 @@
 """``transport``: carry the held object to a frame, stiff, inverse dynamics (seed 3.2).
 
 Path: through the ``via`` frames, to 0.15 m (or, where the arm cannot reach that high, 0.075 m)
-above the target, then down onto it at two-thirds speed. Into a slot entered from the side (an
+above the target, then down onto it at two-thirds speed (from 5 mm above where exactly onto it
+presses the load into its support). Into a slot entered from the side (an
 oven's tray slot): to the pre-insertion pose in front of the opening, then in along the slot's
 axis on a straight line (:mod:`yori.skills.slot_approach`). The controller model carries the payload, so the torques the dynamic
 check sees (and the feed-forward the controller sends) include it.
@@ -15,7 +16,7 @@ import numpy as np
 
 from yori.exceptions import NoSolutionFound
 from yori.skills.base import ControlMode, Segment, Skill, SkillPlan
-from yori.skills.context import Held, PlanContext
+from yori.skills.context import RECENTRE_TOLERANCE, Held, PlanContext
 from yori.skills.params.transport import TransportParams
 from yori.skills.primitives import move_tcp
 from yori.skills.slot_approach import insert, insertion
@@ -26,11 +27,31 @@ CLEARANCE = 0.15
 LOAD_SLOWDOWN_KG = 1.0
 """Motions take ``1 + load / LOAD_SLOWDOWN_KG`` times their limit-bound duration: a loose load
 (food sliding in a basket) and the light wrists track a slower carry far better."""
+PLACE_CLEARANCE = RECENTRE_TOLERANCE
+"""Height (m) a load is let go from when putting it exactly onto its target presses it into
+that (``Transport._onto``): the most a relaxed reach may leave its centre low."""
 
 
 class Transport(Skill):
     name = "transport"
     params: TransportParams
+
+    def _onto(self, ctx: PlanContext, mode: ControlMode, slow: float) -> Segment:
+        """The last motion, the load onto ``to``; where that presses it into what it goes
+        onto (a relaxed reach leaves the load's centre up to ``RECENTRE_TOLERANCE`` from where
+        it was asked for, lower too: the steak tilted in the gripper into the plate by 3 mm),
+        the load is let go from :data:`PLACE_CLEARANCE` above instead."""
+        p = self.params
+        try:
+            T = ctx.place_pose(p.arm, p.to)
+            return move_tcp(ctx, p.arm, T, f"onto {p.to}", mode, slow=1.5 * slow, recentre=True)
+        except NoSolutionFound:
+            T = ctx.place_pose(p.arm, p.to, lift=PLACE_CLEARANCE)
+            label = f"onto {p.to} (from {PLACE_CLEARANCE * 1000:.0f} mm above)"
+            # what it goes onto (a plate) is what the load is meant to meet: MuJoCo's convex
+            # collider reports a flat load over a plate as ~150 mm deep (the sideways way out)
+            onto = (p.to,) if p.to in ctx.state.poses else ()
+            return move_tcp(ctx, p.arm, T, label, mode, slow=1.5 * slow, ignore=onto, recentre=True)
 
     def plan(self, ctx: PlanContext, q_start: np.ndarray) -> SkillPlan:
         p = self.params
@@ -57,17 +78,7 @@ class Transport(Skill):
                 break
             except NoSolutionFound:
                 continue
-        segments.append(
-            move_tcp(
-                ctx,
-                p.arm,
-                ctx.place_pose(p.arm, p.to),
-                f"onto {p.to}",
-                mode,
-                slow=1.5 * slow,
-                recentre=True,
-            )
-        )
+        segments.append(self._onto(ctx, mode, slow))
         if p.duration is not None:
             total = sum(s.duration for s in segments)
             scale = p.duration / total
