@@ -71,13 +71,19 @@ steps:
   - parallel:
       right:
         - grasp: {arm: right, object: brownie_tray, at: trolley.tray}
-        - move: {arm: right, pose: ready}
+        - transport: {arm: right, object: brownie_tray, to: trolley.tray_carry}
+          name: tray low in front of the chest (clear of the modules for the turn)
     name: pick up the tray
   - parallel:
+      left:
+        - move: {arm: left, to: rotating_pot.hand_rest}
+          name: empty arm beside the mixer (the waist faces mixer and oven)
       right:
-        - transport: {arm: right, object: brownie_tray, to: oven.tray_slot}
+        - transport: {arm: right, object: brownie_tray, to: oven.tray_slot, via: [oven.tray_front]}
           name: tray in under the salamander
         - release: {arm: right, object: brownie_tray}
+        - move: {arm: right, to: oven.tray_front}
+          name: gripper out of the cavity
         - move: {arm: right, pose: ready}
     name: tray into the oven
   - appliance: {device: oven, command: close_door}
@@ -88,10 +94,18 @@ steps:
   - appliance: {device: oven, command: open_door}
   - wait: {until: oven.door_open, timeout: 20 s}
   - parallel:
+      left:
+        - move: {arm: left, to: rotating_pot.hand_rest}
+          name: empty arm beside the mixer (the waist faces mixer and oven)
       right:
+        - move: {arm: right, to: oven.tray_front}
+          name: gripper before the cavity
         - grasp: {arm: right, object: brownie_tray, at: oven.tray_slot}
           retry: 1
-        - move: {arm: right, pose: ready}
+        - transport: {arm: right, object: brownie_tray, to: oven.tray_front}
+          name: tray out in front of the oven
+        - transport: {arm: right, object: brownie_tray, to: oven.tray_out}
+          name: tray low in front of the chest (clear of the modules for the turn)
     name: tray out of the oven
   - parallel:
       right:
