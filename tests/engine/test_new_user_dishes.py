@@ -18,12 +18,8 @@ from every frame the block's branches work at.
   to an angle the arm works from there.
 * ``new_user_sequential``: no block, two arms one after the other: the right arm's grasp of
   the steak in the pan (the whole-body WDLS from the left arm's last pose stalled 36 mm short:
-  the arm alone is then tried with the waist set on a grid nearest the target's bearing,
-  here 0 deg, which reaches it), and
-  plating it onto plate_2 was refused: put exactly onto the plate, the steak (tilted in the
-  gripper) met it by 3 mm in a block, and outside one the goal check saw MuJoCo's convex
-  depth of a flat load over a plate (~150 mm, the sideways way out). It is let go from 5 mm
-  above instead, the plate it goes onto not counted.
+  the arm alone is then tried with the waist set on a grid nearest the target's bearing, here
+  0 deg, which reaches it), then plating it onto plate_1.
 """
 
 from __future__ import annotations
@@ -116,12 +112,24 @@ def test_the_dish_executes_in_mujoco(
     assert not [e for e in data.events if e.kind in ("step_failed", "fault", "safe_stop")]
 
 
-def test_steps_without_blocks_turn_the_waist_and_plate_clear_of_the_plate() -> None:
+def test_steps_without_blocks_plan_for_both_arms() -> None:
     predicted = Cell.from_recipe(RECIPES / "new_user_sequential.yaml").predict()
     assert all(p.error is None for p in predicted), [str(p.error) for p in predicted]
-    carry = next(p for p in predicted if p.call.skill == "transport" and "right" in p.call.arms)
-    assert carry.plan is not None
-    assert carry.plan.segments[-1].label == "onto plate_2 (from 5 mm above)"
+    placed = predicted[-2].after
+    assert placed is not None and placed.inside.get("steak", ("",))[0] == "plate_1"
+
+
+def test_a_load_pressed_into_its_plate_is_let_go_from_above_it(tmp_path: Path) -> None:
+    # plate_2: the steak, tilted in the right gripper, put exactly onto the plate meets it by
+    # 3 mm; it is let go from 5 mm above instead
+    text = (RECIPES / "new_user_plating.yaml").read_text(encoding="utf-8")
+    path = tmp_path / "plate_2.yaml"
+    path.write_text(text.replace("plate_1", "plate_2"), encoding="utf-8")
+    predicted = Cell.from_recipe(path).predict()
+    assert all(p.error is None for p in predicted), [str(p.error) for p in predicted]
+    carry = [p for p in predicted if p.call.skill == "transport" and p.call.arms == ("right",)]
+    assert carry and carry[-1].plan is not None
+    assert carry[-1].plan.segments[-1].label == "onto plate_2 (from 5 mm above)"
     placed = predicted[-2].after
     assert placed is not None and placed.inside.get("steak", ("",))[0] == "plate_2"
 

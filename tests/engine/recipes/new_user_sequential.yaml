@@ -1,5 +1,5 @@
 # A dish as a new user writes it from docs/recipes.md: no blocks at all, the left arm puts the
-# steak into the pan, the right arm plates it onto plate_2 on the trolley.
+# steak into the pan, the right arm plates it onto plate_1 on the trolley.
 yori: 1
 kind: recipe
 name: new_user_sequential
@@ -14,7 +14,7 @@ steps:
   - move: {arm: left, pose: ready}
   - wait: {duration: 5 s}
   - grasp: {arm: right, object: steak}
-  - transport: {arm: right, object: steak, to: plate_2}
+  - transport: {arm: right, object: steak, to: plate_1}
   - release: {arm: right, object: steak}
   - move: {arm: right, pose: ready}
   - appliance: {device: cooktop, command: "off"}
