@@ -123,7 +123,9 @@ def test_infeasible_step_is_marked_and_the_command_still_succeeds(
     assert "cannot reach" in bad[0]["error"]
     assert bad[0]["pos"].endswith(":9:5")
     assert main(["plan", str(path)]) == EXIT_OK
-    assert "INFEASIBLE: right arm cannot reach move to cooktop.out_of_reach" in capsys.readouterr().out
+    assert (
+        "INFEASIBLE: right arm cannot reach move to cooktop.out_of_reach" in capsys.readouterr().out
+    )
 
 
 def test_dot_has_one_node_per_plan_node_and_tree_edges(

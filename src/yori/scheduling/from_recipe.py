@@ -27,13 +27,16 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from yori.exceptions import InfeasibleError, InvalidInputError
 from yori.scheduling.graph import ARMS, Edge, Hold, Task, TaskGraph
 from yori.scheduling.units import Unit, cut_units
+
+if TYPE_CHECKING:
+    from yori.engine.compiler.plan import PlanNode
 
 __all__ = ["Dish", "service_graph"]
 
@@ -54,6 +57,8 @@ class Dish:
     containers: frozenset[str]
     appliances: frozenset[str]
     hold_max: Mapping[str, float] = field(default_factory=lambda: MappingProxyType({}))
+    after: Mapping[int, tuple[int, ...]] = field(default_factory=lambda: MappingProxyType({}))
+    """Top-level step -> the earlier top-level steps its ``after:`` names (their indices)."""
     file_order_time: float = 0.0
     """How long one order takes run as today: every step in file order (s, on the models)."""
 
@@ -65,7 +70,9 @@ class Dish:
 
         ``hold_max`` maps the name of a top-level step to the most seconds its result may wait
         before the next step that uses it starts (food timing: a seared steak is plated within
-        N s); ``strict``: a name the recipe does not have is an error (else it is ignored)."""
+        N s), beside (and over) the recipe's own ``hold_max:`` steps; ``strict``: a name the
+        recipe does not have is an error (else it is ignored). The recipe's ``after:`` steps
+        become edges (:func:`_edges`)."""
         from yori.engine.cell import Cell
         from yori.scheduling.timing import replay
 
@@ -91,7 +98,8 @@ class Dish:
             tools=frozenset(world.tools),
             containers=containers - frozenset(world.tools),
             appliances=frozenset(world.appliances),
-            hold_max=MappingProxyType(dict(hold_max or {})),
+            hold_max=MappingProxyType({**_recipe_holds(cell.plan.root), **(hold_max or {})}),
+            after=MappingProxyType(_recipe_after(cell.plan.root)),
             file_order_time=timing[-1].end if timing else 0.0,
         )
         unknown = sorted(set(dish.hold_max) - dish.step_names)
@@ -288,8 +296,33 @@ def _edges(dish: Dish, ids: Sequence[str], res: Sequence[frozenset[str]]) -> lis
         for k in keys:
             last[k] = [i]
         prev_any = i
+    for top, befores in dish.after.items():  # the recipe's after: its first unit follows
+        first = min((i for i, u in enumerate(units) if u.top == top), default=None)
+        for b in befores:
+            end = max((j for j, u in enumerate(units) if u.top == b), default=None)
+            if first is not None and end is not None:
+                add(end, first)
     _hold_max(dish, ids, edges)
     return list(edges.values())
+
+
+def _recipe_holds(root: PlanNode) -> dict[str, float]:
+    """The ``hold_max:`` of the recipe's top-level steps, by name."""
+    return {
+        s.label: float(s.policy.hold_max) for s in root.children() if s.policy.hold_max is not None
+    }
+
+
+def _recipe_after(root: PlanNode) -> dict[int, tuple[int, ...]]:
+    """Top-level step -> the earlier top-level steps its ``after:`` names (the compiler
+    checked each names exactly one earlier step)."""
+    steps = root.children()
+    index = {s.label: i for i, s in reversed(list(enumerate(steps)))}
+    return {
+        i: tuple(index[n] for n in s.policy.after if n in index)
+        for i, s in enumerate(steps)
+        if s.policy.after
+    }
 
 
 def _hold_max(dish: Dish, ids: Sequence[str], edges: dict[tuple[str, str], Edge]) -> None:

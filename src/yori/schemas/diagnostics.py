@@ -71,6 +71,8 @@ CODES: MappingProxyType[str, str] = MappingProxyType(
         "S005": "unknown step kind (skill or control construct)",
         "S006": "unsupported file-format version or wrong file kind",
         "S007": "a step must have exactly one skill or control key",
+        "S008": "`after:` names no earlier top-level step (or a later one, or one used twice); "
+        "`after:` / `hold_max:` on a nested step",
         "U001": "unknown unit or malformed quantity",
         "U002": "unit of the wrong dimension",
         "U003": "value out of range",

@@ -88,6 +88,21 @@ class StepPolicy(_Strict):
         default=None,
         description="Recovery steps after the last failed attempt; the failure still propagates.",
     )
+    after: str | list[str] | None = Field(
+        default=None,
+        description=(
+            "Top-level steps (by name) whose result this top-level step needs: when orders are "
+            "scheduled together it starts after them, whatever else it shares with them."
+        ),
+    )
+    hold_max: Duration | None = Field(
+        default=None,
+        ge=0.0,
+        description=(
+            "Top-level step: the most its result may wait for the next step of the dish (food "
+            "timing when orders are scheduled together: a seared steak plated within 30 s)."
+        ),
+    )
 
 
 class JointLimitOverride(_Strict):

@@ -240,6 +240,9 @@ class Compiler(UseExpansion):
         )
         scope = Scope(dict(params), origins=origins, trail=self.trail)
         root = self.steps.sequence(steps, scope, "steps")
+        from yori.engine.compiler.step_order import order_diagnostics
+
+        self.diagnostics.extend(order_diagnostics(root))
         if header is None or self.world is None:
             return None
         return Plan(

@@ -55,7 +55,7 @@ def _modifiers(defs: dict[str, Any]) -> dict[str, Any]:
         "items": {"$ref": "#/$defs/Step"},
         "description": StepPolicy.model_fields["on_failure"].description,
     }
-    for key in ("name", "retry", "timeout"):
+    for key in ("name", "retry", "timeout", "after", "hold_max"):
         props[key] = {"anyOf": [props[key], _SUB]}
     return props
 

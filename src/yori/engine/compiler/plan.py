@@ -46,6 +46,10 @@ class Policy:
     retry: int = 0
     timeout: float | None = None
     on_failure: Sequence | None = None
+    after: tuple[str, ...] = ()
+    """Names of earlier top-level steps whose result this top-level step needs (scheduling)."""
+    hold_max: float | None = None
+    """Most seconds this top-level step's result may wait for the dish's next step (scheduling)."""
 
 
 @dataclass(frozen=True, kw_only=True)

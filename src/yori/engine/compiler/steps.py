@@ -27,7 +27,7 @@ if TYPE_CHECKING:
 
 __all__ = ["MODIFIERS", "StepCompiler"]
 
-MODIFIERS: tuple[str, ...] = ("name", "retry", "timeout", "on_failure")
+MODIFIERS: tuple[str, ...] = ("name", "retry", "timeout", "on_failure", "after", "hold_max")
 CONTROL = ("sequence", "parallel", "use")
 WAIST_RANGE = (-math.radians(150.0), math.radians(150.0))
 """The waist joint's range (rad, robot description): a block's ``waist:`` angle lies in it."""
@@ -157,7 +157,14 @@ class StepCompiler:
         recovery = None
         if "on_failure" in node.value:
             recovery = self.sequence(node.value["on_failure"], scope, "on_failure")
-        return model.name, Policy(retry=model.retry, timeout=model.timeout, on_failure=recovery)
+        after = (model.after,) if isinstance(model.after, str) else tuple(model.after or ())
+        return model.name, Policy(
+            retry=model.retry,
+            timeout=model.timeout,
+            on_failure=recovery,
+            after=after,
+            hold_max=model.hold_max,
+        )
 
     def _parallel(
         self, node: Node, body: Node, scope: Scope, label: str, policy: Policy
