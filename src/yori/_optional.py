@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import sys
 from types import ModuleType
 
 from yori.exceptions import MissingExtraError
@@ -34,6 +35,9 @@ _EXTRAS: dict[str, tuple[str, str]] = {
 
 def require(module: str) -> ModuleType:
     """Import ``module`` or raise :class:`MissingExtraError` naming the extra that provides it."""
+    loaded = sys.modules.get(module)
+    if loaded is not None:  # already imported: the 1 kHz simulation asks every tick
+        return loaded
     top = module.split(".")[0]
     try:
         return importlib.import_module(module)

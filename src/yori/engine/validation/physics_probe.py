@@ -47,6 +47,9 @@ class ProbeStep:
 class Recorder:
     """The executor's log sink: step life cycle, with the simulation state at each step end."""
 
+    records_motion = False
+    """Joint states, commands and poses are not kept (their methods return False)."""
+
     def __init__(self) -> None:
         self.backend: Any = None
         self.steps: dict[str, ProbeStep] = {}
@@ -117,6 +120,8 @@ def probe_backend(scene: Path, recorder: Recorder) -> Any:
     class Probe(MujocoBackend):
         """Counts robot contacts each tick; ``close`` waits until the check has looked."""
 
+        _kinds: _GeomKinds | None = None
+
         def close(self) -> None:
             pass
 
@@ -125,31 +130,52 @@ def probe_backend(scene: Path, recorder: Recorder) -> Any:
 
         def write_command(self, command: Any) -> None:
             super().write_command(command)
-            model, data = self.model, self.data
+            data = self.data
             n = int(data.ncon)
             if n == 0:
                 return
-            geoms = np.asarray(data.contact.geom[:n])
-            touching = np.asarray(data.contact.dist[:n]) <= 0.0
-            kind = np.stack([model.geom_contype, model.geom_conaffinity], axis=1)
-            robot = np.all(kind == _ROBOT, axis=1)
-            static = np.all(kind == _STATIC, axis=1)
-            movable = np.all(kind == _MOVABLE, axis=1)
-            held = {self.body_id(h) for h in (self.held(a) for a in ARMS) if h is not None}
-            for (g1, g2), touch in zip(geoms, touching, strict=True):
-                if not touch:
-                    continue
-                r, o = (g1, g2) if robot[g1] else (g2, g1)
-                if not robot[r] or robot[o]:
-                    continue
-                if static[o] or (movable[o] and int(model.geom_bodyid[o]) not in held):
-                    body = model.body(int(model.geom_bodyid[r])).name
-                    arm = next((a for a in ARMS if body.startswith(f"{a}_")), "")
-                    recorder.contact(data.time, arm, f"{_geom(model, r)} / {_geom(model, o)}")
+            kinds = self._kinds
+            if kinds is None or kinds.model is not self.model:
+                kinds = self._kinds = _GeomKinds(self.model)
+            held = [self.body_id(h) for h in (self.held(a) for a in ARMS) if h is not None]
+            model = kinds.model
+            for r, o in kinds.unplanned(data, n, held):
+                body = model.body(int(model.geom_bodyid[r])).name
+                arm = next((a for a in ARMS if body.startswith(f"{a}_")), "")
+                recorder.contact(data.time, arm, f"{_geom(model, r)} / {_geom(model, o)}")
 
     backend = Probe(SimOptions(scene=scene))
     recorder.backend = backend
     return backend
+
+
+class _GeomKinds:
+    """Which geoms are the robot's, the static cell's and movables (by contype/conaffinity,
+    kitchen.mjcf), worked out once per model: the probe looks at every contact every tick."""
+
+    def __init__(self, model: Any) -> None:
+        self.model = model
+        kind = np.stack([model.geom_contype, model.geom_conaffinity], axis=1)
+        self.robot = np.all(kind == _ROBOT, axis=1)
+        self.static = np.all(kind == _STATIC, axis=1)
+        self.movable = np.all(kind == _MOVABLE, axis=1)
+        self.body = np.asarray(model.geom_bodyid, dtype=np.intp)
+
+    def unplanned(self, data: Any, n: int, held: list[int]) -> list[tuple[int, int]]:
+        """(robot geom, other geom) of each of the first ``n`` contacts that touches (distance
+        <= 0) between a robot geom and a static geom or a movable on none of the ``held``
+        bodies, in contact order."""
+        geoms = np.asarray(data.contact.geom[:n])
+        g1, g2 = geoms[:, 0], geoms[:, 1]
+        first = self.robot[g1]
+        r, o = np.where(first, g1, g2), np.where(first, g2, g1)
+        hit = np.asarray(data.contact.dist[:n]) <= 0.0
+        hit &= self.robot[r] & ~self.robot[o]
+        if not hit.any():
+            return []
+        loose = self.movable[o] & ~np.isin(self.body[o], held)
+        hit &= self.static[o] | loose
+        return [(int(r[i]), int(o[i])) for i in np.flatnonzero(hit)]
 
 
 def _geom(model: Any, g: int) -> str:

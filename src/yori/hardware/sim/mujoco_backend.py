@@ -86,6 +86,10 @@ class MujocoBackend(Backend, SimulatedCell):
         self._faults: list[BackendFault] = []
         self._grips: dict[str, GripWatch] = {}
         self._slips: list[Slip] = []
+        self._body_ids: dict[str, int] = {}
+        """Body ids by name (the scene is compiled once; a lookup by name costs a C call)."""
+        self._qpos_idx = self._dof_idx = self._act_idx = np.zeros(0, dtype=np.intp)
+        """The joints' qpos, qvel and actuator indices as index arrays (set by connect)."""
 
     # lifecycle ---------------------------------------------------------------------------
     def connect(self) -> None:
@@ -93,10 +97,14 @@ class MujocoBackend(Backend, SimulatedCell):
         mujoco = require("mujoco")
         if self._scene is None:
             self._scene = compile_scene(self.options, self.description)
+            self._body_ids.clear()
             self._data = mujoco.MjData(self._scene.model)
         scene, data = self._scene, self._data
+        self._qpos_idx = np.array(scene.qpos_adr, dtype=np.intp)
+        self._dof_idx = np.array(scene.dof_adr, dtype=np.intp)
+        self._act_idx = np.array(scene.actuator_ids, dtype=np.intp)
         mujoco.mj_resetData(scene.model, data)
-        data.qpos[list(scene.qpos_adr)] = self._q0
+        data.qpos[self._qpos_idx] = self._q0
         data.eq_active[:] = scene.model.eq_active0
         mujoco.mj_forward(scene.model, data)
         self._rng = np.random.default_rng(self.options.seed)
@@ -143,11 +151,8 @@ class MujocoBackend(Backend, SimulatedCell):
 
     def true_state(self) -> tuple[FloatArray, FloatArray]:
         """Noise-free joint positions and velocities (the simulation's ground truth)."""
-        scene, data = self._require()
-        return (
-            np.array(data.qpos[list(scene.qpos_adr)], dtype=float),
-            np.array(data.qvel[list(scene.dof_adr)], dtype=float),
-        )
+        _, data = self._require()
+        return data.qpos[self._qpos_idx], data.qvel[self._dof_idx]  # fancy indexing: copies
 
     def write_command(self, command: JointCommand) -> None:
         mujoco = require("mujoco")
@@ -159,17 +164,21 @@ class MujocoBackend(Backend, SimulatedCell):
         if not np.all(np.isfinite(tau)):
             self._faults.append(BackendFault(None, "non-finite torque command", "bad_command"))
             tau = np.zeros(self.n)
-        data.ctrl[list(scene.actuator_ids)] = tau
+        data.ctrl[self._act_idx] = tau
         self._applied = tau
-        warnings_before = int(data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number)
+        badqacc = data.warning[mujoco.mjtWarning.mjWARN_BADQACC]
+        warnings_before = int(badqacc.number)
+        model = scene.model
         for _ in range(scene.substeps):
-            self._apply_wrenches()
-            mujoco.mj_step(scene.model, data)
+            if self._wrenches:  # none: xfrc_applied was zeroed when the last one ended
+                self._apply_wrenches()
+            mujoco.mj_step(model, data)
             if self._grips:
                 self._watch_grips()
-        if int(data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number) > warnings_before:
+        if int(badqacc.number) > warnings_before:
             self._faults.append(BackendFault(None, "simulation became unstable", "sim_unstable"))
-        self._tick_wrenches()
+        if self._wrenches:
+            self._tick_wrenches()
         if self._stale_ticks > 0 and self._state is not None:
             self._stale_ticks -= 1
             s = self._state
@@ -213,8 +222,8 @@ class MujocoBackend(Backend, SimulatedCell):
         """Teleport the joints to ``q`` (and ``dq``, default rest); time keeps running."""
         mujoco = require("mujoco")
         scene, data = self._require()
-        data.qpos[list(scene.qpos_adr)] = np.asarray(q, dtype=float)
-        data.qvel[list(scene.dof_adr)] = 0.0 if dq is None else np.asarray(dq, dtype=float)
+        data.qpos[self._qpos_idx] = np.asarray(q, dtype=float)
+        data.qvel[self._dof_idx] = 0.0 if dq is None else np.asarray(dq, dtype=float)
         mujoco.mj_forward(scene.model, data)
         self._state = self._measure()
 
@@ -229,12 +238,16 @@ class MujocoBackend(Backend, SimulatedCell):
         return self._require()[0].free_bodies
 
     def body_id(self, name: str) -> int:
-        mujoco = require("mujoco")
         scene, _ = self._require()
+        i = self._body_ids.get(name)
+        if i is not None:
+            return i
+        mujoco = require("mujoco")
         i = int(mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_BODY, name))
         if i < 0:
             names = [scene.model.body(k).name for k in range(scene.model.nbody)]
             raise UnknownNameError("body", name, names)
+        self._body_ids[name] = i
         return i
 
     def _site_id(self, name: str) -> int:
