@@ -94,6 +94,10 @@ class EventTee:
         self.log = log
         self.progress = progress
 
+    @property
+    def records_motion(self) -> bool:
+        return bool(self.log.records_motion)
+
     def joint_state(self, state: Any) -> bool:
         return bool(self.log.joint_state(state))
 

@@ -61,6 +61,9 @@ class RunLog(DocumentChannels):
     commands, poses; counted in :attr:`dropped`), never events, faults or documents.
     """
 
+    records_motion = True
+    """It keeps joint states, commands and poses (:class:`~yori.engine.runtime.log_sink.LogSink`)."""
+
     def __init__(
         self,
         path: str | Path,

@@ -72,6 +72,9 @@ class Executor:
         self.options = options or ExecutionOptions()
         self.appliances = appliances
         self.log = log
+        self.motion_log = log if log is not None and getattr(log, "records_motion", True) else None
+        """The sink for joint states, commands and poses: None where nothing keeps them (a
+        sink without ``records_motion`` is taken to keep them)."""
         self.validated = dict(validated or {})
         """Pre-planned (plan, belief after) per call key, from the checks (see Cell.execute)."""
         self.skipped = 0.0
@@ -88,8 +91,9 @@ class Executor:
     def _log_objects(self, backend: Backend, t: float) -> None:
         """Object poses of a simulated cell (a backend with ``objects``: hardware has no such
         view), each when it moved (:data:`OBJECT_LOG_MOVE`) or every :data:`OBJECT_LOG_KEEP`."""
-        cell = backend.cell()
-        if cell is None or self.log is None:
+        log = self.motion_log
+        cell = backend.cell() if log is not None else None
+        if cell is None or log is None:
             return
         for name in cell.objects:
             T: np.ndarray = np.array(cell.object_pose(name), dtype=np.float64)
@@ -100,18 +104,19 @@ class Executor:
                 and float(np.abs(T - last[1]).max()) < OBJECT_LOG_MOVE
             ):
                 continue
-            if self.log.object_pose(name, t, T):
+            if log.object_pose(name, t, T):
                 self._objects_logged[name] = (t, T)
 
     def _log_resting(self, until: float) -> None:
         """Through a jump over a steady wait: every object, at rest, logged once a second
         (:data:`OBJECT_LOG_KEEP`) where it was last logged, up to ``until``."""
-        if self.log is None:
+        log = self.motion_log
+        if log is None:
             return
         for name, (t, T) in list(self._objects_logged.items()):
             while t + OBJECT_LOG_KEEP <= until:
                 t += OBJECT_LOG_KEEP
-                self.log.object_pose(name, t, T)
+                log.object_pose(name, t, T)
             self._objects_logged[name] = (t, T)
 
     def _emit(self, kind: str, t: float = 0.0, **fields: Any) -> None:
@@ -228,13 +233,14 @@ class Executor:
 
     def _record(self, rt: Runtime, command: JointCommand, k: int) -> None:
         """This tick's records: joint state and command, tool and object poses at 100 Hz."""
-        if self.log is None:
+        log = self.motion_log
+        if log is None:
             return
-        self.log.joint_state(replace(rt.state, t=rt.t))
-        self.log.joint_command(rt.t, command, applied=command.effort(rt.state.q, rt.state.dq))
+        log.joint_state(replace(rt.state, t=rt.t))
+        log.joint_command(rt.t, command, applied=command.effort(rt.state.q, rt.state.dq))
         if k % 10 == 0:
             for arm in ("left", "right"):
-                self.log.tool_pose(arm, rt.t, self.ctx.planner.robot.fk(rt.state.q, f"{arm}_tcp"))
+                log.tool_pose(arm, rt.t, self.ctx.planner.robot.fk(rt.state.q, f"{arm}_tcp"))
             self._log_objects(self.backend, rt.t)
 
     def _close(self, rt: Runtime, tree: Runner, end: End) -> None:

@@ -3,7 +3,8 @@
 The MCAP writer (:class:`yori.telemetry.writer.RunLog`) and the physics level's in-memory
 recorder (:class:`yori.engine.validation.physics_probe.Recorder`) both satisfy it, so the
 physics dry run sees exactly what a logged run records. A method that returns ``bool`` says
-whether the record was kept (a sink downsamples at its own rates).
+whether the record was kept (a sink downsamples at its own rates); ``records_motion`` says
+whether it keeps the motion channels at all.
 """
 
 from __future__ import annotations
@@ -22,6 +23,10 @@ __all__ = ["LogSink"]
 @runtime_checkable
 class LogSink(Protocol):
     """The records of a run (joint states and commands at 1 kHz, poses, events, faults)."""
+
+    records_motion: bool
+    """False for a sink that keeps no joint states, commands or poses (the physics level's
+    recorder): the executor then does not compute them, 1000 times a simulated second."""
 
     def joint_state(self, state: JointState) -> bool: ...
 

@@ -142,12 +142,12 @@ class RecipeTicks:
             if ex.appliances is not None:
                 ex._poll_appliances(rt)
                 steady.see(ex.appliances)
-            if ex.log is not None:  # resting objects: their 1 Hz poses through the skip
+            if ex.motion_log is not None:  # resting objects: their 1 Hz poses through the skip
                 ex._log_objects(ex.backend, rt.t)
             if tree.tick(rt) is not Status.RUNNING:
                 break
-        if k > start and ex.log is not None:
-            ex.log.joint_state(replace(rt.state, t=rt.t))
+        if k > start and ex.motion_log is not None:
+            ex.motion_log.joint_state(replace(rt.state, t=rt.t))
         ex.skipped += (k - start) * dt
         return k
 

@@ -20,7 +20,7 @@ from yori.exceptions import YoriError
 from yori.skills.base import Outcome, Segment, Skill, SkillPlan, Status
 from yori.skills.context import Runtime
 
-__all__ = ["Runner", "SkillFactory", "SkillRunner", "all_joints", "hold_all"]
+__all__ = ["Runner", "SegmentTable", "SkillFactory", "SkillRunner", "all_joints", "hold_all"]
 
 SkillFactory = Callable[[SkillCall], Skill]
 
@@ -118,7 +118,7 @@ class SkillRunner(Runner):
         self.index = 0
         self.t0 = 0.0
         self.owned: list[int] = []
-        self.table: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self.table: SegmentTable | None = None
         self.arms = node.arms
 
     def initialise(self, rt: Runtime) -> None:
@@ -159,10 +159,8 @@ class SkillRunner(Runner):
             return
         self.t0 = rt.t
         self.table = None
-        if seg.trajectory is not None:  # sample once, at the control rate (vectorised)
-            dt = rt.backend.dt
-            grid = np.arange(0.0, seg.trajectory.duration + dt, dt)
-            self.table = seg.trajectory.sample(grid)
+        if seg.trajectory is not None:
+            self.table = SegmentTable(seg.trajectory, rt.backend.dt)
         rt.modes.update(seg.modes)
         for action in seg.start:
             rt.perform(action)
@@ -174,8 +172,7 @@ class SkillRunner(Runner):
         while seg is not None:
             elapsed = rt.t - self.t0
             if self.table is not None:
-                i = min(round(elapsed / rt.backend.dt), len(self.table[0]) - 1)
-                q, dq, ddq = self.table[0][i], self.table[1][i], self.table[2][i]
+                q, dq, ddq = self.table.row(round(elapsed / rt.backend.dt))
                 rt.q_ref[self.owned] = q[self.owned]
                 rt.dq_ref[self.owned] = dq[self.owned]
                 rt.ddq_ref[self.owned] = ddq[self.owned]
@@ -212,6 +209,32 @@ class SkillRunner(Runner):
 
     def margins(self) -> dict[str, float]:
         return dict(self.plan.margins) if self.plan else {}
+
+
+class SegmentTable:
+    """A segment's reference at the control rate, sampled a chunk of :data:`CHUNK` ticks at a
+    time (vectorised) as the segment reaches it: a long wait's hold (15 minutes: 900,001
+    ticks) is mostly fast-forwarded, so sampling all of it up front was wasted. Each tick's
+    row is the one sampling the whole grid at once gives, bit for bit (the interpolant is
+    evaluated per time point)."""
+
+    CHUNK = 250
+
+    def __init__(self, trajectory: Any, dt: float) -> None:
+        self.trajectory = trajectory
+        self.grid = np.arange(0.0, trajectory.duration + dt, dt)
+        self._start = -1
+        self._rows: tuple[np.ndarray, np.ndarray, np.ndarray] = (np.zeros((0, 0)),) * 3
+
+    def row(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q, dq, ddq) at tick ``i`` of the segment (the last tick's after its end)."""
+        i = min(i, self.grid.size - 1)
+        j = i - self._start
+        if self._start < 0 or not 0 <= j < self._rows[0].shape[0]:
+            self._start, j = i, 0
+            self._rows = self.trajectory.sample(self.grid[i : i + self.CHUNK])
+        q, dq, ddq = self._rows
+        return q[j], dq[j], ddq[j]
 
 
 def all_joints() -> tuple[int, ...]:
