@@ -27,6 +27,11 @@ from yori.robot.model import RobotModel
 __all__ = ["InverseDynamicsController", "TorsoSplit"]
 
 FloatArray = NDArray[np.float64]
+_FIXED_AXIS = {f"JointModel{k}" for k in ("RX", "RY", "RZ", "PX", "PY", "PZ")} | {
+    "JointModelRevoluteUnaligned",
+    "JointModelPrismaticUnaligned",
+}
+"""Joint types whose motion subspace ``S`` is a constant of the model (not of ``q``)."""
 
 
 class TorsoSplit:
@@ -45,15 +50,20 @@ class TorsoSplit:
                 f"alpha must be non-negative with a positive sum, got {weights}"
             )
         self.alpha = {arm: weights.get(arm, 0.0) / total for arm in ARMS}
+        self._axis: FloatArray | None = None
+        if pm.joints[self.waist].shortname() in _FIXED_AXIS:  # read once, not every tick
+            self._axis = np.array(model.data.joints[self.waist].S).ravel()
 
     def shares(self, model: RobotModel, armature_torque: float = 0.0) -> dict[str, float]:
         """Each arm's waist torque from the forces of the last RNEA in ``model.data``."""
         data = model.data
-        axis = np.array(data.joints[self.waist].S).ravel()
-        total = float(axis @ data.f[self.waist].vector) + armature_torque
+        axis = self._axis
+        if axis is None:
+            axis = np.array(data.joints[self.waist].S).ravel()
+        f, placements = data.f, data.liMi
+        total = float(axis @ f[self.waist].vector) + armature_torque
         sub = {
-            arm: float(axis @ data.liMi[j].act(data.f[j]).vector)
-            for arm, j in self.children.items()
+            arm: float(axis @ placements[j].act(f[j]).vector) for arm, j in self.children.items()
         }
         own = total - sum(sub.values())
         return {arm: sub[arm] + self.alpha[arm] * own for arm in ARMS}

@@ -79,6 +79,9 @@ class SafetyGuard:
         self._estop_reason = ""
         self._stale = 0
         self._last_t: float | None = None
+        self._low = limits.lower - limits.position_margin
+        self._rows = np.empty((5, len(joint_names)))
+        """Scratch for :meth:`_clear`'s five checks, one row each."""
 
     @classmethod
     def for_robot(
@@ -156,11 +159,51 @@ class SafetyGuard:
                 value=float(self._stale),
                 limit=float(lim.max_stale_ticks),
             )
-        if not (np.all(np.isfinite(state.q)) and np.all(np.isfinite(state.dq))):
+        if self._clear(state, command, reference):
+            return None
+        return self._violation(state, command, reference)
+
+    def _clear(
+        self, state: JointState, command: JointCommand | None, reference: Reference | None
+    ) -> bool:
+        """Whether every check of :meth:`_violation` passes, in a dozen array operations (the
+        usual tick, 1000 times a second). Each row is one check as a difference that is
+        positive exactly where that check trips (``a > b`` iff ``a - b > 0`` for finite
+        floats; the position rows are the very differences :meth:`_violation` takes); a value
+        that is not finite makes a row infinite or NaN, and the maximum then is not <= 0. The
+        state rows come first, so the command and the error are only computed from a finite
+        state (as :meth:`_violation` does)."""
+        lim, rows, q = self.limits, self._rows, state.q
+        np.subtract(self._low, q, out=rows[0])
+        np.subtract(q, lim.upper, out=rows[1])
+        rows[1] -= lim.position_margin
+        np.abs(state.dq, out=rows[2])
+        rows[2] -= lim.velocity
+        if not rows[:3].max() <= 0.0:
+            return False
+        if command is None:
+            rows[3] = -np.inf
+        else:
+            np.abs(command.effort(q, state.dq), out=rows[3])
+            rows[3] -= lim.torque
+        if reference is None:
+            rows[4] = -np.inf
+        else:
+            np.subtract(reference.q, q, out=rows[4])
+            np.abs(rows[4], out=rows[4])
+            rows[4] -= lim.tracking_error
+        return bool(rows[3:].max() <= 0.0)
+
+    def _violation(
+        self, state: JointState, command: JointCommand | None, reference: Reference | None
+    ) -> FaultEvent | None:
+        """The first of the state, command and reference checks that trips, or None."""
+        lim, t = self.limits, state.t
+        if not (np.isfinite(state.q).all() and np.isfinite(state.dq).all()):
             return FaultEvent(t, FaultCode.INVALID_STATE, "joint state is not finite")
-        over = np.maximum(lim.lower - lim.position_margin - state.q, 0.0)
+        over = np.maximum(self._low - state.q, 0.0)
         over += np.maximum(state.q - lim.upper - lim.position_margin, 0.0)
-        if np.any(over > 0.0):
+        if (over > 0.0).any():
             i = int(np.argmax(over))
             name = self.joint_names[i]
             bound = lim.lower[i] if state.q[i] < lim.lower[i] else lim.upper[i]
@@ -173,19 +216,19 @@ class SafetyGuard:
                 value=float(state.q[i]),
                 limit=float(bound),
             )
-        if np.any(np.abs(state.dq) > lim.velocity):
+        if (np.abs(state.dq) > lim.velocity).any():
             return self._joint_fault(
                 t, FaultCode.VELOCITY_LIMIT, state.dq, lim.velocity, "velocity"
             )
         if command is not None:
             tau = command.effort(state.q, state.dq)
-            if not np.all(np.isfinite(tau)):
+            if not np.isfinite(tau).all():
                 return FaultEvent(t, FaultCode.TORQUE_LIMIT, "commanded torque is not finite")
-            if np.any(np.abs(tau) > lim.torque):
+            if (np.abs(tau) > lim.torque).any():
                 return self._joint_fault(t, FaultCode.TORQUE_LIMIT, tau, lim.torque, "torque")
         if reference is not None:
             err = reference.q - state.q
-            if np.any(np.abs(err) > lim.tracking_error):
+            if (np.abs(err) > lim.tracking_error).any():
                 track = np.full(err.size, lim.tracking_error)
                 return self._joint_fault(t, FaultCode.TRACKING_ERROR, err, track, "tracking error")
         return None

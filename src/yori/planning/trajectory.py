@@ -146,6 +146,13 @@ class Trajectory:
         per-knot answers (torques, limits) are those of its first knot."""
         return all(_same_rows(a) for a in (self.q, self.dq, self.ddq, self.jerk))
 
+    @cached_property
+    def is_constant(self) -> bool:
+        """Whether every sample of the interpolant is bit for bit its first: a hold whose
+        polynomial terms past the constant are all zero (so each product with a power of ``s``
+        is a zero of a fixed sign, whatever the time)."""
+        return self.is_hold and not np.any(self._coefficients[..., 1:])
+
     def jerk_integral(self) -> float:
         """Integral over time of the squared jerk norm, trapezoidal on the knots (rad^2/s^5)."""
         return float(np.trapezoid(np.sum(self.jerk**2, axis=1), self.times))

@@ -94,7 +94,7 @@ class CommandLaw:
         for arm, mode in rt.modes.items():
             if mode.kind == "compliant":
                 err[self.arm_joints[arm]] = 0.0
-        return float(np.max(err))
+        return float(err.max())
 
     def sync_payloads(self, rt: Runtime) -> dict[str, Payload]:
         """What each arm carries, kept to the belief: a step that declares the load it carries

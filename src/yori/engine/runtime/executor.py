@@ -287,7 +287,7 @@ class Executor:
         if cell is None:
             return False
         rest = self.backend.rest_velocity or REST_VELOCITY  # BEAR: the current is quantised
-        return cell.at_rest(rest) and float(np.max(np.abs(rt.q_ref - rt.state.q))) < 2e-3
+        return cell.at_rest(rest) and float(np.abs(rt.q_ref - rt.state.q).max()) < 2e-3
 
     def _finished(self, t: float, status: str, reason: str) -> None:
         """The ``run_finished`` event, with ``status`` and ``reason`` as details for the log."""

@@ -118,6 +118,8 @@ class SkillRunner(Runner):
         self.index = 0
         self.t0 = 0.0
         self.owned: list[int] = []
+        self._idx = np.zeros(0, dtype=np.intp)
+        """``owned`` as an index array (a list is converted on every use, 1000 times a second)."""
         self.table: SegmentTable | None = None
         self.arms = node.arms
 
@@ -136,6 +138,7 @@ class SkillRunner(Runner):
         for arm in self.arms:
             owned.update(ctx.planner.owned(arm, self.with_waist))
         self.owned = sorted(owned)
+        self._idx = np.array(self.owned, dtype=np.intp)
         try:
             if stored is not None and _starts_at(stored[0], rt.q_ref, self.owned):
                 self.plan = stored[0]  # the very plan the checks validated, and its effect
@@ -173,9 +176,10 @@ class SkillRunner(Runner):
             elapsed = rt.t - self.t0
             if self.table is not None:
                 q, dq, ddq = self.table.row(round(elapsed / rt.backend.dt))
-                rt.q_ref[self.owned] = q[self.owned]
-                rt.dq_ref[self.owned] = dq[self.owned]
-                rt.ddq_ref[self.owned] = ddq[self.owned]
+                idx = self._idx
+                rt.q_ref[idx] = q[idx]
+                rt.dq_ref[idx] = dq[idx]
+                rt.ddq_ref[idx] = ddq[idx]
             early = seg.until is not None and seg.until(rt)
             if elapsed < seg.duration - 1e-9 and not early:
                 return Status.RUNNING, ""
@@ -183,8 +187,8 @@ class SkillRunner(Runner):
                 problem = seg.check(rt)
                 if problem:
                     return Status.FAILURE, f"{seg.label}: {problem}"
-            rt.dq_ref[self.owned] = 0.0
-            rt.ddq_ref[self.owned] = 0.0
+            rt.dq_ref[self._idx] = 0.0
+            rt.ddq_ref[self._idx] = 0.0
             for action in seg.end:
                 rt.perform(action)
             self.index += 1
@@ -214,8 +218,9 @@ class SkillRunner(Runner):
 class SegmentTable:
     """A segment's reference at the control rate, sampled a chunk of :data:`CHUNK` ticks at a
     time (vectorised) as the segment reaches it: a long wait's hold (15 minutes: 900,001
-    ticks) is mostly fast-forwarded, so sampling all of it up front was wasted. Each tick's
-    row is the one sampling the whole grid at once gives, bit for bit (the interpolant is
+    ticks) is mostly fast-forwarded, so sampling all of it up front was wasted, and a hold
+    whose samples are all alike (``Trajectory.is_constant``) is sampled once. Each tick's row
+    is the one sampling the whole grid at once gives, bit for bit (the interpolant is
     evaluated per time point)."""
 
     CHUNK = 250
@@ -225,10 +230,12 @@ class SegmentTable:
         self.grid = np.arange(0.0, trajectory.duration + dt, dt)
         self._start = -1
         self._rows: tuple[np.ndarray, np.ndarray, np.ndarray] = (np.zeros((0, 0)),) * 3
+        self._last = 0 if getattr(trajectory, "is_constant", False) else self.grid.size - 1
+        """The last tick sampled: every tick's row is the first one's for a constant hold."""
 
     def row(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q, dq, ddq) at tick ``i`` of the segment (the last tick's after its end)."""
-        i = min(i, self.grid.size - 1)
+        i = min(i, self._last)
         j = i - self._start
         if self._start < 0 or not 0 <= j < self._rows[0].shape[0]:
             self._start, j = i, 0

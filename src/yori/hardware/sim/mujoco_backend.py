@@ -87,7 +87,8 @@ class MujocoBackend(Backend, SimulatedCell):
         self._grips: dict[str, GripWatch] = {}
         self._slips: list[Slip] = []
         self._body_ids: dict[str, int] = {}
-        """Body ids by name (the scene is compiled once; a lookup by name costs a C call)."""
+        self._site_ids: dict[str, int] = {}
+        """Body and site ids by name (the scene is compiled once; a lookup costs a C call)."""
         self._qpos_idx = self._dof_idx = self._act_idx = np.zeros(0, dtype=np.intp)
         """The joints' qpos, qvel and actuator indices as index arrays (set by connect)."""
 
@@ -98,6 +99,7 @@ class MujocoBackend(Backend, SimulatedCell):
         if self._scene is None:
             self._scene = compile_scene(self.options, self.description)
             self._body_ids.clear()
+            self._site_ids.clear()
             self._data = mujoco.MjData(self._scene.model)
         scene, data = self._scene, self._data
         self._qpos_idx = np.array(scene.qpos_adr, dtype=np.intp)
@@ -160,8 +162,9 @@ class MujocoBackend(Backend, SimulatedCell):
         if self._stopped is not None:
             command = JointCommand.damping(self.n, self._damping_gain())
         q, dq = self.true_state()
-        tau = np.clip(command.effort(q, dq), scene.ctrl_low, scene.ctrl_high)
-        if not np.all(np.isfinite(tau)):
+        tau = command.effort(q, dq)  # a fresh array: clipped in place (np.clip's checks cost)
+        np.minimum(np.maximum(tau, scene.ctrl_low, out=tau), scene.ctrl_high, out=tau)
+        if not np.isfinite(tau).all():
             self._faults.append(BackendFault(None, "non-finite torque command", "bad_command"))
             tau = np.zeros(self.n)
         data.ctrl[self._act_idx] = tau
@@ -251,9 +254,16 @@ class MujocoBackend(Backend, SimulatedCell):
         return i
 
     def _site_id(self, name: str) -> int:
+        """The site's id, or -1 when the scene has none of that name."""
+        i = self._site_ids.get(name)
+        if i is not None:
+            return i
         mujoco = require("mujoco")
         scene, _ = self._require()
-        return int(mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_SITE, name))
+        i = int(mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_SITE, name))
+        if i >= 0:
+            self._site_ids[name] = i
+        return i
 
     def object_pose(self, name: str) -> FloatArray:
         """World pose (4x4) of body ``name``."""
@@ -301,7 +311,7 @@ class MujocoBackend(Backend, SimulatedCell):
 
     def at_rest(self, velocity: float) -> bool:
         _, data = self._require()
-        return not data.qvel.size or float(np.max(np.abs(data.qvel))) < velocity
+        return not data.qvel.size or float(np.abs(data.qvel).max()) < velocity
 
     def attach(self, arm: str, body_name: str, grip: FrictionGrip | None = None) -> None:
         """Hold free body ``body_name`` at ``arm``'s flange, in its current pose: rigidly, or
@@ -346,9 +356,11 @@ class MujocoBackend(Backend, SimulatedCell):
         return tuple(self._slips)
 
     def _watch_grips(self) -> None:
-        ticks = max(1, round(SLIP_DEBOUNCE_S / float(self._require()[0].model.opt.timestep)))
+        scene, data = self._require()
+        ticks = max(1, round(SLIP_DEBOUNCE_S / float(scene.model.opt.timestep)))
         for arm, g in list(self._grips.items()):
-            slip = watch(g, self._data, self.site_pose(f"{arm}_tcp")[:3, :3], ticks)
+            tcp = self._site_id(f"{arm}_tcp")
+            slip = watch(g, data, np.array(data.site_xmat[tcp]).reshape(3, 3), ticks)
             if slip is not None:
                 self._slips.append(slip)
                 self.detach(arm)
