@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -9,7 +10,7 @@ import pytest
 
 from yori.engine.runtime.log_sink import LogSink
 from yori.engine.validation.physics_probe import Recorder
-from yori.hardware.backend import JointCommand, SimulatedCell
+from yori.hardware.backend import JointCommand, JointState, SimulatedCell
 from yori.hardware.bear.plant import RigidJointPlant
 from yori.skills.base import ActionKind, ControlKind, ControlMode
 from yori.world.state import Held, WorldState
@@ -35,6 +36,9 @@ def test_simulation_declares_a_cell_and_hardware_does_not() -> None:
         assert isinstance(cell, SimulatedCell)
         name = cell.objects[0]
         before = cell.object_pose(name)
+        every = cell.object_poses(cell.objects)  # one read, each the object's own pose
+        each = SimulatedCell.object_poses(cell, cell.objects)
+        assert every.shape == (len(cell.objects), 4, 4) and every.tobytes() == each.tobytes()
         assert before.shape == (4, 4) and cell.object_centre(name).shape == (3,)
         cell.throw(name, [0.5, 0.0, 1.5], [0.0, 0.0, 1.0])
         sim.write_command(JointCommand.damping(sim.n, 1.0))  # one physics step
@@ -44,6 +48,47 @@ def test_simulation_declares_a_cell_and_hardware_does_not() -> None:
         sim.close()
     plant = RigidJointPlant(("waist",))
     assert plant.cell() is None
+
+
+def test_a_state_stamped_anew_is_the_same_state_at_that_time() -> None:
+    s = JointState(0.5, np.ones(2), np.zeros(2), np.ones(2), np.full(2, 40.0), fresh=False)
+    assert s.at(1.25) == dataclasses.replace(s, t=1.25)
+    names = tuple(f.name for f in dataclasses.fields(JointState))
+    assert names == ("t", "q", "dq", "tau", "temperature", "fresh")  # what JointState.at copies
+
+
+def test_the_executor_records_no_motion_for_a_sink_that_keeps_none() -> None:
+    from yori.engine.cell import Cell
+
+    class Counting(Recorder):
+        def __init__(self, motion: bool) -> None:
+            super().__init__()
+            self.records_motion, self.calls = motion, 0
+
+        def joint_state(self, state: object) -> bool:
+            self.calls += 1
+            return False
+
+        def object_pose(self, name: str, t: float, T: object, frame_id: str = "world") -> bool:
+            self.calls += 1
+            return False
+
+    counts = []
+    for motion in (True, False):
+        cell = Cell.from_recipe(Path(__file__).resolve().parents[2] / "recipes" / "warmup.yaml")
+        sink = Counting(motion)
+        sink.backend = backend = _probe(cell, sink)
+        result = cell.execute(backend, log=sink)
+        backend.shutdown()
+        assert result.status == "completed"
+        counts.append(sink.calls)
+    assert counts[0] > 3000 and counts[1] == 0
+
+
+def _probe(cell: object, sink: Recorder) -> object:
+    from yori.engine.validation.physics_probe import probe_backend
+
+    return probe_backend(cell.scene(), sink)  # type: ignore[attr-defined]
 
 
 def test_world_state_is_a_value() -> None:

@@ -23,6 +23,7 @@ with missing targets/gains meaning zero. Joint order is the robot description's 
 from __future__ import annotations
 
 import abc
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -54,6 +55,11 @@ class JointState:
     """Winding temperature per joint in degC where the backend measures it."""
     fresh: bool = True
     """False when this state was not refreshed this tick (a missing reply)."""
+
+    def at(self, t: float) -> JointState:
+        """This state stamped ``t``: ``dataclasses.replace(self, t=t)`` field for field, without
+        its walk over the fields (the executor stamps every logged tick)."""
+        return JointState(t, self.q, self.dq, self.tau, self.temperature, self.fresh)
 
 
 @dataclass(frozen=True)
@@ -139,6 +145,12 @@ class SimulatedCell(abc.ABC):
     @abc.abstractmethod
     def object_pose(self, name: str) -> FloatArray:
         """World pose (4x4) of body ``name``."""
+
+    def object_poses(self, names: Sequence[str]) -> FloatArray:
+        """World poses (k x 4 x 4) of the bodies ``names`` (a simulation reads them at once)."""
+        return np.array([self.object_pose(name) for name in names], dtype=float).reshape(
+            len(names), 4, 4
+        )
 
     @abc.abstractmethod
     def object_centre(self, name: str) -> FloatArray:

@@ -193,6 +193,22 @@ def appliance_message(
     }
 
 
+def discrete_fields(status: Mapping[str, Any]) -> tuple[tuple[str, Any], ...]:
+    """The (name, value) pairs of a status that are not numbers (flags, states, texts), sorted
+    by name: a change in them is logged at once. (Called for every appliance at 50 Hz: a plain
+    float or int is told apart by its type before the ``isinstance`` test.)"""
+    fields = [(k, v) for k, v in status.items() if type(v) not in _PLAIN and not _is_number(v)]
+    fields.sort()
+    return tuple(fields)
+
+
+_PLAIN = frozenset({float, int})
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, int | float) and not isinstance(v, bool)
+
+
 _STATE_KEYS = ("q", "dq", "tau", "temperature")
 _COMMAND_KEYS = ("tau_ff", "q", "dq", "kp", "kd", "tau_applied")
 

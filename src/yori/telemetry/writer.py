@@ -61,8 +61,7 @@ class RunLog(DocumentChannels):
     commands, poses; counted in :attr:`dropped`), never events, faults or documents.
     """
 
-    records_motion = True
-    """It keeps joint states, commands and poses (:class:`~yori.engine.runtime.log_sink.LogSink`)."""
+    records_motion = True  # it keeps joint states, commands and poses (LogSink)
 
     def __init__(
         self,
@@ -342,7 +341,7 @@ class RunLog(DocumentChannels):
     ) -> bool:
         """Log an appliance's status fields (``appliance_rate``, or at once on a discrete change)."""
         topic = f"/appliances#{appliance}"
-        discrete = tuple(sorted((k, v) for k, v in status.items() if not _is_number(v)))
+        discrete = msg.discrete_fields(status)
         changed = self._discrete.get(appliance) != discrete
         if not self._down["appliance"].due(topic, t) and not changed:
             return False
@@ -393,7 +392,3 @@ _BLOCK_TOPICS = ("/joint_states/block", "/joint_commands/block")
 _SAMPLED = frozenset({"/joint_states", "/joint_commands", *_BLOCK_TOPICS})
 """Topics whose messages a full writer queue may drop (and every ``.../pose``); appliance
 statuses carry discrete changes and are never dropped."""
-
-
-def _is_number(v: Any) -> bool:
-    return isinstance(v, int | float) and not isinstance(v, bool)

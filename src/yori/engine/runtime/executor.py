@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -26,6 +25,7 @@ from yori.control.safety import SafetyGuard
 from yori.engine.runtime.command import CommandLaw
 from yori.engine.runtime.composites import make_runner
 from yori.engine.runtime.log_sink import LogSink
+from yori.engine.runtime.object_log import ObjectPoses
 from yori.engine.runtime.recipe_ticks import End, RecipeTicks
 from yori.engine.runtime.run import ExecutionOptions, ExecutionResult, RunStatus
 from yori.engine.runtime.runners import Runner, hold_all
@@ -43,11 +43,6 @@ __all__ = ["ExecutionOptions", "ExecutionResult", "Executor", "RunStatus"]
 REST_VELOCITY = 2e-3
 """Largest |qvel| (rad/s, m/s) of any simulated dof for the cell to count as at rest."""
 STOP_TICKS = 300
-OBJECT_LOG_MOVE = 1e-3
-"""An object's pose is logged again once any entry of it moved this much (m; rotation entries
-~0.06 deg) since it was last logged ..."""
-OBJECT_LOG_KEEP = 1.0
-"""... or this long (s) after: a resting object costs the log one message a second."""
 
 
 class Executor:
@@ -83,41 +78,24 @@ class Executor:
         # gains, compliant arm and guard limits: one profile for every backend (and validate)
         self._profile = ControlProfile.for_robot(ctx.planner.robot.description)
         self._law = CommandLaw(ctx, self._profile)
-        self._objects_logged: dict[str, tuple[float, np.ndarray]] = {}
+        self._objects = ObjectPoses()
         self._loop: ControlLoop | None = None
         self._misses = 0
         """Ticks that ended after their deadline (paced runs: ``realtime``)."""
 
     def _log_objects(self, backend: Backend, t: float) -> None:
         """Object poses of a simulated cell (a backend with ``objects``: hardware has no such
-        view), each when it moved (:data:`OBJECT_LOG_MOVE`) or every :data:`OBJECT_LOG_KEEP`."""
+        view), each when it moved or once a second (:mod:`~yori.engine.runtime.object_log`)."""
         log = self.motion_log
         cell = backend.cell() if log is not None else None
-        if cell is None or log is None:
-            return
-        for name in cell.objects:
-            T: np.ndarray = np.array(cell.object_pose(name), dtype=np.float64)
-            last = self._objects_logged.get(name)
-            if (
-                last is not None
-                and t - last[0] < OBJECT_LOG_KEEP
-                and float(np.abs(T - last[1]).max()) < OBJECT_LOG_MOVE
-            ):
-                continue
-            if log.object_pose(name, t, T):
-                self._objects_logged[name] = (t, T)
+        if cell is not None:
+            self._objects.log(cell, log, t)
 
     def _log_resting(self, until: float) -> None:
         """Through a jump over a steady wait: every object, at rest, logged once a second
-        (:data:`OBJECT_LOG_KEEP`) where it was last logged, up to ``until``."""
-        log = self.motion_log
-        if log is None:
-            return
-        for name, (t, T) in list(self._objects_logged.items()):
-            while t + OBJECT_LOG_KEEP <= until:
-                t += OBJECT_LOG_KEEP
-                log.object_pose(name, t, T)
-            self._objects_logged[name] = (t, T)
+        where it was last logged, up to ``until``."""
+        if self.motion_log is not None:
+            self._objects.resting(self.motion_log, until)
 
     def _emit(self, kind: str, t: float = 0.0, **fields: Any) -> None:
         record = {"kind": kind, "t": t, **fields}
@@ -236,7 +214,7 @@ class Executor:
         log = self.motion_log
         if log is None:
             return
-        log.joint_state(replace(rt.state, t=rt.t))
+        log.joint_state(rt.state.at(rt.t))
         log.joint_command(rt.t, command, applied=command.effort(rt.state.q, rt.state.dq))
         if k % 10 == 0:
             for arm in ("left", "right"):

@@ -21,6 +21,7 @@ Safe stop latches like a BEAR in damping mode (``torque_enable = 3``): once
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -38,7 +39,7 @@ from yori.hardware.backend import (
 )
 from yori.hardware.sim.grip import SLIP_DEBOUNCE_S, GripWatch, Slip, body_friction, watch
 from yori.hardware.sim.options import SimOptions
-from yori.hardware.sim.scene import CompiledScene, compile_scene
+from yori.hardware.sim.scene import CompiledScene, compile_scene, poses
 from yori.hardware.sim.wrenches import Wrench, apply_wrenches, tick_wrenches
 from yori.robot.description import ARMS, RobotDescription, load_description
 
@@ -86,11 +87,6 @@ class MujocoBackend(Backend, SimulatedCell):
         self._faults: list[BackendFault] = []
         self._grips: dict[str, GripWatch] = {}
         self._slips: list[Slip] = []
-        self._body_ids: dict[str, int] = {}
-        self._site_ids: dict[str, int] = {}
-        """Body and site ids by name (the scene is compiled once; a lookup costs a C call)."""
-        self._qpos_idx = self._dof_idx = self._act_idx = np.zeros(0, dtype=np.intp)
-        """The joints' qpos, qvel and actuator indices as index arrays (set by connect)."""
 
     # lifecycle ---------------------------------------------------------------------------
     def connect(self) -> None:
@@ -98,15 +94,10 @@ class MujocoBackend(Backend, SimulatedCell):
         mujoco = require("mujoco")
         if self._scene is None:
             self._scene = compile_scene(self.options, self.description)
-            self._body_ids.clear()
-            self._site_ids.clear()
             self._data = mujoco.MjData(self._scene.model)
         scene, data = self._scene, self._data
-        self._qpos_idx = np.array(scene.qpos_adr, dtype=np.intp)
-        self._dof_idx = np.array(scene.dof_adr, dtype=np.intp)
-        self._act_idx = np.array(scene.actuator_ids, dtype=np.intp)
         mujoco.mj_resetData(scene.model, data)
-        data.qpos[self._qpos_idx] = self._q0
+        data.qpos[scene.qpos_idx] = self._q0
         data.eq_active[:] = scene.model.eq_active0
         mujoco.mj_forward(scene.model, data)
         self._rng = np.random.default_rng(self.options.seed)
@@ -153,8 +144,8 @@ class MujocoBackend(Backend, SimulatedCell):
 
     def true_state(self) -> tuple[FloatArray, FloatArray]:
         """Noise-free joint positions and velocities (the simulation's ground truth)."""
-        _, data = self._require()
-        return data.qpos[self._qpos_idx], data.qvel[self._dof_idx]  # fancy indexing: copies
+        scene, data = self._require()
+        return data.qpos[scene.qpos_idx], data.qvel[scene.dof_idx]  # fancy indexing: copies
 
     def write_command(self, command: JointCommand) -> None:
         mujoco = require("mujoco")
@@ -167,21 +158,21 @@ class MujocoBackend(Backend, SimulatedCell):
         if not np.isfinite(tau).all():
             self._faults.append(BackendFault(None, "non-finite torque command", "bad_command"))
             tau = np.zeros(self.n)
-        data.ctrl[self._act_idx] = tau
+        data.ctrl[scene.actuator_idx] = tau
         self._applied = tau
         badqacc = data.warning[mujoco.mjtWarning.mjWARN_BADQACC]
         warnings_before = int(badqacc.number)
         model = scene.model
         for _ in range(scene.substeps):
             if self._wrenches:  # none: xfrc_applied was zeroed when the last one ended
-                self._apply_wrenches()
+                apply_wrenches(data, self._wrenches)
             mujoco.mj_step(model, data)
             if self._grips:
                 self._watch_grips()
         if int(badqacc.number) > warnings_before:
             self._faults.append(BackendFault(None, "simulation became unstable", "sim_unstable"))
         if self._wrenches:
-            self._tick_wrenches()
+            self._wrenches = tick_wrenches(data, self._wrenches)
         if self._stale_ticks > 0 and self._state is not None:
             self._stale_ticks -= 1
             s = self._state
@@ -225,8 +216,8 @@ class MujocoBackend(Backend, SimulatedCell):
         """Teleport the joints to ``q`` (and ``dq``, default rest); time keeps running."""
         mujoco = require("mujoco")
         scene, data = self._require()
-        data.qpos[self._qpos_idx] = np.asarray(q, dtype=float)
-        data.qvel[self._dof_idx] = 0.0 if dq is None else np.asarray(dq, dtype=float)
+        data.qpos[scene.qpos_idx] = np.asarray(q, dtype=float)
+        data.qvel[scene.dof_idx] = 0.0 if dq is None else np.asarray(dq, dtype=float)
         mujoco.mj_forward(scene.model, data)
         self._state = self._measure()
 
@@ -242,37 +233,27 @@ class MujocoBackend(Backend, SimulatedCell):
 
     def body_id(self, name: str) -> int:
         scene, _ = self._require()
-        i = self._body_ids.get(name)
-        if i is not None:
-            return i
-        mujoco = require("mujoco")
-        i = int(mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_BODY, name))
+        i = scene.id(require("mujoco").mjtObj.mjOBJ_BODY, name)
         if i < 0:
             names = [scene.model.body(k).name for k in range(scene.model.nbody)]
             raise UnknownNameError("body", name, names)
-        self._body_ids[name] = i
         return i
 
     def _site_id(self, name: str) -> int:
         """The site's id, or -1 when the scene has none of that name."""
-        i = self._site_ids.get(name)
-        if i is not None:
-            return i
-        mujoco = require("mujoco")
-        scene, _ = self._require()
-        i = int(mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_SITE, name))
-        if i >= 0:
-            self._site_ids[name] = i
-        return i
+        return self._require()[0].id(require("mujoco").mjtObj.mjOBJ_SITE, name)
 
     def object_pose(self, name: str) -> FloatArray:
         """World pose (4x4) of body ``name``."""
-        _, data = self._require()
-        b = self.body_id(name)
-        pose = np.eye(4)
-        pose[:3, :3] = np.asarray(data.xmat[b]).reshape(3, 3)
-        pose[:3, 3] = data.xpos[b]
-        return pose
+        return self.object_poses((name,))[0]
+
+    def object_poses(self, names: Sequence[str]) -> FloatArray:
+        """World poses (k x 4 x 4) of the bodies ``names``, read in one go."""
+        scene, data = self._require()
+        ids = scene.ids(require("mujoco").mjtObj.mjOBJ_BODY, tuple(names))
+        if ids is None:  # a name the scene lacks: body_id raises, naming the choices
+            ids = np.array([self.body_id(name) for name in names], dtype=np.intp)
+        return poses(data.xmat[ids], data.xpos[ids])
 
     def site_pose(self, name: str) -> FloatArray:
         """World pose (4x4) of site ``name`` (``left_tcp``, an object's ``grasp`` site, ...)."""
@@ -281,10 +262,7 @@ class MujocoBackend(Backend, SimulatedCell):
         if s < 0:
             names = [scene.model.site(k).name for k in range(scene.model.nsite)]
             raise UnknownNameError("site", name, names)
-        pose = np.eye(4)
-        pose[:3, :3] = np.asarray(data.site_xmat[s]).reshape(3, 3)
-        pose[:3, 3] = data.site_xpos[s]
-        return pose
+        return poses(data.site_xmat[[s]], data.site_xpos[[s]])[0]
 
     def held(self, arm: str) -> str | None:
         """The object ``arm`` holds, if any."""
@@ -408,9 +386,3 @@ class MujocoBackend(Backend, SimulatedCell):
         self._wrenches.clear()
         if self._data is not None:
             self._data.xfrc_applied[:] = 0.0
-
-    def _apply_wrenches(self) -> None:
-        apply_wrenches(self._data, self._wrenches)
-
-    def _tick_wrenches(self) -> None:
-        self._wrenches = tick_wrenches(self._data, self._wrenches)

@@ -13,7 +13,7 @@ compiling:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -23,7 +23,7 @@ from yori.exceptions import InvalidInputError, UnknownNameError
 from yori.hardware.sim.options import SimOptions, default_scene
 from yori.robot.description import ARMS, RobotDescription
 
-__all__ = ["CompiledScene", "compile_scene"]
+__all__ = ["CompiledScene", "compile_scene", "poses"]
 
 #: Rotational inertia given to a payload point mass (MuJoCo needs a positive one), kg m^2.
 _POINT_INERTIA = 1e-7
@@ -49,6 +49,51 @@ class CompiledScene:
     flange_body: dict[str, int]
     """arm -> body id of the arm's last link (the one carrying the tcp site)."""
     substeps: int
+    qpos_idx: np.ndarray = field(init=False)
+    dof_idx: np.ndarray = field(init=False)
+    actuator_idx: np.ndarray = field(init=False)
+    """The addresses above as index arrays (a tuple is converted on every use, every tick)."""
+    _ids: dict[tuple[int, str], int] = field(init=False, default_factory=dict)
+    _id_arrays: dict[tuple[int, tuple[str, ...]], np.ndarray] = field(
+        init=False, default_factory=dict
+    )
+
+    def __post_init__(self) -> None:
+        for name in ("qpos", "dof", "actuator"):
+            adr = self.actuator_ids if name == "actuator" else getattr(self, f"{name}_adr")
+            object.__setattr__(self, f"{name}_idx", np.array(adr, dtype=np.intp))
+
+    def id(self, kind: Any, name: str) -> int:
+        """``mj_name2id`` of ``name`` (a ``mjtObj`` kind), remembered: -1 when there is none."""
+        key = (int(kind), name)
+        i = self._ids.get(key)
+        if i is None:
+            i = int(require("mujoco").mj_name2id(self.model, kind, name))
+            if i >= 0:
+                self._ids[key] = i
+        return i
+
+    def ids(self, kind: Any, names: tuple[str, ...]) -> np.ndarray | None:
+        """:meth:`id` of each of ``names`` as an index array (remembered per tuple); None when
+        the scene lacks one of them."""
+        key = (int(kind), names)
+        out = self._id_arrays.get(key)
+        if out is None:
+            out = np.array([self.id(kind, n) for n in names], dtype=np.intp)
+            if (out < 0).any():
+                return None
+            self._id_arrays[key] = out
+        return out
+
+
+def poses(xmat: np.ndarray, xpos: np.ndarray) -> np.ndarray:
+    """4 x 4 homogeneous poses from MuJoCo's (k, 9) rotations and (k, 3) positions."""
+    k = len(xpos)
+    pose = np.zeros((k, 4, 4))
+    pose[:, :3, :3] = np.reshape(xmat, (k, 3, 3))
+    pose[:, :3, 3] = xpos
+    pose[:, 3, 3] = 1.0
+    return pose
 
 
 def _last_link(spec: Any, arm: str) -> Any:
