@@ -177,3 +177,42 @@ def test_exception_in_controller_safe_stops() -> None:
         with pytest.raises(RuntimeError):
             ControlLoop(sim).run(Boom(), lambda t: Reference.hold(np.zeros(N), t), 0.01)
         assert sim.stopped is not None
+
+
+def test_the_fused_check_finds_what_the_checks_one_by_one_find() -> None:
+    # states around every limit (and past it by an ulp), non-finite values, no command or
+    # reference: check() must give the very finding of the former sequence of checks
+    guard = SafetyGuard.for_robot()
+    lim = guard.limits
+    rng = np.random.default_rng(7)
+    seen: set[FaultCode | None] = set()
+    for k in range(4000):
+        q = rng.uniform(lim.lower, lim.upper)
+        dq = rng.uniform(-lim.velocity, lim.velocity) * 0.9
+        tau = rng.uniform(-lim.torque, lim.torque) * 0.9
+        ref = q + rng.uniform(-0.2, 0.2, N)
+        i, kind = int(rng.integers(N)), int(rng.integers(9))
+        edge = np.nextafter if rng.random() < 0.5 else (lambda x, _y: x)
+        if kind == 1:
+            q[i] = edge(lim.upper[i] + lim.position_margin, np.inf)
+        elif kind == 2:
+            q[i] = edge(lim.lower[i] - lim.position_margin, -np.inf)
+        elif kind == 3:
+            dq[i] = edge(lim.velocity[i], np.inf) * rng.choice([-1.0, 1.0])
+        elif kind == 4:
+            tau[i] = edge(lim.torque[i], np.inf) * rng.choice([-1.0, 1.0])
+        elif kind == 5:
+            ref[i] = q[i] + edge(lim.tracking_error, np.inf) * rng.choice([-1.0, 1.0])
+        elif kind == 6:
+            (q, dq, tau, ref)[int(rng.integers(4))][i] = rng.choice([np.nan, np.inf, -np.inf])
+        state = JointState(k * 1e-3, q, dq, np.zeros(N))
+        command = None if rng.random() < 0.1 else JointCommand.torque(tau)
+        zeros = np.zeros(N)
+        reference = None if rng.random() < 0.1 else Reference(k * 1e-3, ref, zeros, zeros)
+        with np.errstate(invalid="ignore", over="ignore"):
+            found = guard.check(state, command, reference)
+            former = guard._violation(state, command, reference)
+        assert found == former, (k, found, former)
+        seen.add(None if found is None else found.code)
+    assert {None, FaultCode.POSITION_LIMIT, FaultCode.VELOCITY_LIMIT} <= seen
+    assert {FaultCode.TORQUE_LIMIT, FaultCode.TRACKING_ERROR, FaultCode.INVALID_STATE} <= seen

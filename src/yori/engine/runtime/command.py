@@ -35,6 +35,8 @@ class CommandLaw:
         self.profile = profile
         desc = ctx.planner.robot.description
         self.arm_joints = {arm: list(desc.chain_indices(arm))[1:] for arm in ("left", "right")}
+        self._arm_idx = {arm: np.array(j, dtype=np.intp) for arm, j in self.arm_joints.items()}
+        """``arm_joints`` as index arrays (a list is converted on every use)."""
         self._handover = Handover(self.arm_joints)
         self._models: dict[tuple[Any, ...], RobotModel] = {}
         self._controllers: dict[Any, Any] = {}
@@ -47,9 +49,8 @@ class CommandLaw:
         """This tick's torques (see the module docstring). Impedance gains: the rotational
         stiffness is low and the apparent inertia matches the light BEAR wrist so the damping
         stays stable at 1 kHz (a larger apparent inertia drives the wrist roll unstable)."""
-        payloads = self.sync_payloads(rt)
-        pkey = tuple(sorted(payloads.items()))
-        model = self._model(payloads)
+        pkey = tuple(sorted(self.sync_payloads(rt).items()))
+        model = self._model(pkey)
         ref = self._handover.reference(rt)
         rt.tracked = ref.q
         stiff = self._controllers.get(("id", pkey))
@@ -59,8 +60,8 @@ class CommandLaw:
             )
         tau = stiff.compute(rt.state, ref).tau_ff
         for arm, mode in rt.modes.items():
-            counts = self.ticks.setdefault(arm, {})
-            counts[str(mode.kind)] = counts.get(str(mode.kind), 0) + 1
+            counts, kind = self.ticks.setdefault(arm, {}), str(mode.kind)
+            counts[kind] = counts.get(kind, 0) + 1
         self.mpc.apply(rt, model, ref, tau)
         compliant = {arm: m for arm, m in rt.modes.items() if m.kind == "compliant"}
         if not compliant:
@@ -75,7 +76,7 @@ class CommandLaw:
             if mode.press_force:  # a known contact force at the tool point, fed forward (J^T F)
                 J = model.jacobian(rt.state.q, f"{arm}_tcp")
                 tau_c = tau_c + J[:3].T @ np.array([0.0, 0.0, -mode.press_force])
-            idx = self.arm_joints[arm]
+            idx = self._arm_idx[arm]
             tau[idx] = tau_c[idx]
         return JointCommand.torque(tau)
 
@@ -93,7 +94,7 @@ class CommandLaw:
         err = np.abs(tracked - rt.state.q)
         for arm, mode in rt.modes.items():
             if mode.kind == "compliant":
-                err[self.arm_joints[arm]] = 0.0
+                err[self._arm_idx[arm]] = 0.0
         return float(err.max())
 
     def sync_payloads(self, rt: Runtime) -> dict[str, Payload]:
@@ -116,9 +117,10 @@ class CommandLaw:
         spec = self.ctx.layout.body(name)
         return (float(spec.mass) if spec is not None else 0.0), (0.0, 0.0, 0.0), (0.0,) * 6
 
-    def _model(self, payloads: dict[str, Payload]) -> RobotModel:
-        """The robot model with what each arm carries (mass, centre and inertia, tool frame)."""
-        key = tuple(sorted(payloads.items()))
-        if key not in self._models:
-            self._models[key] = loaded_model(self.ctx.planner.robot, dict(key))
-        return self._models[key]
+    def _model(self, key: tuple[tuple[str, Payload], ...]) -> RobotModel:
+        """The robot model with what each arm carries (mass, centre and inertia, tool frame),
+        ``key`` the sorted (arm, payload) pairs."""
+        model = self._models.get(key)
+        if model is None:
+            model = self._models[key] = loaded_model(self.ctx.planner.robot, dict(key))
+        return model

@@ -11,7 +11,7 @@ ticks it fast-forwards over waits in which nothing can move (simulation only).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from yori.control.events import FaultEvent
@@ -147,7 +147,7 @@ class RecipeTicks:
             if tree.tick(rt) is not Status.RUNNING:
                 break
         if k > start and ex.motion_log is not None:
-            ex.motion_log.joint_state(replace(rt.state, t=rt.t))
+            ex.motion_log.joint_state(rt.state.at(rt.t))
         ex.skipped += (k - start) * dt
         return k
 
@@ -160,9 +160,10 @@ class _Steady:
         self._last: Any = None
 
     def see(self, appliances: Any) -> None:
-        snap = tuple(
-            (name, None if st is None else tuple(sorted(st.values.items())))
-            for name, st in sorted(appliances.statuses().items())
-        )
+        # dicts compare as their sorted items do (same keys, equal values), without the sort
+        snap = {
+            name: None if st is None else dict(st.values)
+            for name, st in appliances.statuses().items()
+        }
         self.count = self.count + 1 if snap == self._last else 0
         self._last = snap
