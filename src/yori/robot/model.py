@@ -43,6 +43,7 @@ class RobotModel:
         self._frame_ids: dict[str, int] = {
             model.frames[i].name: i for i in range(len(model.frames))
         }
+        self._lower = np.tril_indices(model.nv, -1)
 
     # construction ------------------------------------------------------------------------
     @classmethod
@@ -130,9 +131,16 @@ class RobotModel:
 
     # dynamics ----------------------------------------------------------------------------
     def mass_matrix(self, q: ArrayLike) -> FloatArray:
-        """Joint-space inertia matrix M(q) (symmetric)."""
-        M = pin.crba(self.model, self.data, np.asarray(q, dtype=float))
-        return np.triu(M) + np.triu(M, 1).T
+        """Joint-space inertia matrix M(q) (symmetric).
+
+        CRBA fills the upper triangle; the lower one is its mirror. Each entry is the upper
+        triangle's plus 0.0, as ``triu(M) + triu(M, 1).T`` gave it (a signed zero comes out
+        +0.0), through precomputed indices: numpy's ``triu`` costs more than the CRBA."""
+        M = np.array(pin.crba(self.model, self.data, np.asarray(q, dtype=float)))
+        lower = self._lower
+        M[lower] = M.T[lower]
+        M += 0.0
+        return M
 
     def gravity(self, q: ArrayLike) -> FloatArray:
         """Gravity torques g(q)."""

@@ -195,17 +195,24 @@ def appliance_message(
 
 def discrete_fields(status: Mapping[str, Any]) -> tuple[tuple[str, Any], ...]:
     """The (name, value) pairs of a status that are not numbers (flags, states, texts), sorted
-    by name: a change in them is logged at once. (Called for every appliance at 50 Hz: a plain
-    float or int is told apart by its type before the ``isinstance`` test.)"""
-    fields = [(k, v) for k, v in status.items() if type(v) not in _PLAIN and not _is_number(v)]
+    by name: a change in them is logged at once. (Called for every appliance at 50 Hz: the usual
+    value types are told apart by their type before the ``isinstance`` test.)"""
+    fields = [
+        (k, v)
+        for k, v in status.items()
+        if type(v) not in _NUMBERS and (type(v) in _NOT_NUMBERS or not _is_number(v))
+    ]
     fields.sort()
     return tuple(fields)
 
 
-_PLAIN = frozenset({float, int})
+_NUMBERS, _NOT_NUMBERS = frozenset({float, int}), frozenset({bool, str, type(None)})
 
 
 def _is_number(v: Any) -> bool:
+    kind = type(v)
+    if kind in _NUMBERS or kind in _NOT_NUMBERS:
+        return kind in _NUMBERS
     return isinstance(v, int | float) and not isinstance(v, bool)
 
 
@@ -284,6 +291,13 @@ class FastEncoder:
 
 def to_jsonable(obj: Any) -> Any:
     """Plain JSON values of ``obj``: pydantic models, dataclasses, enums, numpy, paths, sets."""
+    kind = type(obj)  # the common exact types first (every logged status): the same answers
+    if kind is float:
+        return obj if math.isfinite(obj) else None
+    if kind is str or kind is int or kind is bool:
+        return obj
+    if kind is dict:
+        return {str(to_jsonable(k)): to_jsonable(v) for k, v in obj.items()}
     if obj is None or isinstance(obj, bool | int | str):
         return obj
     if isinstance(obj, float):

@@ -83,13 +83,15 @@ class Executor:
         self._misses = 0
         """Ticks that ended after their deadline (paced runs: ``realtime``)."""
 
-    def _log_objects(self, backend: Backend, t: float) -> None:
+    def _log_objects(
+        self, backend: Backend, t: float, poses: np.ndarray | None = None
+    ) -> np.ndarray | None:
         """Object poses of a simulated cell (a backend with ``objects``: hardware has no such
-        view), each when it moved or once a second (:mod:`~yori.engine.runtime.object_log`)."""
+        view), each when it moved or once a second (:mod:`~yori.engine.runtime.object_log`);
+        ``poses`` as read before when nothing stepped since. Returns the poses read."""
         log = self.motion_log
         cell = backend.cell() if log is not None else None
-        if cell is not None:
-            self._objects.log(cell, log, t)
+        return None if cell is None else self._objects.log(cell, log, t, poses)
 
     def _log_resting(self, until: float) -> None:
         """Through a jump over a steady wait: every object, at rest, logged once a second

@@ -36,13 +36,16 @@ class ObjectPoses:
         self._order: dict[str, int] = {}
         """Row of each logged object, in the order they were first logged."""
 
-    def log(self, cell: Any, sink: Any, t: float) -> None:
+    def log(self, cell: Any, sink: Any, t: float, poses: np.ndarray | None = None) -> np.ndarray:
         """Offer ``sink`` (``object_pose(name, t, T) -> bool``) the pose of each object of
-        ``cell`` that is due at ``t`` (module docstring), in the cell's order."""
+        ``cell`` that is due at ``t`` (module docstring), in the cell's order; ``poses`` are
+        the cell's poses when the caller knows them (read earlier, nothing stepped since).
+        Returns the poses it used."""
         names = tuple(cell.objects)
         if names != self._names:
             self._reset(names)
-        poses = np.asarray(cell.object_poses(names), dtype=np.float64)
+        if poses is None:
+            poses = np.asarray(cell.object_poses(names), dtype=np.float64)
         moved = np.abs(poses - self._pose).max(axis=(1, 2)) if names else np.zeros(0)
         due = ~self._seen | ~(t - self._t < OBJECT_LOG_KEEP) | ~(moved < OBJECT_LOG_MOVE)
         for i in np.flatnonzero(due):
@@ -50,6 +53,7 @@ class ObjectPoses:
             if sink.object_pose(names[i], t, pose):
                 self._seen[i], self._t[i], self._pose[i] = True, t, pose
                 self._order.setdefault(names[i], int(i))
+        return poses
 
     def resting(self, sink: Any, until: float) -> None:
         """Through a jump over a steady wait: every logged object, at rest, logged once a

@@ -129,6 +129,7 @@ class RecipeTicks:
         stride = round(APPLIANCE_PERIOD / dt)
         start = k
         steady = _Steady()
+        poses = None  # the simulation does not step in the strides: the objects stay put
         while tree.idle_for(rt) > APPLIANCE_PERIOD * 2:
             k += stride
             if steady.count >= STEADY_STRIDES:  # nothing changes any more: straight to the end
@@ -143,7 +144,7 @@ class RecipeTicks:
                 ex._poll_appliances(rt)
                 steady.see(ex.appliances)
             if ex.motion_log is not None:  # resting objects: their 1 Hz poses through the skip
-                ex._log_objects(ex.backend, rt.t)
+                poses = ex._log_objects(ex.backend, rt.t, poses)
             if tree.tick(rt) is not Status.RUNNING:
                 break
         if k > start and ex.motion_log is not None:
