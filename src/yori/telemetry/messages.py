@@ -326,9 +326,13 @@ def to_jsonable(obj: Any) -> Any:
     return str(obj)
 
 
+_COMPACT = json.JSONEncoder(separators=(",", ":"), allow_nan=False)
+"""What ``json.dumps(..., separators=(",", ":"), allow_nan=False)`` builds on every call."""
+
+
 def dumps(message: Mapping[str, Any]) -> bytes:
     """Compact JSON bytes; falls back to :func:`to_jsonable` for non-JSON values (NaN, numpy)."""
     try:
-        return json.dumps(message, separators=(",", ":"), allow_nan=False).encode()
+        return _COMPACT.encode(message).encode()
     except (TypeError, ValueError):
-        return json.dumps(to_jsonable(message), separators=(",", ":"), allow_nan=False).encode()
+        return _COMPACT.encode(to_jsonable(message)).encode()

@@ -137,9 +137,14 @@ def probe_backend(scene: Path, recorder: Recorder) -> Any:
             kinds = self._kinds
             if kinds is None or kinds.model is not self.model:
                 kinds = self._kinds = _GeomKinds(self.model)
-            held = [self.body_id(h) for h in (self.held(a) for a in ARMS) if h is not None]
+            hits = kinds.touching(data, n)
+            if not hits:
+                return
             model = kinds.model
-            for r, o in kinds.unplanned(data, n, held):
+            held = {self.body_id(h) for h in (self.held(a) for a in ARMS) if h is not None}
+            for r, o, movable in hits:
+                if movable and int(model.geom_bodyid[o]) in held:
+                    continue
                 body = model.body(int(model.geom_bodyid[r])).name
                 arm = next((a for a in ARMS if body.startswith(f"{a}_")), "")
                 recorder.contact(data.time, arm, f"{_geom(model, r)} / {_geom(model, o)}")
@@ -153,29 +158,35 @@ class _GeomKinds:
     """Which geoms are the robot's, the static cell's and movables (by contype/conaffinity,
     kitchen.mjcf), worked out once per model: the probe looks at every contact every tick."""
 
+    OTHER, ROBOT, STATIC, MOVABLE = range(4)
+
     def __init__(self, model: Any) -> None:
         self.model = model
         kind = np.stack([model.geom_contype, model.geom_conaffinity], axis=1)
-        self.robot = np.all(kind == _ROBOT, axis=1)
-        self.static = np.all(kind == _STATIC, axis=1)
-        self.movable = np.all(kind == _MOVABLE, axis=1)
-        self.body = np.asarray(model.geom_bodyid, dtype=np.intp)
+        self.code = np.full(int(model.ngeom), self.OTHER, dtype=np.intp)
+        for code, pair in ((self.ROBOT, _ROBOT), (self.STATIC, _STATIC), (self.MOVABLE, _MOVABLE)):
+            self.code[np.all(kind == pair, axis=1)] = code
+        self.pairs = np.zeros((4, 4), dtype=bool)
+        """Pairs of codes the probe looks at: a robot geom and a static geom or a movable."""
+        for other in (self.STATIC, self.MOVABLE):
+            self.pairs[self.ROBOT, other] = self.pairs[other, self.ROBOT] = True
 
-    def unplanned(self, data: Any, n: int, held: list[int]) -> list[tuple[int, int]]:
-        """(robot geom, other geom) of each of the first ``n`` contacts that touches (distance
-        <= 0) between a robot geom and a static geom or a movable on none of the ``held``
-        bodies, in contact order."""
+    def touching(self, data: Any, n: int) -> list[tuple[int, int, bool]]:
+        """(robot geom, other geom, whether the other is a movable) of each of the first
+        ``n`` contacts that touches (distance <= 0) between a robot geom and a static geom
+        or a movable, in contact order (one lookup per contact for the usual none)."""
         geoms = np.asarray(data.contact.geom[:n])
-        g1, g2 = geoms[:, 0], geoms[:, 1]
-        first = self.robot[g1]
-        r, o = np.where(first, g1, g2), np.where(first, g2, g1)
-        hit = np.asarray(data.contact.dist[:n]) <= 0.0
-        hit &= self.robot[r] & ~self.robot[o]
-        if not hit.any():
+        code = self.code[geoms]
+        look = self.pairs[code[:, 0], code[:, 1]]
+        if not look.any():
             return []
-        loose = self.movable[o] & ~np.isin(self.body[o], held)
-        hit &= self.static[o] | loose
-        return [(int(r[i]), int(o[i])) for i in np.flatnonzero(hit)]
+        look &= np.asarray(data.contact.dist[:n]) <= 0.0
+        out = []
+        for i in np.flatnonzero(look):
+            g1, g2 = int(geoms[i, 0]), int(geoms[i, 1])
+            r, o = (g1, g2) if self.code[g1] == self.ROBOT else (g2, g1)
+            out.append((r, o, bool(self.code[o] == self.MOVABLE)))
+        return out
 
 
 def _geom(model: Any, g: int) -> str:
