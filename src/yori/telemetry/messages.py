@@ -193,6 +193,29 @@ def appliance_message(
     }
 
 
+def discrete_fields(status: Mapping[str, Any]) -> tuple[tuple[str, Any], ...]:
+    """The (name, value) pairs of a status that are not numbers (flags, states, texts), sorted
+    by name: a change in them is logged at once. (Called for every appliance at 50 Hz: the usual
+    value types are told apart by their type before the ``isinstance`` test.)"""
+    fields = [
+        (k, v)
+        for k, v in status.items()
+        if type(v) not in _NUMBERS and (type(v) in _NOT_NUMBERS or not _is_number(v))
+    ]
+    fields.sort()
+    return tuple(fields)
+
+
+_NUMBERS, _NOT_NUMBERS = frozenset({float, int}), frozenset({bool, str, type(None)})
+
+
+def _is_number(v: Any) -> bool:
+    kind = type(v)
+    if kind in _NUMBERS or kind in _NOT_NUMBERS:
+        return kind in _NUMBERS
+    return isinstance(v, int | float) and not isinstance(v, bool)
+
+
 _STATE_KEYS = ("q", "dq", "tau", "temperature")
 _COMMAND_KEYS = ("tau_ff", "q", "dq", "kp", "kd", "tau_applied")
 
@@ -268,6 +291,13 @@ class FastEncoder:
 
 def to_jsonable(obj: Any) -> Any:
     """Plain JSON values of ``obj``: pydantic models, dataclasses, enums, numpy, paths, sets."""
+    kind = type(obj)  # the common exact types first (every logged status): the same answers
+    if kind is float:
+        return obj if math.isfinite(obj) else None
+    if kind is str or kind is int or kind is bool:
+        return obj
+    if kind is dict:
+        return {str(to_jsonable(k)): to_jsonable(v) for k, v in obj.items()}
     if obj is None or isinstance(obj, bool | int | str):
         return obj
     if isinstance(obj, float):
@@ -296,9 +326,13 @@ def to_jsonable(obj: Any) -> Any:
     return str(obj)
 
 
+_COMPACT = json.JSONEncoder(separators=(",", ":"), allow_nan=False)
+"""What ``json.dumps(..., separators=(",", ":"), allow_nan=False)`` builds on every call."""
+
+
 def dumps(message: Mapping[str, Any]) -> bytes:
     """Compact JSON bytes; falls back to :func:`to_jsonable` for non-JSON values (NaN, numpy)."""
     try:
-        return json.dumps(message, separators=(",", ":"), allow_nan=False).encode()
+        return _COMPACT.encode(message).encode()
     except (TypeError, ValueError):
-        return json.dumps(to_jsonable(message), separators=(",", ":"), allow_nan=False).encode()
+        return _COMPACT.encode(to_jsonable(message)).encode()

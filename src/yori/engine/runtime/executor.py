@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -26,6 +25,7 @@ from yori.control.safety import SafetyGuard
 from yori.engine.runtime.command import CommandLaw
 from yori.engine.runtime.composites import make_runner
 from yori.engine.runtime.log_sink import LogSink
+from yori.engine.runtime.object_log import ObjectPoses
 from yori.engine.runtime.recipe_ticks import End, RecipeTicks
 from yori.engine.runtime.run import ExecutionOptions, ExecutionResult, RunStatus
 from yori.engine.runtime.runners import Runner, hold_all
@@ -43,11 +43,6 @@ __all__ = ["ExecutionOptions", "ExecutionResult", "Executor", "RunStatus"]
 REST_VELOCITY = 2e-3
 """Largest |qvel| (rad/s, m/s) of any simulated dof for the cell to count as at rest."""
 STOP_TICKS = 300
-OBJECT_LOG_MOVE = 1e-3
-"""An object's pose is logged again once any entry of it moved this much (m; rotation entries
-~0.06 deg) since it was last logged ..."""
-OBJECT_LOG_KEEP = 1.0
-"""... or this long (s) after: a resting object costs the log one message a second."""
 
 
 class Executor:
@@ -72,6 +67,9 @@ class Executor:
         self.options = options or ExecutionOptions()
         self.appliances = appliances
         self.log = log
+        self.motion_log = log if log is not None and getattr(log, "records_motion", True) else None
+        """The sink for joint states, commands and poses: None where nothing keeps them (a
+        sink without ``records_motion`` is taken to keep them)."""
         self.validated = dict(validated or {})
         """Pre-planned (plan, belief after) per call key, from the checks (see Cell.execute)."""
         self.skipped = 0.0
@@ -80,39 +78,26 @@ class Executor:
         # gains, compliant arm and guard limits: one profile for every backend (and validate)
         self._profile = ControlProfile.for_robot(ctx.planner.robot.description)
         self._law = CommandLaw(ctx, self._profile)
-        self._objects_logged: dict[str, tuple[float, np.ndarray]] = {}
+        self._objects = ObjectPoses()
         self._loop: ControlLoop | None = None
         self._misses = 0
         """Ticks that ended after their deadline (paced runs: ``realtime``)."""
 
-    def _log_objects(self, backend: Backend, t: float) -> None:
+    def _log_objects(
+        self, backend: Backend, t: float, poses: np.ndarray | None = None
+    ) -> np.ndarray | None:
         """Object poses of a simulated cell (a backend with ``objects``: hardware has no such
-        view), each when it moved (:data:`OBJECT_LOG_MOVE`) or every :data:`OBJECT_LOG_KEEP`."""
-        cell = backend.cell()
-        if cell is None or self.log is None:
-            return
-        for name in cell.objects:
-            T: np.ndarray = np.array(cell.object_pose(name), dtype=np.float64)
-            last = self._objects_logged.get(name)
-            if (
-                last is not None
-                and t - last[0] < OBJECT_LOG_KEEP
-                and float(np.abs(T - last[1]).max()) < OBJECT_LOG_MOVE
-            ):
-                continue
-            if self.log.object_pose(name, t, T):
-                self._objects_logged[name] = (t, T)
+        view), each when it moved or once a second (:mod:`~yori.engine.runtime.object_log`);
+        ``poses`` as read before when nothing stepped since. Returns the poses read."""
+        log = self.motion_log
+        cell = backend.cell() if log is not None else None
+        return None if cell is None else self._objects.log(cell, log, t, poses)
 
     def _log_resting(self, until: float) -> None:
         """Through a jump over a steady wait: every object, at rest, logged once a second
-        (:data:`OBJECT_LOG_KEEP`) where it was last logged, up to ``until``."""
-        if self.log is None:
-            return
-        for name, (t, T) in list(self._objects_logged.items()):
-            while t + OBJECT_LOG_KEEP <= until:
-                t += OBJECT_LOG_KEEP
-                self.log.object_pose(name, t, T)
-            self._objects_logged[name] = (t, T)
+        where it was last logged, up to ``until``."""
+        if self.motion_log is not None:
+            self._objects.resting(self.motion_log, until)
 
     def _emit(self, kind: str, t: float = 0.0, **fields: Any) -> None:
         record = {"kind": kind, "t": t, **fields}
@@ -228,13 +213,14 @@ class Executor:
 
     def _record(self, rt: Runtime, command: JointCommand, k: int) -> None:
         """This tick's records: joint state and command, tool and object poses at 100 Hz."""
-        if self.log is None:
+        log = self.motion_log
+        if log is None:
             return
-        self.log.joint_state(replace(rt.state, t=rt.t))
-        self.log.joint_command(rt.t, command, applied=command.effort(rt.state.q, rt.state.dq))
+        log.joint_state(rt.state.at(rt.t))
+        log.joint_command(rt.t, command, applied=command.effort(rt.state.q, rt.state.dq))
         if k % 10 == 0:
             for arm in ("left", "right"):
-                self.log.tool_pose(arm, rt.t, self.ctx.planner.robot.fk(rt.state.q, f"{arm}_tcp"))
+                log.tool_pose(arm, rt.t, self.ctx.planner.robot.fk(rt.state.q, f"{arm}_tcp"))
             self._log_objects(self.backend, rt.t)
 
     def _close(self, rt: Runtime, tree: Runner, end: End) -> None:
@@ -281,7 +267,7 @@ class Executor:
         if cell is None:
             return False
         rest = self.backend.rest_velocity or REST_VELOCITY  # BEAR: the current is quantised
-        return cell.at_rest(rest) and float(np.max(np.abs(rt.q_ref - rt.state.q))) < 2e-3
+        return cell.at_rest(rest) and float(np.abs(rt.q_ref - rt.state.q).max()) < 2e-3
 
     def _finished(self, t: float, status: str, reason: str) -> None:
         """The ``run_finished`` event, with ``status`` and ``reason`` as details for the log."""

@@ -20,7 +20,7 @@ from yori.exceptions import YoriError
 from yori.skills.base import Outcome, Segment, Skill, SkillPlan, Status
 from yori.skills.context import Runtime
 
-__all__ = ["Runner", "SkillFactory", "SkillRunner", "all_joints", "hold_all"]
+__all__ = ["Runner", "SegmentTable", "SkillFactory", "SkillRunner", "all_joints", "hold_all"]
 
 SkillFactory = Callable[[SkillCall], Skill]
 
@@ -121,7 +121,9 @@ class SkillRunner(Runner):
         self.index = 0
         self.t0 = 0.0
         self.owned: list[int] = []
-        self.table: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._idx = np.zeros(0, dtype=np.intp)
+        """``owned`` as an index array (a list is converted on every use, 1000 times a second)."""
+        self.table: SegmentTable | None = None
         self.arms = node.arms
 
     def initialise(self, rt: Runtime) -> None:
@@ -139,6 +141,7 @@ class SkillRunner(Runner):
         for arm in self.arms:
             owned.update(ctx.planner.owned(arm, self.with_waist))
         self.owned = sorted(owned)
+        self._idx = np.array(self.owned, dtype=np.intp)
         try:
             if stored is not None and _starts_at(stored[0], rt.q_ref, self.owned):
                 self.plan = stored[0]  # the very plan the checks validated, and its effect
@@ -162,10 +165,8 @@ class SkillRunner(Runner):
             return
         self.t0 = rt.t
         self.table = None
-        if seg.trajectory is not None:  # sample once, at the control rate (vectorised)
-            dt = rt.backend.dt
-            grid = np.arange(0.0, seg.trajectory.duration + dt, dt)
-            self.table = seg.trajectory.sample(grid)
+        if seg.trajectory is not None:
+            self.table = SegmentTable(seg.trajectory, rt.backend.dt)
         rt.modes.update(seg.modes)
         for action in seg.start:
             rt.perform(action)
@@ -177,11 +178,11 @@ class SkillRunner(Runner):
         while seg is not None:
             elapsed = rt.t - self.t0
             if self.table is not None:
-                i = min(round(elapsed / rt.backend.dt), len(self.table[0]) - 1)
-                q, dq, ddq = self.table[0][i], self.table[1][i], self.table[2][i]
-                rt.q_ref[self.owned] = q[self.owned]
-                rt.dq_ref[self.owned] = dq[self.owned]
-                rt.ddq_ref[self.owned] = ddq[self.owned]
+                q, dq, ddq = self.table.row(round(elapsed / rt.backend.dt))
+                idx = self._idx
+                rt.q_ref[idx] = q[idx]
+                rt.dq_ref[idx] = dq[idx]
+                rt.ddq_ref[idx] = ddq[idx]
             early = seg.until is not None and seg.until(rt)
             if elapsed < seg.duration - 1e-9 and not early:
                 return Status.RUNNING, ""
@@ -189,8 +190,8 @@ class SkillRunner(Runner):
                 problem = seg.check(rt)
                 if problem:
                     return Status.FAILURE, f"{seg.label}: {problem}"
-            rt.dq_ref[self.owned] = 0.0
-            rt.ddq_ref[self.owned] = 0.0
+            rt.dq_ref[self._idx] = 0.0
+            rt.ddq_ref[self._idx] = 0.0
             for action in seg.end:
                 rt.perform(action)
             self.index += 1
@@ -215,6 +216,35 @@ class SkillRunner(Runner):
 
     def margins(self) -> dict[str, float]:
         return dict(self.plan.margins) if self.plan else {}
+
+
+class SegmentTable:
+    """A segment's reference at the control rate, sampled a chunk of :data:`CHUNK` ticks at a
+    time (vectorised) as the segment reaches it: a long wait's hold (15 minutes: 900,001
+    ticks) is mostly fast-forwarded, so sampling all of it up front was wasted, and a hold
+    whose samples are all alike (``Trajectory.is_constant``) is sampled once. Each tick's row
+    is the one sampling the whole grid at once gives, bit for bit (the interpolant is
+    evaluated per time point)."""
+
+    CHUNK = 250
+
+    def __init__(self, trajectory: Any, dt: float) -> None:
+        self.trajectory = trajectory
+        self.grid = np.arange(0.0, trajectory.duration + dt, dt)
+        self._start = -1
+        self._rows: tuple[np.ndarray, np.ndarray, np.ndarray] = (np.zeros((0, 0)),) * 3
+        self._last = 0 if getattr(trajectory, "is_constant", False) else self.grid.size - 1
+        """The last tick sampled: every tick's row is the first one's for a constant hold."""
+
+    def row(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q, dq, ddq) at tick ``i`` of the segment (the last tick's after its end)."""
+        i = min(i, self._last)
+        j = i - self._start
+        if self._start < 0 or not 0 <= j < self._rows[0].shape[0]:
+            self._start, j = i, 0
+            self._rows = self.trajectory.sample(self.grid[i : i + self.CHUNK])
+        q, dq, ddq = self._rows
+        return q[j], dq[j], ddq[j]
 
 
 def all_joints() -> tuple[int, ...]:

@@ -47,6 +47,9 @@ class ProbeStep:
 class Recorder:
     """The executor's log sink: step life cycle, with the simulation state at each step end."""
 
+    records_motion = False
+    """Joint states, commands and poses are not kept (their methods return False)."""
+
     def __init__(self) -> None:
         self.backend: Any = None
         self.steps: dict[str, ProbeStep] = {}
@@ -117,6 +120,8 @@ def probe_backend(scene: Path, recorder: Recorder) -> Any:
     class Probe(MujocoBackend):
         """Counts robot contacts each tick; ``close`` waits until the check has looked."""
 
+        _kinds: _GeomKinds | None = None
+
         def close(self) -> None:
             pass
 
@@ -125,31 +130,63 @@ def probe_backend(scene: Path, recorder: Recorder) -> Any:
 
         def write_command(self, command: Any) -> None:
             super().write_command(command)
-            model, data = self.model, self.data
+            data = self.data
             n = int(data.ncon)
             if n == 0:
                 return
-            geoms = np.asarray(data.contact.geom[:n])
-            touching = np.asarray(data.contact.dist[:n]) <= 0.0
-            kind = np.stack([model.geom_contype, model.geom_conaffinity], axis=1)
-            robot = np.all(kind == _ROBOT, axis=1)
-            static = np.all(kind == _STATIC, axis=1)
-            movable = np.all(kind == _MOVABLE, axis=1)
+            kinds = self._kinds
+            if kinds is None or kinds.model is not self.model:
+                kinds = self._kinds = _GeomKinds(self.model)
+            hits = kinds.touching(data, n)
+            if not hits:
+                return
+            model = kinds.model
             held = {self.body_id(h) for h in (self.held(a) for a in ARMS) if h is not None}
-            for (g1, g2), touch in zip(geoms, touching, strict=True):
-                if not touch:
+            for r, o, movable in hits:
+                if movable and int(model.geom_bodyid[o]) in held:
                     continue
-                r, o = (g1, g2) if robot[g1] else (g2, g1)
-                if not robot[r] or robot[o]:
-                    continue
-                if static[o] or (movable[o] and int(model.geom_bodyid[o]) not in held):
-                    body = model.body(int(model.geom_bodyid[r])).name
-                    arm = next((a for a in ARMS if body.startswith(f"{a}_")), "")
-                    recorder.contact(data.time, arm, f"{_geom(model, r)} / {_geom(model, o)}")
+                body = model.body(int(model.geom_bodyid[r])).name
+                arm = next((a for a in ARMS if body.startswith(f"{a}_")), "")
+                recorder.contact(data.time, arm, f"{_geom(model, r)} / {_geom(model, o)}")
 
     backend = Probe(SimOptions(scene=scene))
     recorder.backend = backend
     return backend
+
+
+class _GeomKinds:
+    """Which geoms are the robot's, the static cell's and movables (by contype/conaffinity,
+    kitchen.mjcf), worked out once per model: the probe looks at every contact every tick."""
+
+    OTHER, ROBOT, STATIC, MOVABLE = range(4)
+
+    def __init__(self, model: Any) -> None:
+        self.model = model
+        kind = np.stack([model.geom_contype, model.geom_conaffinity], axis=1)
+        self.code = np.full(int(model.ngeom), self.OTHER, dtype=np.intp)
+        for code, pair in ((self.ROBOT, _ROBOT), (self.STATIC, _STATIC), (self.MOVABLE, _MOVABLE)):
+            self.code[np.all(kind == pair, axis=1)] = code
+        self.pairs = np.zeros((4, 4), dtype=bool)
+        """Pairs of codes the probe looks at: a robot geom and a static geom or a movable."""
+        for other in (self.STATIC, self.MOVABLE):
+            self.pairs[self.ROBOT, other] = self.pairs[other, self.ROBOT] = True
+
+    def touching(self, data: Any, n: int) -> list[tuple[int, int, bool]]:
+        """(robot geom, other geom, whether the other is a movable) of each of the first
+        ``n`` contacts that touches (distance <= 0) between a robot geom and a static geom
+        or a movable, in contact order (one lookup per contact for the usual none)."""
+        geoms = np.asarray(data.contact.geom[:n])
+        code = self.code[geoms]
+        look = self.pairs[code[:, 0], code[:, 1]]
+        if not look.any():
+            return []
+        look &= np.asarray(data.contact.dist[:n]) <= 0.0
+        out = []
+        for i in np.flatnonzero(look):
+            g1, g2 = int(geoms[i, 0]), int(geoms[i, 1])
+            r, o = (g1, g2) if self.code[g1] == self.ROBOT else (g2, g1)
+            out.append((r, o, bool(self.code[o] == self.MOVABLE)))
+        return out
 
 
 def _geom(model: Any, g: int) -> str:

@@ -21,6 +21,7 @@ Safe stop latches like a BEAR in damping mode (``torque_enable = 3``): once
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -38,7 +39,7 @@ from yori.hardware.backend import (
 )
 from yori.hardware.sim.grip import SLIP_DEBOUNCE_S, GripWatch, Slip, body_friction, watch
 from yori.hardware.sim.options import SimOptions
-from yori.hardware.sim.scene import CompiledScene, compile_scene
+from yori.hardware.sim.scene import CompiledScene, compile_scene, poses
 from yori.hardware.sim.wrenches import Wrench, apply_wrenches, tick_wrenches
 from yori.robot.description import ARMS, RobotDescription, load_description
 
@@ -96,7 +97,7 @@ class MujocoBackend(Backend, SimulatedCell):
             self._data = mujoco.MjData(self._scene.model)
         scene, data = self._scene, self._data
         mujoco.mj_resetData(scene.model, data)
-        data.qpos[list(scene.qpos_adr)] = self._q0
+        data.qpos[scene.qpos_idx] = self._q0
         data.eq_active[:] = scene.model.eq_active0
         mujoco.mj_forward(scene.model, data)
         self._rng = np.random.default_rng(self.options.seed)
@@ -144,10 +145,7 @@ class MujocoBackend(Backend, SimulatedCell):
     def true_state(self) -> tuple[FloatArray, FloatArray]:
         """Noise-free joint positions and velocities (the simulation's ground truth)."""
         scene, data = self._require()
-        return (
-            np.array(data.qpos[list(scene.qpos_adr)], dtype=float),
-            np.array(data.qvel[list(scene.dof_adr)], dtype=float),
-        )
+        return data.qpos[scene.qpos_idx], data.qvel[scene.dof_idx]  # fancy indexing: copies
 
     def write_command(self, command: JointCommand) -> None:
         mujoco = require("mujoco")
@@ -155,21 +153,26 @@ class MujocoBackend(Backend, SimulatedCell):
         if self._stopped is not None:
             command = JointCommand.damping(self.n, self._damping_gain())
         q, dq = self.true_state()
-        tau = np.clip(command.effort(q, dq), scene.ctrl_low, scene.ctrl_high)
-        if not np.all(np.isfinite(tau)):
+        tau = command.effort(q, dq)  # a fresh array: clipped in place (np.clip's checks cost)
+        np.minimum(np.maximum(tau, scene.ctrl_low, out=tau), scene.ctrl_high, out=tau)
+        if not np.isfinite(tau).all():
             self._faults.append(BackendFault(None, "non-finite torque command", "bad_command"))
             tau = np.zeros(self.n)
-        data.ctrl[list(scene.actuator_ids)] = tau
+        data.ctrl[scene.actuator_idx] = tau
         self._applied = tau
-        warnings_before = int(data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number)
+        badqacc = data.warning[mujoco.mjtWarning.mjWARN_BADQACC]
+        warnings_before = int(badqacc.number)
+        model = scene.model
         for _ in range(scene.substeps):
-            self._apply_wrenches()
-            mujoco.mj_step(scene.model, data)
+            if self._wrenches:  # none: xfrc_applied was zeroed when the last one ended
+                apply_wrenches(data, self._wrenches)
+            mujoco.mj_step(model, data)
             if self._grips:
                 self._watch_grips()
-        if int(data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number) > warnings_before:
+        if int(badqacc.number) > warnings_before:
             self._faults.append(BackendFault(None, "simulation became unstable", "sim_unstable"))
-        self._tick_wrenches()
+        if self._wrenches:
+            self._wrenches = tick_wrenches(data, self._wrenches)
         if self._stale_ticks > 0 and self._state is not None:
             self._stale_ticks -= 1
             s = self._state
@@ -213,8 +216,8 @@ class MujocoBackend(Backend, SimulatedCell):
         """Teleport the joints to ``q`` (and ``dq``, default rest); time keeps running."""
         mujoco = require("mujoco")
         scene, data = self._require()
-        data.qpos[list(scene.qpos_adr)] = np.asarray(q, dtype=float)
-        data.qvel[list(scene.dof_adr)] = 0.0 if dq is None else np.asarray(dq, dtype=float)
+        data.qpos[scene.qpos_idx] = np.asarray(q, dtype=float)
+        data.qvel[scene.dof_idx] = 0.0 if dq is None else np.asarray(dq, dtype=float)
         mujoco.mj_forward(scene.model, data)
         self._state = self._measure()
 
@@ -229,27 +232,28 @@ class MujocoBackend(Backend, SimulatedCell):
         return self._require()[0].free_bodies
 
     def body_id(self, name: str) -> int:
-        mujoco = require("mujoco")
         scene, _ = self._require()
-        i = int(mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_BODY, name))
+        i = scene.id(require("mujoco").mjtObj.mjOBJ_BODY, name)
         if i < 0:
             names = [scene.model.body(k).name for k in range(scene.model.nbody)]
             raise UnknownNameError("body", name, names)
         return i
 
     def _site_id(self, name: str) -> int:
-        mujoco = require("mujoco")
-        scene, _ = self._require()
-        return int(mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_SITE, name))
+        """The site's id, or -1 when the scene has none of that name."""
+        return self._require()[0].id(require("mujoco").mjtObj.mjOBJ_SITE, name)
 
     def object_pose(self, name: str) -> FloatArray:
         """World pose (4x4) of body ``name``."""
-        _, data = self._require()
-        b = self.body_id(name)
-        pose = np.eye(4)
-        pose[:3, :3] = np.asarray(data.xmat[b]).reshape(3, 3)
-        pose[:3, 3] = data.xpos[b]
-        return pose
+        return self.object_poses((name,))[0]
+
+    def object_poses(self, names: Sequence[str]) -> FloatArray:
+        """World poses (k x 4 x 4) of the bodies ``names``, read in one go."""
+        scene, data = self._require()
+        ids = scene.ids(require("mujoco").mjtObj.mjOBJ_BODY, tuple(names))
+        if ids is None:  # a name the scene lacks: body_id raises, naming the choices
+            ids = np.array([self.body_id(name) for name in names], dtype=np.intp)
+        return poses(data.xmat[ids], data.xpos[ids])
 
     def site_pose(self, name: str) -> FloatArray:
         """World pose (4x4) of site ``name`` (``left_tcp``, an object's ``grasp`` site, ...)."""
@@ -258,10 +262,7 @@ class MujocoBackend(Backend, SimulatedCell):
         if s < 0:
             names = [scene.model.site(k).name for k in range(scene.model.nsite)]
             raise UnknownNameError("site", name, names)
-        pose = np.eye(4)
-        pose[:3, :3] = np.asarray(data.site_xmat[s]).reshape(3, 3)
-        pose[:3, 3] = data.site_xpos[s]
-        return pose
+        return poses(data.site_xmat[[s]], data.site_xpos[[s]])[0]
 
     def held(self, arm: str) -> str | None:
         """The object ``arm`` holds, if any."""
@@ -288,7 +289,7 @@ class MujocoBackend(Backend, SimulatedCell):
 
     def at_rest(self, velocity: float) -> bool:
         _, data = self._require()
-        return not data.qvel.size or float(np.max(np.abs(data.qvel))) < velocity
+        return not data.qvel.size or float(np.abs(data.qvel).max()) < velocity
 
     def attach(self, arm: str, body_name: str, grip: FrictionGrip | None = None) -> None:
         """Hold free body ``body_name`` at ``arm``'s flange, in its current pose: rigidly, or
@@ -333,9 +334,11 @@ class MujocoBackend(Backend, SimulatedCell):
         return tuple(self._slips)
 
     def _watch_grips(self) -> None:
-        ticks = max(1, round(SLIP_DEBOUNCE_S / float(self._require()[0].model.opt.timestep)))
+        scene, data = self._require()
+        ticks = max(1, round(SLIP_DEBOUNCE_S / float(scene.model.opt.timestep)))
         for arm, g in list(self._grips.items()):
-            slip = watch(g, self._data, self.site_pose(f"{arm}_tcp")[:3, :3], ticks)
+            tcp = self._site_id(f"{arm}_tcp")
+            slip = watch(g, data, np.array(data.site_xmat[tcp]).reshape(3, 3), ticks)
             if slip is not None:
                 self._slips.append(slip)
                 self.detach(arm)
@@ -383,9 +386,3 @@ class MujocoBackend(Backend, SimulatedCell):
         self._wrenches.clear()
         if self._data is not None:
             self._data.xfrc_applied[:] = 0.0
-
-    def _apply_wrenches(self) -> None:
-        apply_wrenches(self._data, self._wrenches)
-
-    def _tick_wrenches(self) -> None:
-        self._wrenches = tick_wrenches(self._data, self._wrenches)
