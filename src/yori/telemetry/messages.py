@@ -13,6 +13,7 @@ import json
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -207,6 +208,27 @@ def discrete_fields(status: Mapping[str, Any]) -> tuple[tuple[str, Any], ...]:
 
 
 _NUMBERS, _NOT_NUMBERS = frozenset({float, int}), frozenset({bool, str, type(None)})
+
+
+class DiscreteFields:
+    """:func:`discrete_fields` of each appliance's latest status, remembered for a read-only
+    mapping (``MappingProxyType``: an ``ApplianceStatus``'s ``values``, replaced, never changed,
+    when a new reply arrives): the executor offers every status 50 times a simulated second and
+    one of them is new each time."""
+
+    def __init__(self) -> None:
+        self._last: dict[str, tuple[Mapping[str, Any], tuple[tuple[str, Any], ...]]] = {}
+        self.logged: dict[str, tuple[tuple[str, Any], ...]] = {}
+        """The discrete fields last written, per appliance (the run log's to keep)."""
+
+    def of(self, appliance: str, status: Mapping[str, Any]) -> tuple[tuple[str, Any], ...]:
+        last = self._last.get(appliance)
+        if last is not None and last[0] is status:
+            return last[1]
+        fields = discrete_fields(status)
+        if isinstance(status, MappingProxyType):
+            self._last[appliance] = (status, fields)
+        return fields
 
 
 def _is_number(v: Any) -> bool:

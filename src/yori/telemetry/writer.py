@@ -118,7 +118,7 @@ class RunLog(DocumentChannels):
             queue_size=int(queue_size),
         )
         self._out.live = live  # a LiveView (execute --live): a copy of every message
-        self._discrete: dict[str, tuple[tuple[str, Any], ...]] = {}
+        self._fields = msg.DiscreteFields()
         self._t = 0.0
         self._finished_run = False
         self._scene = SceneChannels(scene, tf_rate) if scene is not None else None
@@ -341,12 +341,12 @@ class RunLog(DocumentChannels):
     ) -> bool:
         """Log an appliance's status fields (``appliance_rate``, or at once on a discrete change)."""
         topic = f"/appliances#{appliance}"
-        discrete = msg.discrete_fields(status)
-        changed = self._discrete.get(appliance) != discrete
+        discrete = self._fields.of(appliance, status)
+        changed = self._fields.logged.get(appliance) != discrete
         if not self._down["appliance"].due(topic, t) and not changed:
             return False
         self._down["appliance"].keep(topic, t)  # a discrete change restarts the rate clock
-        self._discrete[appliance] = discrete
+        self._fields.logged[appliance] = discrete
         self._write(
             "/appliances", t, msg.appliance_message(t, appliance, type_name, status, self._stamp(t))
         )

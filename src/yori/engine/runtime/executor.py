@@ -260,7 +260,8 @@ class Executor:
         if self.log is not None:
             for name, status in appliances.statuses().items():
                 if status is not None:
-                    self.log.appliance(rt.t, name, status.type_name, dict(status.values))
+                    # the status's own read-only values (replaced, never changed, on a reply)
+                    self.log.appliance(rt.t, name, status.type_name, status.values)
 
     def _at_rest(self, rt: Runtime) -> bool:
         cell = self.backend.cell()
