@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from yori.control.loop import Recording
+from yori.planning.min_jerk import PEAK_VELOCITY
 from yori.planning.trajectory import Trajectory
 from yori.robot.model import RobotModel
 
@@ -84,7 +85,7 @@ def sequence_trajectory(
         qs.append(pts[0])
     for a, b in zip(pts[:-1], pts[1:], strict=True):
         move = max(float(np.max(np.abs(b - a))), 1e-3)
-        times.append(times[-1] + 1.875 * move / speed)
+        times.append(times[-1] + PEAK_VELOCITY * move / speed)
         qs.append(b)
         if dwell > 0.0:
             times.append(times[-1] + dwell)

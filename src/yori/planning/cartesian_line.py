@@ -30,6 +30,7 @@ from numpy.typing import NDArray
 from yori.exceptions import NoSolutionFound
 from yori.planning.joint_path import JointPath
 from yori.planning.joint_planner import JointPlanner
+from yori.planning.min_jerk import PEAK_ACCELERATION, PEAK_JERK, PEAK_VELOCITY
 from yori.planning.reach_solve import ToolTarget
 from yori.planning.timing_law import PLAN_DT
 from yori.planning.trajectory import Trajectory
@@ -59,8 +60,6 @@ POSITION_TOLERANCE = 2e-4
 """How far (m) an IK sample may miss its point on the line."""
 MIN_DURATION = 0.5
 """Shortest line motion, s."""
-_PEAK_V, _PEAK_A, _PEAK_J = 1.875, 5.773502691896258, 60.0
-"""Peak |s'|, |s''| and |s'''| of the unit minimum-jerk profile over unit time."""
 
 
 class LineMode(enum.StrEnum):
@@ -188,13 +187,24 @@ def line_trajectory(
     length = line.length
     T = max(
         MIN_DURATION,
-        _PEAK_V * length / LINE_SPEED,
-        float(np.max(_PEAK_V * d1 / v)),
-        float(np.max(np.sqrt((_PEAK_A * d1 + _PEAK_V**2 * d2) / a))),
-        float(np.max(np.cbrt((_PEAK_J * d1 + 3 * _PEAK_V * _PEAK_A * d2 + _PEAK_V**3 * d3) / j))),
+        PEAK_VELOCITY * length / LINE_SPEED,
+        float(np.max(PEAK_VELOCITY * d1 / v)),
+        float(np.max(np.sqrt((PEAK_ACCELERATION * d1 + PEAK_VELOCITY**2 * d2) / a))),
+        float(
+            np.max(
+                np.cbrt(
+                    (
+                        PEAK_JERK * d1
+                        + 3 * PEAK_VELOCITY * PEAK_ACCELERATION * d2
+                        + PEAK_VELOCITY**3 * d3
+                    )
+                    / j
+                )
+            )
+        ),
     )
     if max_accel is not None and max_accel > 0.0:
-        T = max(T, float(np.sqrt(_PEAK_A * length / max_accel)))
+        T = max(T, float(np.sqrt(PEAK_ACCELERATION * length / max_accel)))
     T = float(np.ceil(T / PLAN_DT) * PLAN_DT)
     name = line.label if label is None else label
     return path.as_trajectory(T, profile="min_jerk", dt=PLAN_DT, label=name)

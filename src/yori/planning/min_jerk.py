@@ -32,6 +32,9 @@ from yori.planning.trajectory import Trajectory, concatenate, quintic_hermite_co
 from yori.robot.model import RobotModel
 
 __all__ = [
+    "PEAK_ACCELERATION",
+    "PEAK_JERK",
+    "PEAK_VELOCITY",
     "min_jerk",
     "min_jerk_profile",
     "min_jerk_stop_at_vias",
@@ -41,6 +44,13 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+
+PEAK_VELOCITY = 1.875
+"""Peak speed |ds/dt| of the unit minimum-jerk profile ``10 t^3 - 15 t^4 + 6 t^5``."""
+PEAK_ACCELERATION = 5.773502691896258
+"""Its peak acceleration (``10 sqrt(3) / 3``)."""
+PEAK_JERK = 60.0
+"""Its peak jerk."""
 
 #: Gram matrix of the squared third derivative of ``c3 s^3 + c4 s^4 + c5 s^5`` on [0, 1].
 _G = np.array([[36.0, 72.0, 120.0], [72.0, 192.0, 360.0], [120.0, 360.0, 720.0]])

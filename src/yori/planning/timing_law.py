@@ -35,7 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from yori.exceptions import UnknownNameError
 from yori.planning.limits import JointLimits
-from yori.planning.min_jerk import min_jerk
+from yori.planning.min_jerk import PEAK_ACCELERATION, PEAK_JERK, PEAK_VELOCITY, min_jerk
 from yori.planning.timing import fit_duration
 from yori.planning.toppra_line import JERK_MARGIN, verified
 from yori.planning.trajectory import Trajectory
@@ -56,11 +56,6 @@ MEMO = 2048
 
 MARGIN = 0.995
 """Share of each bound the jerk/time fit aims at (checked every 2 ms, run at 1 kHz)."""
-
-#: Peak |velocity|, |acceleration| and |jerk| of the unit minimum-jerk profile over unit time.
-_PEAK_V = 1.875
-_PEAK_A = 5.773502691896258
-_PEAK_J = 60.0
 
 
 def check_law(name: str) -> str:
@@ -97,9 +92,9 @@ class Timer:
         d = np.abs(np.asarray(q1, dtype=float) - np.asarray(q0, dtype=float))
         v = self.speed * self.limits.velocity
         a = self.speed * self.limits.acceleration
-        t_v = float(np.max(_PEAK_V * d / v))
-        t_a = float(np.max(np.sqrt(_PEAK_A * d / a)))
-        t_j = float(np.max(np.cbrt(_PEAK_J * d / (self.speed * self.limits.jerk))))
+        t_v = float(np.max(PEAK_VELOCITY * d / v))
+        t_a = float(np.max(np.sqrt(PEAK_ACCELERATION * d / a)))
+        t_j = float(np.max(np.cbrt(PEAK_JERK * d / (self.speed * self.limits.jerk))))
         return max(minimum, t_v, t_a, t_j)
 
     def duration(

@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 
 from yori.exceptions import InfeasibleError, NoSolutionFound
 from yori.planning.joint_planner import ToolTarget
+from yori.planning.min_jerk import PEAK_ACCELERATION, PEAK_JERK, PEAK_VELOCITY
 from yori.skills.context import PlanContext
 
 __all__ = [
@@ -109,9 +110,9 @@ class Intercept:
 def _approach_time(ctx: PlanContext, q0: FloatArray, q1: FloatArray) -> float:
     lim = ctx.planner.limits
     d = np.abs(q1 - q0)
-    t_v = float(np.max(1.875 * d / (APPROACH_SPEED * lim.velocity)))
-    t_a = float(np.max(np.sqrt(5.773502691896258 * d / (APPROACH_SPEED * lim.acceleration))))
-    t_j = float(np.max(np.cbrt(60.0 * d / (APPROACH_SPEED * lim.jerk))))
+    t_v = float(np.max(PEAK_VELOCITY * d / (APPROACH_SPEED * lim.velocity)))
+    t_a = float(np.max(np.sqrt(PEAK_ACCELERATION * d / (APPROACH_SPEED * lim.acceleration))))
+    t_j = float(np.max(np.cbrt(PEAK_JERK * d / (APPROACH_SPEED * lim.jerk))))
     return max(0.2, t_v, t_a, t_j)
 
 
